@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+project(cohort VERSION 0.1.0 LANGUAGES CXX)
+
+# Tests, apps and benchmarks are built only when cohort is the top-level project.
+set(COHORT_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(COHORT_TOP_LEVEL ON)
+endif()
+option(COHORT_BUILD_TESTS "Build cohort's tests" ${COHORT_TOP_LEVEL})
+option(COHORT_BUILD_APPS "Build the cohort CLI" ${COHORT_TOP_LEVEL})
+option(COHORT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Warnings as errors on our own targets only; no fused multiply-add so results do not depend on
+# what the compiler chose to contract (determinism across builds and machines).
+add_library(cohort_options INTERFACE)
+target_compile_options(cohort_options INTERFACE -Wall -Wextra -Wpedantic -Werror -ffp-contract=off)
+if(COHORT_SANITIZE)
+  target_compile_options(cohort_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=undefined)
+  target_link_options(cohort_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/embed_scenarios.cmake)
+
+file(GLOB_RECURSE COHORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(cohort ${COHORT_SOURCES} ${COHORT_BUILTIN_SOURCE})
+add_library(cohort::cohort ALIAS cohort)
+target_include_directories(cohort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:include>
+                                  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(cohort PUBLIC yaml-cpp nlohmann_json::nlohmann_json
+                             PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:cohort_options>)
+set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                                        POSITION_INDEPENDENT_CODE ON)
+
+if(COHORT_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  file(GLOB COHORT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/*.cpp)
+  add_executable(cohort_cli ${COHORT_APP_SOURCES})
+  set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
+  target_link_libraries(cohort_cli PRIVATE cohort::cohort CLI11::CLI11 cohort_options)
+endif()
+
+if(COHORT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

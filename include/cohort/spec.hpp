@@ -1,0 +1,213 @@
+#pragma once
+// The scenario as the user wrote it, after parsing and defaulting: plain value structs, one per
+// YAML section. Nothing here is derived; `compile` (model.hpp) validates the whole and builds the
+// immutable Model from it. Every field documents its YAML key, unit, default and valid range; the
+// same text is in docs/scenarios.md.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cohort/error.hpp"
+#include "cohort/vec3.hpp"
+
+namespace cohort {
+
+// Role in the report's formation–containment hierarchy (§3.3): the virtual target is node N+1.
+enum class Role : std::uint8_t { kTarget, kLeader, kFollower };
+
+// Which law decides an agent's nominal command.
+enum class ControlLaw : std::uint8_t {
+  kFormation,    // (7)/(15) tracking error and (9): holds offset h_i from its reference
+  kContainment,  // (13)/(16) containment error and (14): moves into its leaders' hull
+  kPath,         // (18): follows a prescribed motion (sinusoid, waypoints, static)
+  kGoal,         // attracted to a goal point, avoiding with APF (report Fig 11, rescue target)
+  kNone,         // holds still
+};
+
+// The discontinuous term of (9)/(14): the report's sgn, or a boundary-layer replacement.
+enum class Switching : std::uint8_t {
+  kSign,        // sgn(x) element-wise, sgn(0) = 0 (report)
+  kSaturation,  // sat(x / boundary_layer) element-wise
+  kTanh,        // tanh(x / boundary_layer) element-wise
+};
+
+enum class DynamicsType : std::uint8_t { kSingleIntegrator, kDoubleIntegrator, kUnicycle };
+
+enum class PathType : std::uint8_t { kStatic, kSinusoid, kWaypoints, kVelocity };
+
+enum class ObstacleShape : std::uint8_t {
+  kSphere,    // center, radius
+  kCylinder,  // vertical axis through center.xy, radius, height centred on center.z
+  kBox,       // center, half_extents, yaw about z (walls and corridors are boxes)
+};
+
+// Axis-aligned box from which a random start is drawn uniformly. YAML: `start_region: {min, max}`.
+struct RegionSpec {
+  Vec3 min;
+  Vec3 max;
+};
+
+// A prescribed motion relative to the owner's start position (agents) or center (obstacles).
+// YAML `motion:` with key `type`.
+struct PathSpec {
+  PathType type = PathType::kStatic;
+  // sinusoid (18): p(t) = p0 + [speed*t, amplitude*sin(2*pi*frequency*t + phase), 0].
+  double speed = 0.0;      // `speed`, m/s, >= 0 (sinusoid: along x; waypoints: along the path)
+  double amplitude = 0.0;  // `amplitude`, m, >= 0
+  double frequency = 0.0;  // `frequency`, Hz, >= 0
+  double phase = 0.0;      // `phase`, rad
+  // waypoints: absolute points visited in order at `speed`; the owner starts at its own start.
+  std::vector<Vec3> waypoints;  // `waypoints`, m
+  bool loop = false;            // `loop`: after the last waypoint go back to the first
+  // velocity: p(t) = p0 + velocity * t.
+  Vec3 velocity;  // `velocity`, m/s
+};
+
+// Dynamics behind the controller's velocity command u (SPEC "Model").
+struct DynamicsSpec {
+  DynamicsType type = DynamicsType::kSingleIntegrator;  // `type`: single_integrator (1) |
+                                                        // double_integrator | unicycle
+  double accel_max = 4.0;       // `accel_max`, m/s^2, > 0 (double integrator)
+  double velocity_gain = 8.0;   // `velocity_gain`, 1/s, > 0: a = k_v (u - v) (double integrator)
+  double lookahead = 0.1;       // `lookahead`, m, > 0: the controlled point ahead of the axle
+  double omega_max = 6.0;       // `omega_max`, rad/s, > 0 (unicycle)
+};
+
+// Defaults shared by agents of one kind (UAV, UGV, lost robot, ...). YAML: `kinds: {name: {...}}`.
+struct KindSpec {
+  std::string name;
+  double radius = 0.2;        // `radius`, m, > 0: body radius r_i
+  double u_max = 1.0;         // `u_max`, m/s, > 0: speed bound of (1)
+  double sensor_range = 2.0;  // `sensor_range`, m, > 0: what the agent's own sensor sees
+  bool senses_obstacles = true;  // `senses_obstacles`: has an obstacle sensor (lost robots: no)
+  bool senses_agents = true;     // `senses_agents`: sees other agents for (23)-(25)
+  double comm_range = 0.0;    // `comm_range`, m, >= 0: hears any agent within it; 0 = fixed only
+  bool planar = true;         // `planar`: z stays at its start value (ground robots)
+  DynamicsSpec dynamics;      // `dynamics`
+};
+
+// One agent, with its kind's defaults already filled in where the agent does not override them.
+struct AgentSpec {
+  std::string id;  // `id`: unique, [A-Za-z0-9_-]+
+  Role role = Role::kFollower;  // `role`: target | leader | follower
+  std::string kind;             // `kind`: a key of `kinds`; "" = built-in defaults
+  // `control`; default by role: target -> path, leader -> formation, follower -> containment.
+  ControlLaw control = ControlLaw::kContainment;
+  double radius = 0.2;
+  double u_max = 1.0;
+  double sensor_range = 2.0;
+  bool senses_obstacles = true;
+  bool senses_agents = true;
+  double comm_range = 0.0;
+  bool planar = true;
+  DynamicsSpec dynamics;
+  // Exactly one of `start` (m) and `start_region` gives the initial position.
+  std::optional<Vec3> start;
+  std::optional<RegionSpec> start_region;
+  double heading = 0.0;  // `heading`, rad: initial yaw (unicycle)
+  Vec3 offset;           // `offset`, m: formation vector h_i relative to the reference (2)
+  std::string reference; // `reference`: id of p_k in (2); "" = nearest upstream path/goal agent
+  std::optional<Vec3> goal;     // `goal`, m: required for control goal
+  double goal_tolerance = 0.1;  // `goal_tolerance`, m, > 0: "reached" radius for navigation
+  PathSpec motion;              // `motion`: for control path
+  std::vector<std::string> hears;  // `hears`: fixed in-neighbours j with a_ij = 1
+  SourceLocation where;            // where the agent was declared (for compile errors)
+};
+
+// Gains of (9), (14) and the options SPEC adds. YAML `controller:`.
+struct ControllerSpec {
+  double k_f = 1.0;    // `k_f`, 1/s, > 0: formation gain of (9)
+  double gamma = 0.1;  // `gamma`, m/s, >= 0: formation switching gain of (9)
+  double k_c = 1.0;    // `k_c`, 1/s, > 0: containment gain of (14)
+  double mu = 0.1;     // `mu`, m/s, >= 0: containment switching gain of (14)
+  Switching switching = Switching::kSign;  // `switching`: sign | saturation | tanh
+  double boundary_layer = 0.05;  // `boundary_layer`, m, > 0: epsilon of sat/tanh
+  double k_att = 1.0;  // `k_att`, 1/s, > 0: goal attraction u = k_att (goal - p)
+  // Adaptive gains (report §4.1): k' = rate * |e|^2 - leak * (k - k0), k <= k_max.
+  bool adaptive = false;         // `adaptive`
+  double adaptation_rate = 0.5;  // `adaptation_rate`, 1/(s m^2), >= 0
+  double adaptation_leak = 0.0;  // `adaptation_leak`, 1/s, >= 0
+  double k_max = 10.0;           // `k_max`, 1/s, >= k_f and >= k_c
+};
+
+// Artificial potential field (19)-(27). YAML `apf:`.
+struct ApfSpec {
+  bool enabled = true;   // `enabled`: add the repulsive forces (27) to every agent that senses
+  double k_rep = 0.05;   // `k_rep`, m^3/s, > 0: gain of (20)/(24)
+  double d_safe = 0.1;   // `d_safe`, m, >= 0: buffer of (5)/(6)
+  double d_max = 1.0;    // `d_max`, m, > 0: activation distance of (20)/(24)
+  double d_min = 0.01;   // `d_min`, m, in (0, d_max): effective distances below it use the
+                         // force at d_min (direction kept) and count as a safety event
+};
+
+struct ObstacleSpec {
+  std::string id;  // `id`: unique; "" = "obstacle<index>"
+  ObstacleShape shape = ObstacleShape::kSphere;  // `shape`: sphere | cylinder | box
+  Vec3 center;        // `center`, m
+  double radius = 0;  // `radius`, m, > 0 (sphere, cylinder)
+  double height = 0.0;  // `height`, m, >= 0 (cylinder): centred on center.z; 0 = unbounded
+  Vec3 half_extents;  // `half_extents`, m, > 0 (box)
+  double yaw = 0.0;   // `yaw`, rad (box)
+  PathSpec motion;    // `motion`: static by default
+  SourceLocation where;
+};
+
+// Report assumption checks that the scenario accepts as failing on purpose. YAML `graph:`.
+struct GraphSpec {
+  // `allow`: any of spanning_tree (Assumption 2), leader_reachable (4), hull (3).
+  std::vector<std::string> allow;
+};
+
+struct MetricsSpec {
+  double settling_tolerance = 0.1;  // `settling_tolerance`, m, > 0: formation error bound for
+                                    // settling_time
+};
+
+struct OutputSpec {
+  int trajectory_every = 1;  // `trajectory_every`, steps, >= 1: trajectory.csv decimation
+};
+
+// One line of `expect:`: a summary value by dotted path and its bounds.
+struct ExpectCheck {
+  std::string path;                 // e.g. "formation.final_error"
+  std::optional<double> min;        // `min`
+  std::optional<double> max;        // `max`
+  std::optional<std::string> equals;  // `equals` (compared as text of the JSON value)
+  SourceLocation where;
+};
+
+// What `stop:` says: end before `duration` when a condition holds.
+struct StopSpec {
+  bool goals_reached = false;  // `goals_reached`: every agent with a goal is within tolerance
+};
+
+struct ScenarioSpec {
+  std::string name;         // `name`: [A-Za-z0-9_-]+, names the output folder
+  std::string description;  // `description`: one line for `cohort list`
+  std::uint64_t seed = 1;   // `seed`: random starts (start_region) draw from it
+  double dt = 0.01;         // `dt`, s, in (0, 1]
+  double duration = 10.0;   // `duration`, s, > 0
+  StopSpec stop;
+  ControllerSpec controller;
+  ApfSpec apf;
+  std::vector<KindSpec> kinds;
+  std::vector<AgentSpec> agents;
+  std::vector<ObstacleSpec> obstacles;
+  GraphSpec graph;
+  MetricsSpec metrics;
+  OutputSpec output;
+  std::vector<ExpectCheck> expect;
+  std::string source;  // the file (or built-in path) it was read from
+};
+
+// Names used in YAML and in outputs.
+const char* to_string(Role role);
+const char* to_string(ControlLaw law);
+const char* to_string(Switching switching);
+const char* to_string(DynamicsType type);
+const char* to_string(PathType type);
+const char* to_string(ObstacleShape shape);
+
+}  // namespace cohort

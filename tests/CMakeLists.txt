@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary for the unit and conformance suites (tests mirror src/).
+file(GLOB_RECURSE COHORT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+add_executable(cohort_tests ${COHORT_TEST_SOURCES})
+target_link_libraries(cohort_tests PRIVATE cohort::cohort Eigen3::Eigen GTest::gtest GTest::gtest_main
+                                           cohort_options)
+target_include_directories(cohort_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(cohort_tests PRIVATE COHORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(cohort_tests DISCOVERY_TIMEOUT 60)
+
+if(COHORT_BUILD_APPS)
+  # Every built-in scenario must meet its own `expect:` block.
+  file(GLOB COHORT_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+  foreach(file IN LISTS COHORT_SCENARIOS)
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME scenario.${name}
+             COMMAND $<TARGET_FILE:cohort_cli> run ${name} --check --quiet
+                     --out ${CMAKE_BINARY_DIR}/test-out/${name})
+  endforeach()
+  # CLI behaviour: exit codes, messages, determinism of the written files.
+  file(GLOB COHORT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.sh)
+  foreach(script IN LISTS COHORT_CLI_TESTS)
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:cohort_cli>
+                                      ${CMAKE_BINARY_DIR}/test-out/cli-${name})
+    set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "COHORT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
