@@ -38,6 +38,10 @@ include(cmake/embed_scenarios.cmake)
 file(GLOB_RECURSE COHORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(cohort ${COHORT_SOURCES} ${COHORT_BUILTIN_SOURCE})
 add_library(cohort::cohort ALIAS cohort)
+# yaml-cpp 0.7's inline node code trips GCC 12's -Wdangling-pointer (a false positive reported at
+# the inlining site, so the system-header exemption does not apply): silence it for the readers.
+file(GLOB COHORT_YAML_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+set_source_files_properties(${COHORT_YAML_SOURCES} PROPERTIES COMPILE_OPTIONS "-Wno-dangling-pointer")
 target_include_directories(cohort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                          $<INSTALL_INTERFACE:include>
                                   PRIVATE ${PROJECT_SOURCE_DIR}/src)

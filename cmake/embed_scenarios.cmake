@@ -8,4 +8,5 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DOUT=${COHORT_BUILTIN_SOURCE} -DROOT=${PROJECT_SOURCE_DIR}
           "-DFILES=${COHORT_SCENARIO_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/write_builtin_scenarios.cmake
   DEPENDS ${COHORT_SCENARIO_FILES} ${PROJECT_SOURCE_DIR}/cmake/write_builtin_scenarios.cmake
-  COMMENT "Embedding built-in scenarios")
+  COMMENT "Embedding built-in scenarios"
+  VERBATIM)

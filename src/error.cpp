@@ -4,11 +4,17 @@ namespace cohort {
 namespace {
 
 std::string format(const SourceLocation& where, const std::string& message) {
-  std::string out = where.file.empty() ? std::string("<scenario>") : where.file;
-  if (where.line > 0) out += ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
-  out += ": ";
-  if (!where.key.empty()) out += where.key + ": ";
-  return out + message;
+  // Built with append() only: GCC 12 warns falsely (-Wrestrict) on chained operator+ here.
+  std::string out;
+  out.append(where.file.empty() ? "<scenario>" : where.file);
+  if (where.line > 0) {
+    out.append(":").append(std::to_string(where.line));
+    out.append(":").append(std::to_string(where.column));
+  }
+  out.append(": ");
+  if (!where.key.empty()) out.append(where.key).append(": ");
+  out.append(message);
+  return out;
 }
 
 }  // namespace

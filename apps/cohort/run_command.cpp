@@ -1,0 +1,79 @@
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "cohort/io/run_writer.hpp"
+#include "cohort/io/summary.hpp"
+#include "commands.hpp"
+#include "load.hpp"
+
+namespace cohort::cli {
+namespace {
+
+void print_summary(const Json& j) {
+  const auto text = [](const Json& v) { return v.is_null() ? std::string("n/a") : v.dump(); };
+  std::cout << j["scenario"].get<std::string>() << ": " << j["steps"] << " steps, "
+            << j["sim_time"] << " s simulated in " << j["wall_time_s"].get<double>() << " s\n"
+            << "  formation   final " << text(j["formation"]["final_error"]) << " m, max "
+            << text(j["formation"]["max_error"]) << " m, settled at "
+            << text(j["formation"]["settling_time"]) << " s\n"
+            << "  containment " << j["containment"]["followers_inside"] << "/"
+            << j["containment"]["followers"] << " inside, final "
+            << text(j["containment"]["final_error"]) << " m\n"
+            << "  safety      min margins obstacle " << text(j["safety"]["min_obstacle_margin"])
+            << " m, agent " << text(j["safety"]["min_agent_margin"]) << " m; violations "
+            << j["safety"]["obstacle_violations"] << "+" << j["safety"]["agent_violations"]
+            << ", collisions " << j["safety"]["collisions"] << '\n';
+  if (j["navigation"]["agents_with_goal"].get<int>() > 0) {
+    std::cout << "  navigation  " << j["navigation"]["reached"] << "/"
+              << j["navigation"]["agents_with_goal"] << " reached their goal\n";
+  }
+}
+
+}  // namespace
+
+int run_scenario(const RunOptions& options) {
+  try {
+    const Model model = load_model(options.scenario, options.overrides);
+    const std::filesystem::path out =
+        options.out_dir.empty() ? std::filesystem::path("out") / model.spec.name
+                                : std::filesystem::path(options.out_dir);
+    RunWriter writer(out, model);
+    const auto start = std::chrono::steady_clock::now();
+    Simulation sim(model);
+    writer.record(sim);
+    while (!sim.finished()) {
+      sim.step();
+      if (sim.failed()) break;
+      writer.record(sim);
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (sim.failed()) {
+      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
+                << '\n';
+      return 1;
+    }
+    Json summary = summarize(sim, wall);
+    const std::vector<std::string> failures = check_expectations(model.spec, summary);
+    writer.commit(summary, to_resolved_yaml(model.spec));
+    if (!options.quiet) {
+      print_summary(summary);
+      std::cout << "  results in " << out.string() << '\n';
+    }
+    if (options.check) {
+      for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';
+      if (!failures.empty()) return 1;
+      if (!options.quiet) std::cout << "  every expectation held\n";
+    }
+    return 0;
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  }
+}
+
+}  // namespace cohort::cli

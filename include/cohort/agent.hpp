@@ -1,0 +1,95 @@
+#pragma once
+// The per-agent decision (SPEC "Distributed means distributed"). `decide` computes agent i's
+// command from agent i's inputs alone: its own parameters, its own memory, what it received from
+// its in-neighbours this step and what its own sensor sees. It never reads global arrays, so the
+// simulator's batch loop, a DDS node and the Python binding all run this same function.
+
+#include <cstdint>
+#include <span>
+
+#include "cohort/spec.hpp"
+#include "cohort/vec3.hpp"
+
+namespace cohort {
+
+// What agent i knows about itself; fixed for a run (built by compile() from the scenario).
+struct AgentParams {
+  int index = 0;  // position in the Model's agent arrays (also the message sender id)
+  Role role = Role::kFollower;
+  ControlLaw control = ControlLaw::kContainment;
+  double radius = 0.2;        // r_i, m
+  double u_max = 1.0;         // (1), m/s
+  double sensor_range = 2.0;  // m
+  bool senses_obstacles = true;
+  bool senses_agents = true;
+  bool planar = true;
+  DynamicsSpec dynamics;
+  Vec3 offset;                // h_i (2), m
+  Vec3 origin;                // start position (origin of `motion`), m
+  PathSpec motion;            // control path (18)
+  bool has_goal = false;
+  Vec3 goal;                  // control goal, m
+  ControllerSpec gains;       // k_f, gamma, k_c, mu, switching, adaptive gains
+  ApfSpec apf;                // (19)-(27)
+  double dt = 0.01;           // control period, s
+};
+
+// What agent j sends each step (and what agent i receives from it).
+struct Message {
+  int sender = 0;
+  Role role = Role::kFollower;
+  ControlLaw control = ControlLaw::kContainment;
+  Vec3 position;  // p_j, m
+  Vec3 velocity;  // m/s
+  Vec3 offset;    // h_j as the sender currently uses it; 0 for references, m
+  double stamp = 0.0;  // time the state was measured, s
+};
+
+// One obstacle as agent i's sensor reports it.
+struct SensedObstacle {
+  int obstacle = 0;       // index, for tie-breaking and diagnostics only
+  double distance = 0.0;  // signed distance from p_i to the obstacle's surface, m
+  Vec3 normal;            // unit vector from the obstacle towards p_i (gradient of distance)
+};
+
+// Another agent as agent i's sensor reports it.
+struct SensedAgent {
+  int index = 0;  // for a deterministic direction when two agents coincide
+  Vec3 position;  // m
+  double radius = 0.0;  // m
+};
+
+// Everything agent i's decision may use at time t. Spans point into the caller's buffers and are
+// valid for the duration of the call.
+struct Observation {
+  double t = 0.0;
+  Vec3 position;  // own p_i
+  Vec3 velocity;  // own velocity
+  std::span<const Message> inbox;             // from in-neighbours, ascending sender
+  std::span<const SensedObstacle> obstacles;  // inside own sensor range
+  std::span<const SensedAgent> agents;        // inside own sensor range, targets excluded
+};
+
+// What an agent carries from one step to the next (its controller's own state).
+struct AgentMemory {
+  double k_f = 1.0;  // current formation gain (changes only with adaptive gains)
+  double k_c = 1.0;  // current containment gain
+};
+
+struct Decision {
+  Vec3 u;              // saturated velocity command (28), m/s
+  AgentMemory memory;  // memory for the next step
+  Vec3 xi;             // (7)/(15) formation error (0 unless control formation)
+  Vec3 zeta;           // (13)/(16) containment error (0 unless control containment)
+  Vec3 avoidance;      // (26)-(27) total repulsive term before saturation
+  std::int32_t apf_clamped = 0;  // APF terms that hit d <= d_min this step
+};
+
+// The initial memory of an agent (gains from the scenario).
+AgentMemory initial_memory(const AgentParams& self);
+
+// (28): nominal law by self.control, plus the APF forces of what it senses, saturated to u_max.
+// Pure: the same inputs give the same bits.
+Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs);
+
+}  // namespace cohort

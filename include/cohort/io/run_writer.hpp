@@ -1,0 +1,46 @@
+#pragma once
+// Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json and
+// scenario.resolved.yaml at the end. Everything is written into a staging folder next to the
+// target and moved into place only by commit(), so a run that fails or is interrupted never
+// leaves a folder that looks like a result.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cohort/io/summary.hpp"
+#include "cohort/metrics/metrics.hpp"
+#include "cohort/simulation.hpp"
+
+namespace cohort {
+
+class RunWriter {
+ public:
+  // Creates the staging folder; throws std::runtime_error when it cannot.
+  RunWriter(std::filesystem::path out_dir, const Model& model);
+  ~RunWriter();  // removes the staging folder unless commit() ran
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  // Appends the rows of the simulation's current moment (trajectory when the step is a
+  // multiple of output.trajectory_every, metrics always).
+  void record(const Simulation& sim);
+
+  // Writes summary.json and scenario.resolved.yaml and moves the folder into place, replacing an
+  // earlier run's folder of the same name.
+  void commit(const Json& summary, const std::string& resolved_yaml);
+
+ private:
+  std::filesystem::path out_dir_;
+  std::filesystem::path staging_;
+  const Model& model_;
+  std::ofstream trajectory_;
+  std::ofstream metrics_;
+  bool committed_ = false;
+  std::string line_;  // reused row buffer
+};
+
+// Shortest text that reads back as the same double (std::to_chars); "0" for -0.
+void append_number(std::string& out, double value);
+
+}  // namespace cohort

@@ -1,0 +1,63 @@
+#pragma once
+// The report's objectives (§2.3) measured on the true state: formation error (2), containment
+// error (4)/(12) as the distance to the leaders' hull, and the safety margins (5)-(6).
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "cohort/agent.hpp"
+#include "cohort/graph/digraph.hpp"
+#include "cohort/state.hpp"
+
+namespace cohort {
+
+struct Model;
+
+// One row of metrics.csv, measured at time t.
+struct StepMetrics {
+  double t = 0.0;
+  double formation_error = 0.0;    // sqrt(sum_i |p_i - p_ref(i) - h_i|^2) over formation slots, m
+  double containment_error = 0.0;  // sqrt(sum_f hull_distance_f^2) over linked followers, m
+  std::optional<double> min_obstacle_margin;  // (5) min over agents and obstacles, m
+  std::optional<double> min_agent_margin;     // (6) min over agent pairs, m
+  double xi_norm = 0.0;    // sqrt(sum |xi_i|^2), the distributed error (7)/(15), m
+  double zeta_norm = 0.0;  // sqrt(sum |zeta_i|^2), (13)/(16), m
+  int followers_inside = 0;
+  int apf_clamped = 0;  // APF terms at d <= d_min this step (singular cases, SPEC)
+};
+
+// Containment of one follower at one moment.
+struct FollowerContainment {
+  int index = 0;
+  bool linked = false;   // some leader reaches it through the current links
+  bool inside = false;   // hull_distance <= kInsideTolerance
+  double hull_distance = 0.0;  // m, 0 inside
+  double centroid_distance = 0.0;  // m, to the mean of its leaders (the equilibrium of (14) when
+                                   // it hears only leaders, report Sim 2)
+  std::vector<int> leaders;    // leaders upstream of it, ascending
+};
+
+inline constexpr double kInsideTolerance = 1e-6;  // m
+
+// Pairs that ever broke (5)/(6), and pairs whose bodies ever overlapped.
+struct SafetyRecord {
+  std::set<std::pair<int, int>> obstacle_violations;  // (agent, obstacle)
+  std::set<std::pair<int, int>> agent_violations;     // (i, j), i < j
+  std::set<std::pair<int, int>> collisions;           // agent pairs and (agent, -1 - obstacle)
+  std::optional<double> min_obstacle_margin;
+  std::optional<double> min_agent_margin;
+};
+
+// Containment of every follower with control containment, over the links `graph`.
+std::vector<FollowerContainment> measure_containment(const Model& model, const State& state,
+                                                     const Digraph& graph);
+
+// Measures one row and folds its safety events into `safety`.
+StepMetrics measure_step(const Model& model, const State& state, std::span<const Decision> decided,
+                         const Digraph& graph, SafetyRecord& safety);
+
+}  // namespace cohort

@@ -1,0 +1,94 @@
+#include "cohort/agent.hpp"
+
+#include <algorithm>
+
+#include "cohort/avoidance/apf.hpp"
+#include "cohort/control/consensus.hpp"
+#include "cohort/control/path.hpp"
+
+namespace cohort {
+namespace {
+
+// Adaptive gain law (report §4.1 names it as the fix for its steady tracking error):
+// k' = rate |e|^2 - leak (k - k0), kept in [k0, k_max].
+double adapt(double k, double k0, const Vec3& error, const ControllerSpec& g, double dt) {
+  if (!g.adaptive) return k;
+  const double rate = g.adaptation_rate * norm_squared(error) - g.adaptation_leak * (k - k0);
+  return std::clamp(k + rate * dt, k0, g.k_max);
+}
+
+// A direction for two agents at the same point: opposite for the two, fixed by their indices.
+Vec3 coincident_direction(int self, int other) {
+  return self < other ? Vec3{-1.0, 0.0, 0.0} : Vec3{1.0, 0.0, 0.0};
+}
+
+}  // namespace
+
+AgentMemory initial_memory(const AgentParams& self) {
+  return {self.gains.k_f, self.gains.k_c};
+}
+
+Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs) {
+  Decision out;
+  out.memory = memory;
+  const ControllerSpec& g = self.gains;
+  const Vec3& p = obs.position;
+
+  // Nominal command by control law.
+  Vec3 nominal;
+  switch (self.control) {
+    case ControlLaw::kFormation:
+      // (7)/(15) then (9)
+      out.xi = formation_error(p, self.offset, obs.inbox);
+      nominal = consensus_control(out.xi, memory.k_f, g.gamma, g.switching, g.boundary_layer);
+      out.memory.k_f = adapt(memory.k_f, g.k_f, out.xi, g, self.dt);
+      break;
+    case ControlLaw::kContainment:
+      // (13)/(16) then (14)
+      out.zeta = containment_error(p, obs.inbox);
+      nominal = consensus_control(out.zeta, memory.k_c, g.mu, g.switching, g.boundary_layer);
+      out.memory.k_c = adapt(memory.k_c, g.k_c, out.zeta, g, self.dt);
+      break;
+    case ControlLaw::kPath:
+      // (18): the velocity that lands on the prescribed path at t + dt.
+      nominal = (path_position(self.motion, self.origin, obs.t + self.dt) - p) / self.dt;
+      break;
+    case ControlLaw::kGoal:
+      nominal = self.has_goal ? (self.goal - p) * g.k_att : Vec3{};
+      break;
+    case ControlLaw::kNone:
+      break;
+  }
+
+  // (26)-(27): repulsion from what the agent's own sensor sees. Path-driven agents follow their
+  // prescription exactly and agents told to hold still hold still: neither avoids.
+  if (self.apf.enabled && self.control != ControlLaw::kPath && self.control != ControlLaw::kNone) {
+    Vec3 total;
+    for (const SensedObstacle& o : obs.obstacles) {
+      // (19) effective distance; grad d is the surface normal.
+      const double d = obstacle_effective_distance(o.distance, self.radius, self.apf.d_safe);
+      const ApfForce f = apf_force(d, o.normal, self.apf);
+      total += f.force;
+      out.apf_clamped += f.clamped ? 1 : 0;
+    }
+    for (const SensedAgent& a : obs.agents) {
+      // (23) effective distance; grad d points from j to i.
+      const Vec3 diff = p - a.position;
+      const double dist = norm(diff);
+      const double d = agent_effective_distance(dist, self.radius, a.radius, self.apf.d_safe);
+      const Vec3 grad = dist > 0.0 ? diff / dist : coincident_direction(self.index, a.index);
+      const ApfForce f = apf_force(d, grad, self.apf);
+      total += f.force;
+      out.apf_clamped += f.clamped ? 1 : 0;
+    }
+    out.avoidance = total;
+    nominal += total;
+  }
+
+  // (28) then the bound of (1).
+  if (self.planar) nominal.z = 0.0;
+  out.u = clamp_norm(nominal, self.u_max);
+  return out;
+}
+
+}  // namespace cohort

@@ -1,0 +1,115 @@
+#include "cohort/io/run_writer.hpp"
+
+#include <charconv>
+#include <stdexcept>
+#include <system_error>
+
+namespace cohort {
+namespace fs = std::filesystem;
+
+void append_number(std::string& out, double value) {
+  if (value == 0.0) value = 0.0;  // no "-0" in the files
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+namespace {
+
+void append_optional(std::string& out, const std::optional<double>& value) {
+  if (value) append_number(out, *value);  // empty cell: not applicable (no obstacle, one agent)
+}
+
+std::ofstream open_file(const fs::path& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+  return f;
+}
+
+}  // namespace
+
+RunWriter::RunWriter(fs::path out_dir, const Model& model)
+    : out_dir_(std::move(out_dir)), model_(model) {
+  staging_ = out_dir_;
+  staging_ += ".partial";
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  fs::create_directories(staging_, ec);
+  if (ec) throw std::runtime_error("cannot create " + staging_.string() + ": " + ec.message());
+  trajectory_ = open_file(staging_ / "trajectory.csv");
+  metrics_ = open_file(staging_ / "metrics.csv");
+  trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
+  metrics_ << "t,formation_error,containment_error,min_obstacle_margin,min_agent_margin,xi_norm,"
+              "zeta_norm,followers_inside,apf_clamped\n";
+}
+
+RunWriter::~RunWriter() {
+  if (committed_) return;
+  trajectory_.close();
+  metrics_.close();
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+void RunWriter::record(const Simulation& sim) {
+  const State& s = sim.state();
+  if (s.step % model_.spec.output.trajectory_every == 0 || sim.finished()) {
+    for (int i = 0; i < model_.agent_count; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const AgentSpec& a = model_.spec.agents[ui];
+      line_.clear();
+      append_number(line_, s.t);
+      line_ += ',';
+      line_ += a.id;
+      line_ += ',';
+      line_ += to_string(a.role);
+      line_ += ',';
+      line_ += a.kind;
+      for (const double v : {s.position[ui].x, s.position[ui].y, s.position[ui].z,
+                             s.velocity[ui].x, s.velocity[ui].y, s.velocity[ui].z}) {
+        line_ += ',';
+        append_number(line_, v);
+      }
+      line_ += '\n';
+      trajectory_ << line_;
+    }
+  }
+  const StepMetrics& m = sim.metrics();
+  line_.clear();
+  append_number(line_, m.t);
+  line_ += ',';
+  append_number(line_, m.formation_error);
+  line_ += ',';
+  append_number(line_, m.containment_error);
+  line_ += ',';
+  append_optional(line_, m.min_obstacle_margin);
+  line_ += ',';
+  append_optional(line_, m.min_agent_margin);
+  line_ += ',';
+  append_number(line_, m.xi_norm);
+  line_ += ',';
+  append_number(line_, m.zeta_norm);
+  line_ += ',' + std::to_string(m.followers_inside) + ',' + std::to_string(m.apf_clamped) + '\n';
+  metrics_ << line_;
+}
+
+void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
+  trajectory_.close();
+  metrics_.close();
+  if (!trajectory_ || !metrics_) throw std::runtime_error("writing " + staging_.string() + " failed");
+  {
+    std::ofstream f = open_file(staging_ / "summary.json");
+    f << summary.dump(2) << '\n';
+    std::ofstream y = open_file(staging_ / "scenario.resolved.yaml");
+    y << resolved_yaml;
+    if (!f || !y) throw std::runtime_error("writing " + staging_.string() + " failed");
+  }
+  std::error_code ec;
+  fs::remove_all(out_dir_, ec);
+  fs::rename(staging_, out_dir_, ec);
+  if (ec) throw std::runtime_error("cannot move " + staging_.string() + " to " + out_dir_.string() +
+                                   ": " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace cohort

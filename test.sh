@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs every test: the unit and conformance suites, every
+# built-in scenario with --check, the CLI tests; then the same suite under AddressSanitizer and
+# UndefinedBehaviorSanitizer (skip with COHORT_SKIP_SANITIZERS=1), and the format check.
+set -euo pipefail
+cd "$(dirname "$0")"
+COHORT_LINT=1 scripts/bootstrap.sh
+
+scripts/build.sh
+ctest --test-dir build --output-on-failure --parallel "$(nproc)"
+
+if [[ "${COHORT_SKIP_SANITIZERS:-0}" != 1 ]]; then
+  COHORT_BUILD_DIR=build-asan COHORT_BUILD_TYPE=RelWithDebInfo scripts/build.sh -DCOHORT_SANITIZE=ON
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)"
+fi
+
+scripts/lint.sh --format-only
