@@ -1,0 +1,290 @@
+// ScenarioSpec -> YAML with every value written out. Hand-written rather than YAML::Emitter so
+// the layout is stable and numbers use the shortest text that reads back as the same double.
+
+#include <cstdio>
+#include <sstream>
+
+#include "cohort/io/scenario_loader.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace cohort {
+namespace {
+
+using io::format_number;
+using io::format_vec3;
+
+// Double-quoted YAML string: safe for any text, including ones that look like numbers or bools.
+std::string quote(std::string_view text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          char escape[8];
+          std::snprintf(escape, sizeof escape, "\\x%02x", c);
+          out += escape;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  return out + "\"";
+}
+
+const char* boolean(bool b) { return b ? "true" : "false"; }
+
+class Writer {
+ public:
+  // `key: value` at the current indent.
+  void line(std::string_view key, const std::string& value) {
+    out_ << std::string(indent_, ' ') << key << ": " << value << '\n';
+  }
+  void line(std::string_view key, double value) { line(key, format_number(value)); }
+  void line(std::string_view key, const Vec3& value) { line(key, format_vec3(value)); }
+  void line(std::string_view key, const char* value) { line(key, std::string(value)); }
+  void flag(std::string_view key, bool value) { line(key, boolean(value)); }
+  // `key:` opening a nested block.
+  void open(std::string_view key) {
+    out_ << std::string(indent_, ' ') << key << ":\n";
+    indent_ += 2;
+  }
+  void close() { indent_ -= 2; }
+  // `- ` starting a list element whose first key follows on the same line.
+  void item() {
+    out_ << std::string(indent_, ' ') << "- ";
+    pending_item_ = true;
+  }
+  void raw(const std::string& text) { out_ << text; }
+  std::string str() const { return out_.str(); }
+
+  // Used by item(): the first line of an element shares the "- " prefix.
+  void element_line(std::string_view key, const std::string& value) {
+    if (pending_item_) {
+      out_ << key << ": " << value << '\n';
+      pending_item_ = false;
+    } else {
+      line(key, value);
+    }
+  }
+  int indent() const { return indent_; }
+  void set_indent(int indent) { indent_ = indent; }
+
+ private:
+  std::ostringstream out_;
+  int indent_ = 0;
+  bool pending_item_ = false;
+};
+
+void write_dynamics(Writer& w, const DynamicsSpec& d) {
+  w.open("dynamics");
+  w.line("type", to_string(d.type));
+  w.line("accel_max", d.accel_max);
+  w.line("velocity_gain", d.velocity_gain);
+  w.line("lookahead", d.lookahead);
+  w.line("omega_max", d.omega_max);
+  w.close();
+}
+
+template <class Body>
+void write_body(Writer& w, const Body& b) {
+  w.line("radius", b.radius);
+  w.line("u_max", b.u_max);
+  w.line("sensor_range", b.sensor_range);
+  w.flag("senses_obstacles", b.senses_obstacles);
+  w.flag("senses_agents", b.senses_agents);
+  w.line("comm_range", b.comm_range);
+  w.flag("planar", b.planar);
+  write_dynamics(w, b.dynamics);
+}
+
+// Only the keys that apply to the motion type: the loader rejects the others.
+void write_motion(Writer& w, const PathSpec& m) {
+  w.open("motion");
+  w.line("type", to_string(m.type));
+  switch (m.type) {
+    case PathType::kStatic:
+      break;
+    case PathType::kSinusoid:
+      w.line("speed", m.speed);
+      w.line("amplitude", m.amplitude);
+      w.line("frequency", m.frequency);
+      w.line("phase", m.phase);
+      break;
+    case PathType::kWaypoints: {
+      w.line("speed", m.speed);
+      std::string points = "[";
+      for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
+        points += (i ? ", " : "") + format_vec3(m.waypoints[i]);
+      }
+      w.line("waypoints", points + "]");
+      w.flag("loop", m.loop);
+      break;
+    }
+    case PathType::kVelocity:
+      w.line("velocity", m.velocity);
+      break;
+  }
+  w.close();
+}
+
+std::string id_list(const std::vector<std::string>& ids) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < ids.size(); ++i) out += (i ? ", " : "") + quote(ids[i]);
+  return out + "]";
+}
+
+void write_agent(Writer& w, const AgentSpec& a) {
+  const int base = w.indent();
+  w.item();
+  w.set_indent(base + 2);
+  w.element_line("id", quote(a.id));
+  w.line("role", to_string(a.role));
+  if (!a.kind.empty()) w.line("kind", quote(a.kind));
+  w.line("control", to_string(a.control));
+  write_body(w, a);
+  if (a.start) w.line("start", *a.start);
+  if (a.start_region) {
+    w.line("start_region", "{min: " + format_vec3(a.start_region->min) +
+                               ", max: " + format_vec3(a.start_region->max) + "}");
+  }
+  w.line("heading", a.heading);
+  w.line("offset", a.offset);
+  if (!a.reference.empty()) w.line("reference", quote(a.reference));
+  if (a.goal) w.line("goal", *a.goal);
+  w.line("goal_tolerance", a.goal_tolerance);
+  write_motion(w, a.motion);
+  w.line("hears", id_list(a.hears));
+  w.set_indent(base);
+}
+
+void write_obstacle(Writer& w, const ObstacleSpec& o) {
+  const int base = w.indent();
+  w.item();
+  w.set_indent(base + 2);
+  w.element_line("id", quote(o.id));
+  w.line("shape", to_string(o.shape));
+  w.line("center", o.center);
+  switch (o.shape) {
+    case ObstacleShape::kSphere:
+      w.line("radius", o.radius);
+      break;
+    case ObstacleShape::kCylinder:
+      w.line("radius", o.radius);
+      w.line("height", o.height);
+      break;
+    case ObstacleShape::kBox:
+      w.line("half_extents", o.half_extents);
+      w.line("yaw", o.yaw);
+      break;
+  }
+  write_motion(w, o.motion);
+  w.set_indent(base);
+}
+
+}  // namespace
+
+std::string to_resolved_yaml(const ScenarioSpec& spec) {
+  Writer w;
+  w.raw("# Resolved scenario: every value written out, defaults included.\n");
+  w.line("name", quote(spec.name));
+  w.line("description", quote(spec.description));
+  w.line("seed", std::to_string(spec.seed));
+  w.line("dt", spec.dt);
+  w.line("duration", spec.duration);
+  w.open("stop");
+  w.flag("goals_reached", spec.stop.goals_reached);
+  w.close();
+
+  const ControllerSpec& c = spec.controller;
+  w.open("controller");
+  w.line("k_f", c.k_f);
+  w.line("gamma", c.gamma);
+  w.line("k_c", c.k_c);
+  w.line("mu", c.mu);
+  w.line("switching", to_string(c.switching));
+  w.line("boundary_layer", c.boundary_layer);
+  w.line("k_att", c.k_att);
+  w.flag("adaptive", c.adaptive);
+  w.line("adaptation_rate", c.adaptation_rate);
+  w.line("adaptation_leak", c.adaptation_leak);
+  w.line("k_max", c.k_max);
+  w.close();
+
+  w.open("apf");
+  w.flag("enabled", spec.apf.enabled);
+  w.line("k_rep", spec.apf.k_rep);
+  w.line("d_safe", spec.apf.d_safe);
+  w.line("d_max", spec.apf.d_max);
+  w.line("d_min", spec.apf.d_min);
+  w.close();
+
+  if (spec.kinds.empty()) {
+    w.line("kinds", "{}");
+  } else {
+    w.open("kinds");
+    for (const KindSpec& kind : spec.kinds) {
+      w.open(quote(kind.name));
+      write_body(w, kind);
+      w.close();
+    }
+    w.close();
+  }
+
+  if (spec.agents.empty()) {
+    w.line("agents", "[]");
+  } else {
+    w.open("agents");
+    for (const AgentSpec& agent : spec.agents) write_agent(w, agent);
+    w.close();
+  }
+
+  if (spec.obstacles.empty()) {
+    w.line("obstacles", "[]");
+  } else {
+    w.open("obstacles");
+    for (const ObstacleSpec& obstacle : spec.obstacles) write_obstacle(w, obstacle);
+    w.close();
+  }
+
+  w.open("graph");
+  w.line("allow", id_list(spec.graph.allow));
+  w.close();
+  w.open("metrics");
+  w.line("settling_tolerance", spec.metrics.settling_tolerance);
+  w.close();
+  w.open("output");
+  w.line("trajectory_every", std::to_string(spec.output.trajectory_every));
+  w.close();
+
+  if (spec.expect.empty()) {
+    w.line("expect", "{}");
+  } else {
+    w.open("expect");
+    for (const ExpectCheck& check : spec.expect) {
+      w.open(quote(check.path));
+      if (check.min) w.line("min", *check.min);
+      if (check.max) w.line("max", *check.max);
+      if (check.equals) w.line("equals", quote(*check.equals));
+      w.close();
+    }
+    w.close();
+  }
+  return w.str();
+}
+
+}  // namespace cohort

@@ -1,0 +1,601 @@
+#include "cohort/io/scenario_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string_view>
+
+#include "cohort/io/builtin_scenarios.hpp"
+#include "io/overrides.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace cohort {
+namespace {
+
+using io::MapReader;
+using io::read_enum_field;
+using io::read_field;
+using io::Value;
+
+constexpr std::string_view kTopKeys[] = {
+    "name",  "description", "seed",      "dt",    "duration", "stop",   "controller", "apf",
+    "kinds", "agents",      "obstacles", "graph", "metrics",  "output", "expect"};
+constexpr std::string_view kStopKeys[] = {"goals_reached"};
+constexpr std::string_view kControllerKeys[] = {"k_f",
+                                                "gamma",
+                                                "k_c",
+                                                "mu",
+                                                "switching",
+                                                "boundary_layer",
+                                                "k_att",
+                                                "adaptive",
+                                                "adaptation_rate",
+                                                "adaptation_leak",
+                                                "k_max"};
+constexpr std::string_view kApfKeys[] = {"enabled", "k_rep", "d_safe", "d_max", "d_min"};
+constexpr std::string_view kDynamicsKeys[] = {"type", "accel_max", "velocity_gain", "lookahead",
+                                              "omega_max"};
+constexpr std::string_view kKindKeys[] = {"radius",           "u_max",         "sensor_range",
+                                          "senses_obstacles", "senses_agents", "comm_range",
+                                          "planar",           "dynamics"};
+constexpr std::string_view kAgentKeys[] = {"id",
+                                           "role",
+                                           "kind",
+                                           "control",
+                                           "radius",
+                                           "u_max",
+                                           "sensor_range",
+                                           "senses_obstacles",
+                                           "senses_agents",
+                                           "comm_range",
+                                           "planar",
+                                           "dynamics",
+                                           "start",
+                                           "start_region",
+                                           "heading",
+                                           "offset",
+                                           "reference",
+                                           "goal",
+                                           "goal_tolerance",
+                                           "motion",
+                                           "hears"};
+constexpr std::string_view kRegionKeys[] = {"min", "max"};
+constexpr std::string_view kMotionKeys[] = {"type",  "speed",     "amplitude", "frequency",
+                                            "phase", "waypoints", "loop",      "velocity"};
+constexpr std::string_view kStaticKeys[] = {"type"};
+constexpr std::string_view kSinusoidKeys[] = {"type", "speed", "amplitude", "frequency", "phase"};
+constexpr std::string_view kWaypointsKeys[] = {"type", "speed", "waypoints", "loop"};
+constexpr std::string_view kVelocityKeys[] = {"type", "velocity"};
+constexpr std::string_view kObstacleKeys[] = {"id",     "shape",        "center", "radius",
+                                              "height", "half_extents", "yaw",    "motion"};
+constexpr std::string_view kSphereKeys[] = {"id", "shape", "center", "radius", "motion"};
+constexpr std::string_view kCylinderKeys[] = {"id",     "shape",  "center",
+                                              "radius", "height", "motion"};
+constexpr std::string_view kBoxKeys[] = {"id", "shape", "center", "half_extents", "yaw", "motion"};
+constexpr std::string_view kGraphKeys[] = {"allow"};
+constexpr std::string_view kAllowNames[] = {"spanning_tree", "leader_reachable", "hull"};
+constexpr std::string_view kMetricsKeys[] = {"settling_tolerance"};
+constexpr std::string_view kOutputKeys[] = {"trajectory_every"};
+constexpr std::string_view kExpectKeys[] = {"min", "max", "equals"};
+
+constexpr const char* kNameRule = "a name of letters, digits, '_' and '-'";
+
+bool is_valid_name(std::string_view name) {
+  if (name.empty()) return false;
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string read_name(const Value& value, std::string_view what) {
+  std::string name = io::read_string(value);
+  if (!is_valid_name(name)) {
+    value.fail("expected " + std::string(what) + ": " + kNameRule + ", got '" + name + "'");
+  }
+  return name;
+}
+
+// "; did you mean 'x'?" or "", for messages about names.
+std::string suggestion(std::string_view word, const std::vector<std::string>& names) {
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  const std::string guess = io::nearest(word, views);
+  return guess.empty() ? "" : "; did you mean '" + guess + "'?";
+}
+
+std::string list_names(const std::vector<std::string>& names) {
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  return io::join(views, ", ");
+}
+
+void read_dynamics(const Value& value, DynamicsSpec& out) {
+  const MapReader map(value, "a dynamics map");
+  map.check_keys(kDynamicsKeys);
+  read_enum_field(map, "type", out.type);
+  read_field(map, "accel_max", out.accel_max, io::kPositive);
+  read_field(map, "velocity_gain", out.velocity_gain, io::kPositive);
+  read_field(map, "lookahead", out.lookahead, io::kPositive);
+  read_field(map, "omega_max", out.omega_max, io::kPositive);
+}
+
+// The per-body fields KindSpec and AgentSpec share; absent keys keep what `out` holds.
+template <class Body>
+void read_body(const MapReader& map, Body& out) {
+  read_field(map, "radius", out.radius, io::kPositive);
+  read_field(map, "u_max", out.u_max, io::kPositive);
+  read_field(map, "sensor_range", out.sensor_range, io::kPositive);
+  read_field(map, "senses_obstacles", out.senses_obstacles);
+  read_field(map, "senses_agents", out.senses_agents);
+  read_field(map, "comm_range", out.comm_range, io::kNonNegative);
+  read_field(map, "planar", out.planar);
+  if (auto dynamics = map.get("dynamics")) read_dynamics(*dynamics, out.dynamics);
+}
+
+PathSpec read_motion(const Value& value) {
+  const MapReader map(value, "a motion map");
+  map.check_keys(kMotionKeys);
+  PathSpec motion;
+  const Value type = map.require("type", "type: " + io::enum_choices<PathType>());
+  motion.type = io::read_enum<PathType>(type);
+  std::span<const std::string_view> known = kStaticKeys;
+  switch (motion.type) {
+    case PathType::kStatic:
+      break;
+    case PathType::kSinusoid:
+      known = kSinusoidKeys;
+      break;
+    case PathType::kWaypoints:
+      known = kWaypointsKeys;
+      break;
+    case PathType::kVelocity:
+      known = kVelocityKeys;
+      break;
+  }
+  map.check_keys(known, kMotionKeys, "to motion type " + std::string(to_string(motion.type)));
+  read_field(map, "speed", motion.speed, io::kNonNegative);
+  read_field(map, "amplitude", motion.amplitude, io::kNonNegative);
+  read_field(map, "frequency", motion.frequency, io::kNonNegative);
+  read_field(map, "phase", motion.phase);
+  read_field(map, "loop", motion.loop);
+  read_field(map, "velocity", motion.velocity);
+  const auto waypoints = map.get("waypoints");
+  if (waypoints) {
+    for (const Value& point : io::read_list(*waypoints, "points [x, y, z]")) {
+      motion.waypoints.push_back(io::read_vec3(point));
+    }
+  }
+  if (motion.type == PathType::kWaypoints && motion.waypoints.empty()) {
+    (waypoints ? *waypoints : type)
+        .fail("motion type waypoints needs a non-empty list 'waypoints: [[x, y, z], ...]'");
+  }
+  return motion;
+}
+
+RegionSpec read_region(const Value& value) {
+  const MapReader map(value, "a region {min: [x, y, z], max: [x, y, z]}");
+  map.check_keys(kRegionKeys);
+  RegionSpec region;
+  region.min = io::read_vec3(map.require("min", "min: [x, y, z]"));
+  const Value max = map.require("max", "max: [x, y, z]");
+  region.max = io::read_vec3(max);
+  if (region.min.x > region.max.x || region.min.y > region.max.y || region.min.z > region.max.z) {
+    max.fail("expected max >= min in every coordinate, got min " + io::format_vec3(region.min) +
+             " and max " + io::format_vec3(region.max));
+  }
+  return region;
+}
+
+std::vector<KindSpec> read_kinds(const Value& value) {
+  const MapReader kinds(value, "a map of kind name to kind");
+  std::vector<KindSpec> out;
+  for (const auto& [name, body] : kinds.entries()) {
+    KindSpec kind;
+    kind.name = name;
+    if (!is_valid_name(name)) body.fail("expected a kind name: " + std::string(kNameRule));
+    const MapReader map(body, "a kind map");
+    map.check_keys(kKindKeys);
+    read_body(map, kind);
+    out.push_back(std::move(kind));
+  }
+  return out;
+}
+
+// The nodes of an agent that name other agents, kept for the checks after all are read.
+struct AgentRefs {
+  Value id;
+  std::optional<Value> reference;
+  std::vector<Value> hears;
+};
+
+AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, AgentRefs& refs) {
+  const MapReader map(value, "an agent map");
+  map.check_keys(kAgentKeys);
+  AgentSpec agent;
+  refs.id = map.require("id", "id: " + std::string(kNameRule));
+  agent.id = read_name(refs.id, "an agent id");
+  agent.role = io::read_enum<Role>(map.require("role", "role: " + io::enum_choices<Role>()));
+
+  if (auto kind = map.get("kind")) {
+    agent.kind = io::read_string(*kind);
+    std::vector<std::string> names;
+    const KindSpec* found = nullptr;
+    for (const KindSpec& k : kinds) {
+      names.push_back(k.name);
+      if (k.name == agent.kind) found = &k;
+    }
+    if (!found) {
+      kind->fail("unknown kind '" + agent.kind + "'" + suggestion(agent.kind, names) +
+                 (names.empty() ? "; no kinds are defined under 'kinds'"
+                                : "; kinds defined: " + list_names(names)));
+    }
+    agent.radius = found->radius;
+    agent.u_max = found->u_max;
+    agent.sensor_range = found->sensor_range;
+    agent.senses_obstacles = found->senses_obstacles;
+    agent.senses_agents = found->senses_agents;
+    agent.comm_range = found->comm_range;
+    agent.planar = found->planar;
+    agent.dynamics = found->dynamics;
+  }
+
+  switch (agent.role) {
+    case Role::kTarget:
+      agent.control = ControlLaw::kPath;
+      break;
+    case Role::kLeader:
+      agent.control = ControlLaw::kFormation;
+      break;
+    case Role::kFollower:
+      agent.control = ControlLaw::kContainment;
+      break;
+  }
+  const auto control = map.get("control");
+  if (control) agent.control = io::read_enum<ControlLaw>(*control);
+  read_body(map, agent);
+
+  const auto start = map.get("start");
+  const auto region = map.get("start_region");
+  if (start && region) {
+    region->fail("give either 'start' or 'start_region', not both");
+  }
+  if (!start && !region) {
+    value.fail(
+        "missing key 'start'; give 'start: [x, y, z]' or 'start_region: {min: [x, y, z], "
+        "max: [x, y, z]}'");
+  }
+  if (start) agent.start = io::read_vec3(*start);
+  if (region) agent.start_region = read_region(*region);
+
+  read_field(map, "heading", agent.heading);
+  read_field(map, "offset", agent.offset);
+  if (auto reference = map.get("reference")) {
+    agent.reference = io::read_string(*reference);
+    refs.reference = reference;
+  }
+  if (auto goal = map.get("goal")) agent.goal = io::read_vec3(*goal);
+  read_field(map, "goal_tolerance", agent.goal_tolerance, io::kPositive);
+  if (auto motion = map.get("motion")) agent.motion = read_motion(*motion);
+  if (auto hears = map.get("hears")) {
+    for (const Value& heard : io::read_list(*hears, "agent ids")) {
+      agent.hears.push_back(io::read_string(heard));
+      refs.hears.push_back(heard);
+    }
+  }
+  if (agent.control == ControlLaw::kGoal && !agent.goal) {
+    control->fail("control goal needs a goal point: add 'goal: [x, y, z]'");
+  }
+  return agent;
+}
+
+// Checks that need every agent: unique ids, and `hears`/`reference` naming other agents.
+void check_agent_refs(const std::vector<AgentSpec>& agents, const std::vector<AgentRefs>& refs) {
+  std::map<std::string, std::size_t> index;
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const auto [it, inserted] = index.emplace(agents[i].id, i);
+    if (!inserted) {
+      refs[i].id.fail("duplicate agent id '" + agents[i].id + "' (also agents[" +
+                      std::to_string(it->second) + "]); give every agent its own id");
+    }
+    ids.push_back(agents[i].id);
+  }
+  const auto check = [&](const Value& node, const std::string& id, const std::string& self,
+                         const char* what) {
+    if (id == self)
+      node.fail("an agent cannot " + std::string(what) + " itself; name another agent");
+    if (!index.contains(id)) {
+      node.fail("unknown agent id '" + id + "'" + suggestion(id, ids) +
+                "; agents: " + list_names(ids));
+    }
+  };
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const AgentSpec& agent = agents[i];
+    for (std::size_t j = 0; j < agent.hears.size(); ++j) {
+      check(refs[i].hears[j], agent.hears[j], agent.id, "hear");
+      for (std::size_t k = 0; k < j; ++k) {
+        if (agent.hears[k] == agent.hears[j]) {
+          refs[i].hears[j].fail("'" + agent.hears[j] + "' is listed twice; list each id once");
+        }
+      }
+    }
+    if (refs[i].reference && !agent.reference.empty()) {
+      check(*refs[i].reference, agent.reference, agent.id, "reference");
+    }
+  }
+}
+
+ObstacleSpec read_obstacle(const Value& value, std::size_t index, std::optional<Value>& id_node) {
+  const MapReader map(value, "an obstacle map");
+  map.check_keys(kObstacleKeys);
+  ObstacleSpec obstacle;
+  obstacle.shape = io::read_enum<ObstacleShape>(
+      map.require("shape", "shape: " + io::enum_choices<ObstacleShape>()));
+  std::span<const std::string_view> known = kSphereKeys;
+  if (obstacle.shape == ObstacleShape::kCylinder) known = kCylinderKeys;
+  if (obstacle.shape == ObstacleShape::kBox) known = kBoxKeys;
+  map.check_keys(known, kObstacleKeys, "to shape " + std::string(to_string(obstacle.shape)));
+
+  id_node = map.get("id");
+  obstacle.id =
+      id_node ? read_name(*id_node, "an obstacle id") : "obstacle" + std::to_string(index);
+  obstacle.center = io::read_vec3(map.require("center", "center: [x, y, z]"));
+  if (obstacle.shape == ObstacleShape::kBox) {
+    const Value half = map.require("half_extents", "half_extents: [x, y, z], each > 0");
+    if (half.node.IsSequence() && half.node.size() != 3) {
+      half.fail("expected three half-extents [x, y, z], each > 0, got a list of " +
+                std::to_string(half.node.size()));
+    }
+    obstacle.half_extents = io::read_vec3(half, io::kPositive);
+    read_field(map, "yaw", obstacle.yaw);
+  } else {
+    obstacle.radius = io::read_number(map.require("radius", "radius: a number > 0"), io::kPositive);
+    read_field(map, "height", obstacle.height, io::kNonNegative);
+  }
+  if (auto motion = map.get("motion")) obstacle.motion = read_motion(*motion);
+  obstacle.where = value.where();
+  obstacle.where.key = value.path + " (id " + obstacle.id + ")";
+  return obstacle;
+}
+
+std::vector<ExpectCheck> read_expect(const Value& value) {
+  const MapReader checks(value, "a map of summary path to {min, max, equals}");
+  std::vector<ExpectCheck> out;
+  for (const auto& [path, bounds] : checks.entries()) {
+    if (path.empty()) bounds.fail("expected a summary path such as formation.final_error");
+    const MapReader map(bounds, "a map with any of min, max, equals");
+    map.check_keys(kExpectKeys);
+    ExpectCheck check;
+    check.path = path;
+    if (auto min = map.get("min")) check.min = io::read_number(*min);
+    const auto max = map.get("max");
+    if (max) check.max = io::read_number(*max);
+    if (auto equals = map.get("equals")) {
+      if (!equals->node.IsScalar()) {
+        equals->fail("expected a single value to compare with, got " + io::describe(equals->node));
+      }
+      check.equals = equals->node.Scalar();
+    }
+    if (!check.min && !check.max && !check.equals) {
+      bounds.fail("expected at least one of min, max, equals");
+    }
+    if (check.min && check.max && *check.min > *check.max) {
+      max->fail("expected max >= min (" + io::format_number(*check.min) + "), got " +
+                io::format_number(*check.max));
+    }
+    check.where = bounds.where();
+    out.push_back(std::move(check));
+  }
+  return out;
+}
+
+void read_controller(const Value& value, ControllerSpec& c) {
+  const MapReader map(value, "a controller map");
+  map.check_keys(kControllerKeys);
+  read_field(map, "k_f", c.k_f, io::kPositive);
+  read_field(map, "gamma", c.gamma, io::kNonNegative);
+  read_field(map, "k_c", c.k_c, io::kPositive);
+  read_field(map, "mu", c.mu, io::kNonNegative);
+  read_enum_field(map, "switching", c.switching);
+  read_field(map, "boundary_layer", c.boundary_layer, io::kPositive);
+  read_field(map, "k_att", c.k_att, io::kPositive);
+  read_field(map, "adaptive", c.adaptive);
+  read_field(map, "adaptation_rate", c.adaptation_rate, io::kNonNegative);
+  read_field(map, "adaptation_leak", c.adaptation_leak, io::kNonNegative);
+  read_field(map, "k_max", c.k_max, io::kPositive);
+  if (c.k_max < c.k_f || c.k_max < c.k_c) {
+    const std::string bound = "k_max >= k_f (" + io::format_number(c.k_f) + ") and >= k_c (" +
+                              io::format_number(c.k_c) + ")";
+    const auto k_max = map.get("k_max");
+    const auto culprit = k_max ? k_max : map.get(c.k_max < c.k_f ? "k_f" : "k_c");
+    (culprit ? *culprit : value)
+        .fail("expected " + bound + ", got k_max " + io::format_number(c.k_max));
+  }
+}
+
+void read_apf(const Value& value, ApfSpec& apf) {
+  const MapReader map(value, "an apf map");
+  map.check_keys(kApfKeys);
+  read_field(map, "enabled", apf.enabled);
+  read_field(map, "k_rep", apf.k_rep, io::kPositive);
+  read_field(map, "d_safe", apf.d_safe, io::kNonNegative);
+  read_field(map, "d_max", apf.d_max, io::kPositive);
+  read_field(map, "d_min", apf.d_min, io::kPositive);
+  if (apf.d_min >= apf.d_max) {
+    if (auto d_min = map.get("d_min")) {
+      d_min->fail("expected d_min in (0, d_max) = (0, " + io::format_number(apf.d_max) + "), got " +
+                  io::format_number(apf.d_min));
+    }
+    map.get("d_max")->fail("expected d_max > d_min (" + io::format_number(apf.d_min) + "), got " +
+                           io::format_number(apf.d_max));
+  }
+}
+
+GraphSpec read_graph(const Value& value) {
+  const MapReader map(value, "a graph map");
+  map.check_keys(kGraphKeys);
+  GraphSpec graph;
+  if (auto allow = map.get("allow")) {
+    for (const Value& item : io::read_list(*allow, "assumption names")) {
+      const std::string name = item.node.IsScalar() ? item.node.Scalar() : "";
+      if (std::find(std::begin(kAllowNames), std::end(kAllowNames), name) ==
+          std::end(kAllowNames)) {
+        const std::string guess = name.empty() ? "" : io::nearest(name, kAllowNames);
+        item.fail("expected one of " + io::join(kAllowNames, "|") + ", got " +
+                  io::describe(item.node) +
+                  (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+      }
+      graph.allow.push_back(name);
+    }
+  }
+  return graph;
+}
+
+ScenarioSpec interpret(const Value& root) {
+  const MapReader top(root, "a scenario map");
+  top.check_keys(kTopKeys);
+  ScenarioSpec spec;
+  spec.name = read_name(top.require("name", "name: " + std::string(kNameRule)), "a scenario name");
+  read_field(top, "description", spec.description);
+  if (auto seed = top.get("seed")) spec.seed = io::read_uint64(*seed);
+  read_field(top, "dt", spec.dt, io::Range{0.0, true, 1.0, false});
+  read_field(top, "duration", spec.duration, io::kPositive);
+  if (auto stop = top.get("stop")) {
+    const MapReader map(*stop, "a stop map");
+    map.check_keys(kStopKeys);
+    read_field(map, "goals_reached", spec.stop.goals_reached);
+  }
+  if (auto controller = top.get("controller")) read_controller(*controller, spec.controller);
+  if (auto apf = top.get("apf")) read_apf(*apf, spec.apf);
+  if (auto kinds = top.get("kinds")) spec.kinds = read_kinds(*kinds);
+
+  const Value agents = top.require("agents", "agents: a non-empty list of agents");
+  const std::vector<Value> items = io::read_list(agents, "agents");
+  if (items.empty()) agents.fail("expected a non-empty list of agents, got an empty list");
+  std::vector<AgentRefs> refs(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    AgentSpec agent = read_agent(items[i], spec.kinds, refs[i]);
+    agent.where = items[i].where();
+    agent.where.key = items[i].path + " (id " + agent.id + ")";
+    spec.agents.push_back(std::move(agent));
+  }
+  check_agent_refs(spec.agents, refs);
+
+  if (auto obstacles = top.get("obstacles")) {
+    std::map<std::string, std::size_t> seen;
+    const std::vector<Value> list = io::read_list(*obstacles, "obstacles");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      std::optional<Value> id_node;
+      ObstacleSpec obstacle = read_obstacle(list[i], i, id_node);
+      const auto [it, inserted] = seen.emplace(obstacle.id, i);
+      if (!inserted) {
+        (id_node ? *id_node : list[i])
+            .fail("duplicate obstacle id '" + obstacle.id + "' (also obstacles[" +
+                  std::to_string(it->second) + "]); give every obstacle its own id");
+      }
+      spec.obstacles.push_back(std::move(obstacle));
+    }
+  }
+  if (auto graph = top.get("graph")) spec.graph = read_graph(*graph);
+  if (auto metrics = top.get("metrics")) {
+    const MapReader map(*metrics, "a metrics map");
+    map.check_keys(kMetricsKeys);
+    read_field(map, "settling_tolerance", spec.metrics.settling_tolerance, io::kPositive);
+  }
+  if (auto output = top.get("output")) {
+    const MapReader map(*output, "an output map");
+    map.check_keys(kOutputKeys);
+    if (auto every = map.get("trajectory_every"))
+      spec.output.trajectory_every = io::read_int(*every, 1);
+  }
+  if (auto expect = top.get("expect")) spec.expect = read_expect(*expect);
+  return spec;
+}
+
+}  // namespace
+
+Override parse_override(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  std::string key = text.substr(0, eq);
+  const std::size_t first = key.find_first_not_of(" \t");
+  key =
+      first == std::string::npos ? "" : key.substr(first, key.find_last_not_of(" \t") - first + 1);
+  if (eq == std::string::npos || key.empty()) {
+    throw ScenarioError(
+        {"--set", 0, 0, ""},
+        "expected KEY=VALUE (e.g. controller.k_f=2 or agents.L1.start=[1,2]), got '" + text + "'");
+  }
+  return {key, text.substr(eq + 1)};
+}
+
+ScenarioSpec load_scenario_text(const std::string& text, const std::string& source,
+                                std::span<const Override> overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError({source, e.mark.line + 1, e.mark.column + 1, ""},
+                        "YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) {
+    throw ScenarioError({source, 0, 0, ""},
+                        "the scenario is empty; expected a map with at least 'name' and 'agents'");
+  }
+  if (!root.IsMap()) {
+    throw ScenarioError(
+        {source, root.Mark().line + 1, root.Mark().column + 1, ""},
+        "expected a map of scenario keys (name, agents, ...) at the top level, got " +
+            io::describe(root));
+  }
+  try {
+    io::OverrideRecord record = io::apply_overrides(root, overrides);
+    const io::Document doc(source, std::move(record));
+    ScenarioSpec spec = interpret(Value{&doc, root, root.Mark(), ""});
+    spec.source = source;
+    return spec;
+  } catch (const YAML::Exception& e) {
+    // Every access above is checked first; this only keeps a yaml-cpp surprise a ScenarioError.
+    throw ScenarioError({source, e.mark.line + 1, e.mark.column + 1, ""}, e.msg);
+  }
+}
+
+ScenarioSpec load_scenario_file(const std::string& path, std::span<const Override> overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError({path, 0, 0, ""}, "is a directory; expected a scenario .yaml file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ScenarioError({path, 0, 0, ""},
+                        std::string("cannot open the scenario file: ") + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError({path, 0, 0, ""}, "cannot read the scenario file");
+  return load_scenario_text(text.str(), path, overrides);
+}
+
+ScenarioSpec load_scenario(const std::string& path_or_name, std::span<const Override> overrides) {
+  if (const BuiltinScenario* builtin = find_builtin(path_or_name)) {
+    return load_scenario_text(builtin->text, builtin->path, overrides);
+  }
+  std::error_code ec;
+  if (std::filesystem::exists(path_or_name, ec)) return load_scenario_file(path_or_name, overrides);
+  std::vector<std::string> names;
+  for (const BuiltinScenario& b : builtin_scenarios()) names.emplace_back(b.name);
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  const std::string guess = io::nearest(path_or_name, views);
+  throw ScenarioError({path_or_name, 0, 0, ""},
+                      "no such file and no built-in scenario of that name" +
+                          (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                          "; give a path to a .yaml file or one of the built-in scenarios: " +
+                          (names.empty() ? "(none)" : list_names(names)));
+}
+
+}  // namespace cohort

@@ -1,0 +1,638 @@
+#include "cohort/io/scenario_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cohort/io/builtin_scenarios.hpp"
+
+namespace cohort {
+namespace {
+
+constexpr const char* kSource = "test.yaml";
+
+// 1-based line of the first line of `text` that contains `marker`; 0 when none does. Tests use it
+// so the expected line follows the YAML text instead of being counted by hand.
+int line_of(const std::string& text, const std::string& marker) {
+  int line = 1;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    const std::string row = text.substr(begin, end == std::string::npos ? end : end - begin);
+    if (row.find(marker) != std::string::npos) return line;
+    if (end == std::string::npos) break;
+    begin = end + 1;
+    ++line;
+  }
+  return 0;
+}
+
+ScenarioSpec load(const std::string& text, const std::vector<Override>& overrides = {}) {
+  return load_scenario_text(text, kSource, overrides);
+}
+
+ScenarioError load_error(const std::string& text, const std::vector<Override>& overrides = {}) {
+  try {
+    load(text, overrides);
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a ScenarioError for:\n" << text;
+  return ScenarioError({}, "");
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// The error is at the line of `marker` in `text`, names `key`, and its message contains `part`.
+void expect_error_at(const std::string& text, const std::string& marker, const std::string& key,
+                     const std::string& part) {
+  SCOPED_TRACE(text);
+  const ScenarioError e = load_error(text);
+  EXPECT_EQ(e.where().file, kSource);
+  EXPECT_EQ(e.where().line, line_of(text, marker)) << e.what();
+  EXPECT_GT(e.where().line, 0);
+  EXPECT_EQ(e.where().key, key) << e.what();
+  EXPECT_TRUE(contains(e.message(), part)) << e.what();
+  EXPECT_TRUE(contains(e.what(), key)) << e.what();
+}
+
+const std::string kMinimal =
+    "name: mini\n"
+    "agents:\n"
+    "  - id: L1\n"
+    "    role: leader\n"
+    "    start: [1, 2]\n";
+
+// A leader and a follower F1 whose keys after its id are `lines`.
+std::string with_follower(const std::string& lines) {
+  return "name: t\n"
+         "agents:\n"
+         "  - id: L1\n"
+         "    role: leader\n"
+         "    start: [0, 0, 0]\n"
+         "  - id: F1\n" +
+         lines + "\n";
+}
+
+// The same with F1 complete (role, start) and `line` added after it.
+std::string with_agent_line(const std::string& line) {
+  return with_follower("    role: follower\n    start: [1, 0]\n" + line);
+}
+
+TEST(ScenarioLoader, MinimalScenarioHasDocumentedDefaults) {
+  const ScenarioSpec spec = load(kMinimal);
+  EXPECT_EQ(spec.name, "mini");
+  EXPECT_EQ(spec.description, "");
+  EXPECT_EQ(spec.source, kSource);
+  EXPECT_EQ(spec.seed, 1u);
+  EXPECT_EQ(spec.dt, 0.01);
+  EXPECT_EQ(spec.duration, 10.0);
+  EXPECT_FALSE(spec.stop.goals_reached);
+  EXPECT_EQ(spec.controller.k_f, 1.0);
+  EXPECT_EQ(spec.controller.gamma, 0.1);
+  EXPECT_EQ(spec.controller.switching, Switching::kSign);
+  EXPECT_EQ(spec.controller.k_max, 10.0);
+  EXPECT_FALSE(spec.controller.adaptive);
+  EXPECT_TRUE(spec.apf.enabled);
+  EXPECT_EQ(spec.apf.k_rep, 0.05);
+  EXPECT_EQ(spec.apf.d_max, 1.0);
+  EXPECT_EQ(spec.apf.d_min, 0.01);
+  EXPECT_TRUE(spec.kinds.empty());
+  EXPECT_TRUE(spec.obstacles.empty());
+  EXPECT_TRUE(spec.expect.empty());
+  EXPECT_EQ(spec.metrics.settling_tolerance, 0.1);
+  EXPECT_EQ(spec.output.trajectory_every, 1);
+  ASSERT_EQ(spec.agents.size(), 1u);
+  const AgentSpec& a = spec.agents[0];
+  EXPECT_EQ(a.id, "L1");
+  EXPECT_EQ(a.role, Role::kLeader);
+  EXPECT_EQ(a.control, ControlLaw::kFormation);
+  EXPECT_EQ(a.kind, "");
+  EXPECT_EQ(a.radius, 0.2);
+  EXPECT_EQ(a.u_max, 1.0);
+  EXPECT_EQ(a.sensor_range, 2.0);
+  EXPECT_EQ(a.comm_range, 0.0);
+  EXPECT_TRUE(a.planar);
+  EXPECT_EQ(a.dynamics.type, DynamicsType::kSingleIntegrator);
+  EXPECT_EQ(a.dynamics.omega_max, 6.0);
+  ASSERT_TRUE(a.start.has_value());
+  EXPECT_EQ(*a.start, (Vec3{1, 2, 0}));
+  EXPECT_FALSE(a.start_region.has_value());
+  EXPECT_FALSE(a.goal.has_value());
+  EXPECT_EQ(a.goal_tolerance, 0.1);
+  EXPECT_EQ(a.motion.type, PathType::kStatic);
+  EXPECT_TRUE(a.hears.empty());
+  EXPECT_EQ(a.where.file, kSource);
+  EXPECT_EQ(a.where.line, 3);
+  EXPECT_EQ(a.where.column, 5);
+  EXPECT_EQ(a.where.key, "agents[0] (id L1)");
+}
+
+TEST(ScenarioLoader, ControlDefaultsByRole) {
+  const ScenarioSpec spec = load(
+      "name: roles\n"
+      "agents:\n"
+      "  - {id: T, role: target, start: [0, 0]}\n"
+      "  - {id: L, role: leader, start: [0, 0]}\n"
+      "  - {id: F, role: follower, start: [0, 0]}\n"
+      "  - {id: G, role: follower, control: goal, goal: [5, 5, 1], start: [0, 0]}\n"
+      "  - {id: N, role: leader, control: none, start: [0, 0]}\n");
+  ASSERT_EQ(spec.agents.size(), 5u);
+  EXPECT_EQ(spec.agents[0].control, ControlLaw::kPath);
+  EXPECT_EQ(spec.agents[1].control, ControlLaw::kFormation);
+  EXPECT_EQ(spec.agents[2].control, ControlLaw::kContainment);
+  EXPECT_EQ(spec.agents[3].control, ControlLaw::kGoal);
+  EXPECT_EQ(*spec.agents[3].goal, (Vec3{5, 5, 1}));
+  EXPECT_EQ(spec.agents[4].control, ControlLaw::kNone);
+}
+
+TEST(ScenarioLoader, AgentOverridesKindWhichOverridesDefaults) {
+  const ScenarioSpec spec = load(
+      "name: kinds\n"
+      "kinds:\n"
+      "  ugv:\n"
+      "    radius: 0.3\n"
+      "    u_max: 0.5\n"
+      "    senses_agents: false\n"
+      "    dynamics: {type: unicycle, omega_max: 3}\n"
+      "  uav: {radius: 0.1, planar: false}\n"
+      "agents:\n"
+      "  - id: A\n"
+      "    role: leader\n"
+      "    kind: ugv\n"
+      "    radius: 0.4\n"
+      "    dynamics: {lookahead: 0.2}\n"
+      "    start: [0, 0]\n"
+      "  - {id: B, role: follower, kind: uav, start: [1, 1, 1]}\n"
+      "  - {id: C, role: follower, start: [2, 2]}\n");
+  ASSERT_EQ(spec.kinds.size(), 2u);
+  EXPECT_EQ(spec.kinds[0].name, "ugv");  // file order, not sorted
+  EXPECT_EQ(spec.kinds[1].name, "uav");
+  EXPECT_EQ(spec.kinds[0].dynamics.type, DynamicsType::kUnicycle);
+  EXPECT_EQ(spec.kinds[0].sensor_range, 2.0);
+
+  const AgentSpec& a = spec.agents[0];
+  EXPECT_EQ(a.kind, "ugv");
+  EXPECT_EQ(a.radius, 0.4);                             // agent
+  EXPECT_EQ(a.u_max, 0.5);                              // kind
+  EXPECT_EQ(a.sensor_range, 2.0);                       // built-in default
+  EXPECT_FALSE(a.senses_agents);                        // kind
+  EXPECT_EQ(a.dynamics.type, DynamicsType::kUnicycle);  // kind, kept field by field
+  EXPECT_EQ(a.dynamics.omega_max, 3.0);                 // kind
+  EXPECT_EQ(a.dynamics.lookahead, 0.2);                 // agent
+  EXPECT_EQ(a.dynamics.accel_max, 4.0);                 // default
+
+  EXPECT_EQ(spec.agents[1].radius, 0.1);
+  EXPECT_FALSE(spec.agents[1].planar);
+  EXPECT_EQ(spec.agents[1].u_max, 1.0);
+  EXPECT_EQ(spec.agents[2].radius, 0.2);
+  EXPECT_TRUE(spec.agents[2].senses_agents);
+}
+
+TEST(ScenarioLoader, ReadsEverySection) {
+  const ScenarioSpec spec = load(
+      "name: full-1\n"
+      "description: \"a: full scenario\"\n"
+      "seed: 42\n"
+      "dt: 0.02\n"
+      "duration: 5\n"
+      "stop: {goals_reached: true}\n"
+      "controller: {k_f: 2, switching: tanh, adaptive: true, k_max: 20}\n"
+      "apf: {enabled: false, d_max: 2, d_min: 0.5}\n"
+      "agents:\n"
+      "  - id: T\n"
+      "    role: target\n"
+      "    start: [0, 0]\n"
+      "    motion: {type: sinusoid, speed: 0.5, amplitude: 1, frequency: 0.1}\n"
+      "  - id: L1\n"
+      "    role: leader\n"
+      "    start_region: {min: [-1, -1], max: [1, 1]}\n"
+      "    offset: [1, 0]\n"
+      "    reference: T\n"
+      "    hears: [T]\n"
+      "obstacles:\n"
+      "  - {shape: sphere, center: [3, 0, 0], radius: 0.5}\n"
+      "  - {id: pole, shape: cylinder, center: [4, 1], radius: 0.2, height: 2}\n"
+      "  - {id: wall, shape: box, center: [5, 0], half_extents: [0.1, 2, 1], yaw: 0.5,\n"
+      "     motion: {type: velocity, velocity: [0, 0.1]}}\n"
+      "graph: {allow: [hull, spanning_tree]}\n"
+      "metrics: {settling_tolerance: 0.2}\n"
+      "output: {trajectory_every: 10}\n"
+      "expect:\n"
+      "  formation.final_error: {max: 0.1}\n"
+      "  safety.collisions: {equals: 0}\n"
+      "  containment.followers_inside: {min: 1, max: 2}\n");
+  EXPECT_EQ(spec.description, "a: full scenario");
+  EXPECT_EQ(spec.seed, 42u);
+  EXPECT_EQ(spec.dt, 0.02);
+  EXPECT_TRUE(spec.stop.goals_reached);
+  EXPECT_EQ(spec.controller.switching, Switching::kTanh);
+  EXPECT_EQ(spec.controller.k_f, 2.0);
+  EXPECT_FALSE(spec.apf.enabled);
+  EXPECT_EQ(spec.agents[0].motion.type, PathType::kSinusoid);
+  EXPECT_EQ(spec.agents[0].motion.speed, 0.5);
+  ASSERT_TRUE(spec.agents[1].start_region.has_value());
+  EXPECT_EQ(spec.agents[1].start_region->min, (Vec3{-1, -1, 0}));
+  EXPECT_EQ(spec.agents[1].reference, "T");
+  EXPECT_EQ(spec.agents[1].hears, std::vector<std::string>{"T"});
+  ASSERT_EQ(spec.obstacles.size(), 3u);
+  EXPECT_EQ(spec.obstacles[0].id, "obstacle0");
+  EXPECT_EQ(spec.obstacles[1].shape, ObstacleShape::kCylinder);
+  EXPECT_EQ(spec.obstacles[1].height, 2.0);
+  EXPECT_EQ(spec.obstacles[2].half_extents, (Vec3{0.1, 2, 1}));
+  EXPECT_EQ(spec.obstacles[2].motion.velocity, (Vec3{0, 0.1, 0}));
+  EXPECT_EQ(spec.obstacles[2].where.key, "obstacles[2] (id wall)");
+  EXPECT_EQ(spec.graph.allow, (std::vector<std::string>{"hull", "spanning_tree"}));
+  EXPECT_EQ(spec.metrics.settling_tolerance, 0.2);
+  EXPECT_EQ(spec.output.trajectory_every, 10);
+  ASSERT_EQ(spec.expect.size(), 3u);
+  EXPECT_EQ(spec.expect[0].path, "formation.final_error");
+  EXPECT_EQ(spec.expect[0].max, 0.1);
+  EXPECT_FALSE(spec.expect[0].min.has_value());
+  EXPECT_EQ(spec.expect[1].path, "safety.collisions");
+  EXPECT_EQ(spec.expect[1].equals, "0");
+  EXPECT_EQ(spec.expect[2].min, 1.0);
+  EXPECT_EQ(spec.expect[2].where.line, 31);
+  EXPECT_EQ(spec.expect[2].where.key, "expect.containment.followers_inside");
+}
+
+TEST(ScenarioLoaderErrors, SyntaxErrorHasFileAndLine) {
+  const std::string text = with_agent_line("    radius: 0.3: 4");
+  const ScenarioError e = load_error(text);
+  EXPECT_EQ(e.where().file, kSource);
+  EXPECT_EQ(e.where().line, line_of(text, "radius: 0.3: 4"));
+  EXPECT_TRUE(contains(e.message(), "syntax")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "test.yaml:9:")) << e.what();
+}
+
+TEST(ScenarioLoaderErrors, WrongTypes) {
+  expect_error_at("name: t\ndt: fast\nagents: []\n", "dt:", "dt", "expected a number in (0, 1]");
+  expect_error_at("name: t\nagents:\n  a: 1\n", "agents:", "agents", "expected a list of agents");
+  expect_error_at(with_agent_line("    radius: \"0.3\""), "radius:", "agents[1].radius",
+                  "the string '0.3'");
+  expect_error_at(with_follower("    role: follower\n    start_region: [0, 1]"), "start_region",
+                  "agents[1].start_region", "expected a region");
+  expect_error_at(with_agent_line("    planar: yes please"), "planar", "agents[1].planar",
+                  "expected true or false");
+  expect_error_at("name: t\ncontroller: [1, 2]\nagents: []\n", "controller", "controller",
+                  "expected a controller map");
+  expect_error_at(with_agent_line("    offset: [1, 2, 3, 4]"), "offset", "agents[1].offset",
+                  "[x, y] or [x, y, z]");
+  expect_error_at(with_follower("    role: boss\n    start: [0, 0]"), "role: boss",
+                  "agents[1].role", "expected one of target|leader|follower");
+  expect_error_at("name: t\nseed: -3\nagents: []\n", "seed", "seed", "non-negative integer");
+  expect_error_at("name: t\nseed: 1.5\nagents: []\n", "seed", "seed", "non-negative integer");
+  expect_error_at(with_agent_line("output: {trajectory_every: 0}"), "output",
+                  "output.trajectory_every", "expected an integer >= 1, got 0");
+}
+
+TEST(ScenarioLoaderErrors, UnknownKeySuggestsNearest) {
+  const std::string text =
+      "name: t\n"
+      "controller:\n"
+      "  k_f: 1\n"
+      "  k_ff: 2\n"
+      "agents: []\n";
+  expect_error_at(text, "k_ff", "controller.k_ff", "unknown key 'k_ff'; did you mean 'k_f'?");
+  const ScenarioError e = load_error(text);
+  EXPECT_TRUE(contains(e.message(), "valid keys: k_f, gamma")) << e.what();
+  expect_error_at(with_agent_line("    raduis: 1"), "raduis", "agents[1].raduis",
+                  "did you mean 'radius'?");
+  expect_error_at("name: t\nagentz: []\n", "agentz", "agentz", "did you mean 'agents'?");
+  // Far from every key: no suggestion, but the list of valid keys.
+  const ScenarioError far = load_error("name: t\nzzzzzzzz: 1\n");
+  EXPECT_FALSE(contains(far.message(), "did you mean")) << far.what();
+  EXPECT_TRUE(contains(far.message(), "valid keys: name, description")) << far.what();
+}
+
+TEST(ScenarioLoaderErrors, NonFiniteAndOutOfRangeNumbers) {
+  expect_error_at("name: t\ndt: .nan\nagents: []\n", "dt", "dt", "finite");
+  expect_error_at("name: t\nduration: .inf\nagents: []\n", "duration", "duration", "finite");
+  expect_error_at(with_follower("    role: follower\n    start: [0, -.inf]"), "start: [0, -.inf]",
+                  "agents[1].start[1]", "finite");
+  expect_error_at(with_agent_line("    radius: -1"), "radius", "agents[1].radius",
+                  "expected a number > 0, got -1");
+  expect_error_at("name: t\ndt: 0\nagents: []\n", "dt", "dt", "expected a number in (0, 1], got 0");
+  expect_error_at("name: t\ndt: -0.01\nagents: []\n", "dt", "dt", "in (0, 1]");
+  expect_error_at("name: t\ndt: 1.5\nagents: []\n", "dt", "dt", "in (0, 1]");
+  expect_error_at("name: t\napf:\n  d_max: 0\nagents: []\n", "d_max", "apf.d_max",
+                  "expected a number > 0, got 0");
+  expect_error_at("name: t\nkinds:\n  ugv:\n    u_max: 0\nagents: []\n", "u_max", "kinds.ugv.u_max",
+                  "> 0");
+  expect_error_at(with_agent_line("    u_max: -2"), "u_max", "agents[1].u_max", "> 0");
+  expect_error_at(with_agent_line("    sensor_range: 0"), "sensor_range", "agents[1].sensor_range",
+                  "expected a number > 0, got 0");
+  expect_error_at(with_agent_line("    comm_range: -1"), "comm_range", "agents[1].comm_range",
+                  ">= 0");
+  expect_error_at("name: t\ncontroller:\n  gamma: -0.1\nagents: []\n", "gamma", "controller.gamma",
+                  ">= 0");
+}
+
+TEST(ScenarioLoaderErrors, CrossFieldChecks) {
+  expect_error_at("name: t\napf:\n  d_max: 0.5\n  d_min: 0.5\nagents: []\n", "d_min", "apf.d_min",
+                  "d_min in (0, d_max)");
+  expect_error_at("name: t\ncontroller:\n  k_f: 3\n  k_max: 2\nagents: []\n", "k_max",
+                  "controller.k_max", "k_max >= k_f");
+  expect_error_at("name: t\nagents: []\n", "agents", "agents", "non-empty list of agents");
+  expect_error_at("name: my scenario\nagents: []\n", "name", "name", "letters, digits");
+  expect_error_at("description: x\n", "description", "", "missing key 'name'");
+  expect_error_at(with_follower("    role: follower\n    start_region: {min: [0, 2], max: [1, 1]}"),
+                  "start_region", "agents[1].start_region.max", "max >= min");
+  expect_error_at(with_agent_line("    motion: {type: waypoints, speed: 1}"), "motion",
+                  "agents[1].motion.type", "non-empty list 'waypoints");
+  expect_error_at(with_agent_line("    motion: {type: static, speed: 1}"), "motion",
+                  "agents[1].motion.speed", "does not apply to motion type static");
+  expect_error_at(with_agent_line("    control: goal"), "control", "agents[1].control",
+                  "goal: [x, y, z]");
+  expect_error_at(with_agent_line("    kind: ugv"), "kind", "agents[1].kind", "unknown kind 'ugv'");
+  expect_error_at(with_agent_line("    reference: L9"), "reference", "agents[1].reference",
+                  "unknown agent id 'L9'");
+  expect_error_at(with_agent_line("    reference: F1"), "reference", "agents[1].reference",
+                  "cannot reference itself");
+  expect_error_at(with_agent_line("    radius: 1\n    radius: 2"), "radius: 2", "agents[1].radius",
+                  "duplicate key 'radius'");
+}
+
+TEST(ScenarioLoaderErrors, DuplicateIds) {
+  const std::string agents =
+      "name: t\n"
+      "agents:\n"
+      "  - {id: A, role: leader, start: [0, 0]}\n"
+      "  - id: B\n"
+      "    role: follower\n"
+      "    start: [0, 0]\n"
+      "  - role: follower\n"
+      "    id: A\n"
+      "    start: [0, 0]\n";
+  expect_error_at(agents, "    id: A", "agents[2].id", "duplicate agent id 'A' (also agents[0])");
+  const std::string obstacles = with_agent_line(
+      "obstacles:\n"
+      "  - {shape: sphere, center: [0, 0], radius: 1}\n"
+      "  - {id: obstacle0, shape: sphere, center: [0, 0], radius: 1}");
+  expect_error_at(obstacles, "id: obstacle0", "obstacles[1].id", "duplicate obstacle id");
+}
+
+TEST(ScenarioLoaderErrors, HearsMustNameOtherAgents) {
+  expect_error_at(with_agent_line("    hears: [L1, L2]"), "hears", "agents[1].hears[1]",
+                  "unknown agent id 'L2'; did you mean 'L1'?");
+  expect_error_at(with_agent_line("    hears: [F1]"), "hears", "agents[1].hears[0]",
+                  "cannot hear itself");
+  expect_error_at(with_agent_line("    hears: [L1, L1]"), "hears", "agents[1].hears[1]",
+                  "listed twice");
+}
+
+TEST(ScenarioLoaderErrors, StartAndStartRegion) {
+  expect_error_at(with_agent_line("    start_region: {min: [0, 0], max: [1, 1]}"), "start_region",
+                  "agents[1].start_region", "either 'start' or 'start_region', not both");
+  const std::string neither =
+      "name: t\n"
+      "agents:\n"
+      "  - id: L1\n"
+      "    role: leader\n";
+  expect_error_at(neither, "id: L1", "agents[0]", "give 'start: [x, y, z]' or 'start_region");
+}
+
+TEST(ScenarioLoaderErrors, ObstacleKeysMustFitTheShape) {
+  expect_error_at(
+      with_agent_line("obstacles:\n  - shape: sphere\n    center: [0, 0]\n    radius: 1\n"
+                      "    half_extents: [1, 1, 1]"),
+      "half_extents", "obstacles[0].half_extents", "does not apply to shape sphere");
+  expect_error_at(with_agent_line("obstacles:\n  - {shape: box, center: [0, 0]}"), "shape: box",
+                  "obstacles[0]", "missing key 'half_extents'");
+  expect_error_at(
+      with_agent_line("obstacles:\n  - {shape: box, center: [0, 0], half_extents: [1, 0, 1]}"),
+      "shape: box", "obstacles[0].half_extents[1]", "> 0");
+  expect_error_at(with_agent_line("obstacles:\n  - {shape: cone, center: [0, 0]}"), "cone",
+                  "obstacles[0].shape", "sphere|cylinder|box");
+  expect_error_at(with_agent_line("obstacles:\n  - {shape: sphere, center: [0, 0], radius: -1}"),
+                  "radius", "obstacles[0].radius", "> 0");
+}
+
+TEST(ScenarioLoaderErrors, ExpectEntries) {
+  expect_error_at(with_agent_line("expect:\n  formation.final_error: {}"), "final_error",
+                  "expect.formation.final_error", "at least one of min, max, equals");
+  expect_error_at(with_agent_line("expect:\n  formation.final_error: {max: .nan}"), "final_error",
+                  "expect.formation.final_error.max", "finite");
+  expect_error_at(with_agent_line("expect:\n  safety.collisions: {equals: [1]}"), "collisions",
+                  "expect.safety.collisions.equals", "single value");
+  expect_error_at(with_agent_line("expect:\n  safety.collisions: {maximum: 1}"), "collisions",
+                  "expect.safety.collisions.maximum", "did you mean 'max'?");
+}
+
+TEST(ScenarioOverrides, ParseSplitsAtFirstEquals) {
+  const Override o = parse_override("expect.x.equals=a=b");
+  EXPECT_EQ(o.path, "expect.x.equals");
+  EXPECT_EQ(o.value, "a=b");
+  EXPECT_THROW(parse_override("controller.k_f"), ScenarioError);
+  EXPECT_THROW(parse_override("=2"), ScenarioError);
+  try {
+    parse_override("nothing");
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.where().file, "--set");
+    EXPECT_TRUE(contains(e.message(), "KEY=VALUE"));
+  }
+}
+
+TEST(ScenarioOverrides, SetScalarsAndListElements) {
+  const std::string text = with_agent_line("    radius: 0.3");
+  const ScenarioSpec spec =
+      load(text, {parse_override("controller.k_f=2.5"), parse_override("seed=7"),
+                  parse_override("agents.L1.start=[4, 5]"), parse_override("agents.1.radius=0.5"),
+                  parse_override("metrics.settling_tolerance=0.3"),
+                  parse_override("controller.switching=saturation")});
+  EXPECT_EQ(spec.controller.k_f, 2.5);
+  EXPECT_EQ(spec.controller.switching, Switching::kSaturation);
+  EXPECT_EQ(spec.seed, 7u);
+  EXPECT_EQ(*spec.agents[0].start, (Vec3{4, 5, 0}));
+  EXPECT_EQ(spec.agents[1].radius, 0.5);
+  EXPECT_EQ(spec.metrics.settling_tolerance, 0.3);  // section created by the override
+  // Untouched values stay as written.
+  EXPECT_EQ(*spec.agents[1].start, (Vec3{1, 0, 0}));
+  EXPECT_EQ(spec.controller.k_c, 1.0);
+}
+
+TEST(ScenarioOverrides, ReplaceWholeElementAndDottedExpectKey) {
+  const std::string text = with_agent_line("expect:\n  formation.final_error: {max: 0.1}");
+  const ScenarioSpec spec =
+      load(text, {parse_override("agents.F1={id: F2, role: follower, start: [3, 3]}"),
+                  parse_override("expect.formation.final_error.max=0.5")});
+  EXPECT_EQ(spec.agents[1].id, "F2");
+  EXPECT_EQ(*spec.agents[1].start, (Vec3{3, 3, 0}));
+  ASSERT_EQ(spec.expect.size(), 1u);
+  EXPECT_EQ(spec.expect[0].path, "formation.final_error");
+  EXPECT_EQ(spec.expect[0].max, 0.5);
+}
+
+TEST(ScenarioOverrides, ErrorsNameTheOverride) {
+  const std::string text = with_agent_line("");
+  {
+    const ScenarioError e = load_error(text, {parse_override("controller.k_ff=2")});
+    EXPECT_EQ(e.where().file, "--set controller.k_ff=2");
+    EXPECT_EQ(e.where().line, 0);
+    EXPECT_EQ(e.where().key, "controller.k_ff");
+    EXPECT_TRUE(contains(e.message(), "did you mean 'k_f'?")) << e.what();
+  }
+  {
+    const ScenarioError e = load_error(text, {parse_override("agents.F1.radius=-1")});
+    EXPECT_EQ(e.where().file, "--set agents.F1.radius=-1");
+    EXPECT_EQ(e.where().key, "agents[1].radius");
+    EXPECT_TRUE(contains(e.message(), "expected a number > 0, got -1")) << e.what();
+  }
+  {
+    // An element replaced by an override: errors inside it name the override too.
+    const ScenarioError e = load_error(text, {parse_override("agents.0={id: L1, start: [0, 0]}")});
+    EXPECT_EQ(e.where().file, "--set agents.0={id: L1, start: [0, 0]}");
+    EXPECT_TRUE(contains(e.message(), "missing key 'role'")) << e.what();
+  }
+  {
+    // Errors elsewhere still point into the file.
+    const std::string bad = with_agent_line("    radius: 0");
+    const ScenarioError e = load_error(bad, {parse_override("agents.L1.radius=0.5")});
+    EXPECT_EQ(e.where().file, kSource);
+    EXPECT_EQ(e.where().line, line_of(bad, "radius: 0"));
+  }
+  {
+    // Walking through a scalar is an error of the --set itself.
+    const ScenarioError e = load_error("seed: 3\n" + text, {parse_override("seed.x=1")});
+    EXPECT_EQ(e.where().file, "--set seed.x=1");
+    EXPECT_TRUE(contains(e.message(), "single value")) << e.what();
+  }
+  {
+    // A key the override had to create is the override's: here `seed` became a map.
+    const ScenarioError e = load_error(text, {parse_override("seed.x=1")});
+    EXPECT_EQ(e.where().file, "--set seed.x=1");
+    EXPECT_EQ(e.where().key, "seed");
+    EXPECT_TRUE(contains(e.message(), "non-negative integer")) << e.what();
+  }
+  EXPECT_EQ(load_error(text, {parse_override("agents.5.radius=1")}).where().file,
+            "--set agents.5.radius=1");
+  const ScenarioError by_id = load_error(text, {parse_override("agents.F9.radius=1")});
+  EXPECT_EQ(by_id.where().file, "--set agents.F9.radius=1");
+  EXPECT_TRUE(contains(by_id.message(), "L1, F1")) << by_id.what();
+  EXPECT_EQ(load_error(text, {parse_override("dt=[1, 2")}).where().file, "--set dt=[1, 2");
+}
+
+TEST(ScenarioResolvedYaml, RoundTripsExactly) {
+  const std::string text =
+      "name: round\n"
+      "description: \"quotes \\\" and: colons, # not a comment\"\n"
+      "seed: 18446744073709551615\n"
+      "dt: 0.005\n"
+      "duration: 12.5\n"
+      "controller: {k_f: 0.30000000000000004, switching: saturation, boundary_layer: 1e-7}\n"
+      "apf: {d_safe: 0, d_max: 1.5}\n"
+      "kinds:\n"
+      "  zeta: {radius: 0.3, dynamics: {type: double_integrator, accel_max: 2}}\n"
+      "  alpha: {comm_range: 3}\n"
+      "agents:\n"
+      "  - id: T\n"
+      "    role: target\n"
+      "    start: [0, 0, 1]\n"
+      "    motion: {type: waypoints, speed: 0.5, waypoints: [[1, 1], [2, 0, 1]], loop: true}\n"
+      "  - id: L1\n"
+      "    role: leader\n"
+      "    kind: zeta\n"
+      "    u_max: 0.7\n"
+      "    start_region: {min: [-1, -1], max: [1, 1]}\n"
+      "    offset: [1, -0.1]\n"
+      "    reference: T\n"
+      "    hears: [T]\n"
+      "  - id: G\n"
+      "    role: follower\n"
+      "    kind: alpha\n"
+      "    control: goal\n"
+      "    goal: [9, 9]\n"
+      "    start: [0, 0]\n"
+      "    heading: 1.25\n"
+      "obstacles:\n"
+      "  - {shape: sphere, center: [3, 0], radius: 0.5, motion: {type: sinusoid, amplitude: 1}}\n"
+      "  - {id: c, shape: cylinder, center: [4, 1], radius: 0.2}\n"
+      "  - {id: w, shape: box, center: [5, 0], half_extents: [0.1, 2, 1], yaw: -0.5}\n"
+      "graph: {allow: [leader_reachable]}\n"
+      "expect:\n"
+      "  formation.final_error: {min: 0, max: 0.1}\n"
+      "  scenario: {equals: round}\n";
+  const ScenarioSpec first = load(text);
+  const std::string yaml = to_resolved_yaml(first);
+  const ScenarioSpec second = load_scenario_text(yaml, "resolved.yaml");
+  EXPECT_EQ(to_resolved_yaml(second), yaml);
+
+  EXPECT_EQ(second.description, first.description);
+  EXPECT_EQ(second.seed, 18446744073709551615u);
+  EXPECT_EQ(second.controller.k_f, 0.1 + 0.2);  // exact, not 0.3
+  EXPECT_EQ(second.controller.boundary_layer, 1e-7);
+  EXPECT_EQ(second.kinds.size(), 2u);
+  EXPECT_EQ(second.kinds[0].name, "zeta");
+  EXPECT_EQ(second.kinds[0].dynamics.type, DynamicsType::kDoubleIntegrator);
+  EXPECT_EQ(second.agents[0].motion.waypoints.size(), 2u);
+  EXPECT_EQ(second.agents[0].motion.waypoints[1], (Vec3{2, 0, 1}));
+  EXPECT_TRUE(second.agents[0].motion.loop);
+  EXPECT_EQ(second.agents[1].kind, "zeta");
+  EXPECT_EQ(second.agents[1].radius, 0.3);
+  EXPECT_EQ(second.agents[1].u_max, 0.7);
+  EXPECT_EQ(second.agents[1].dynamics.accel_max, 2.0);
+  EXPECT_EQ(second.agents[1].start_region->max, (Vec3{1, 1, 0}));
+  EXPECT_FALSE(second.agents[1].start.has_value());
+  EXPECT_EQ(second.agents[1].offset, (Vec3{1, -0.1, 0}));
+  EXPECT_EQ(second.agents[1].reference, "T");
+  EXPECT_EQ(second.agents[2].comm_range, 3.0);
+  EXPECT_EQ(second.agents[2].control, ControlLaw::kGoal);
+  EXPECT_EQ(second.agents[2].heading, 1.25);
+  EXPECT_EQ(second.obstacles[0].id, "obstacle0");
+  EXPECT_EQ(second.obstacles[0].motion.amplitude, 1.0);
+  EXPECT_EQ(second.obstacles[2].yaw, -0.5);
+  EXPECT_EQ(second.graph.allow, std::vector<std::string>{"leader_reachable"});
+  ASSERT_EQ(second.expect.size(), 2u);
+  EXPECT_EQ(second.expect[0].min, 0.0);
+  EXPECT_EQ(second.expect[1].equals, "round");
+  EXPECT_EQ(second.source, "resolved.yaml");
+}
+
+TEST(ScenarioLoad, FileAndUnknownName) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "cohort_scenario_loader_test.yaml";
+  {
+    std::ofstream out(path);
+    out << kMinimal;
+  }
+  const ScenarioSpec spec = load_scenario(path.string());
+  EXPECT_EQ(spec.source, path.string());
+  EXPECT_EQ(spec.name, "mini");
+  const ScenarioSpec overridden = load_scenario_file(path.string(), {{{"dt", "0.5"}}});
+  EXPECT_EQ(overridden.dt, 0.5);
+  std::filesystem::remove(path);
+
+  try {
+    load_scenario("no_such_scenario_anywhere");
+    ADD_FAILURE() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(contains(e.message(), "built-in scenarios")) << e.what();
+    for (const BuiltinScenario& b : builtin_scenarios()) {
+      EXPECT_TRUE(contains(e.message(), b.name)) << e.what();
+    }
+  }
+}
+
+// Every shipped scenario loads, by name, with its path as the source.
+TEST(ScenarioLoad, BuiltinsLoadByName) {
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    SCOPED_TRACE(b.name);
+    ASSERT_EQ(find_builtin(b.name), &b);
+    const ScenarioSpec spec = load_scenario(b.name);
+    EXPECT_EQ(spec.source, b.path);
+    // And its resolved form reloads to the same text.
+    const std::string yaml = to_resolved_yaml(spec);
+    EXPECT_EQ(to_resolved_yaml(load_scenario_text(yaml, b.path)), yaml);
+  }
+  EXPECT_EQ(find_builtin("no_such_scenario_anywhere"), nullptr);
+}
+
+}  // namespace
+}  // namespace cohort
