@@ -100,7 +100,7 @@ void check_assumptions(Model& m) {
   AssumptionCheck tree{"spanning_tree",
                        "Assumption 2: a directed spanning tree rooted at the leader or virtual "
                        "target reaches every formation agent",
-                       !formation.empty(), true, false, ""};
+                       !formation.empty(), true, false, "", {}};
   {
     const Digraph fg = filter_senders(g, m.agents, [](const AgentParams& a) {
       return a.control != ControlLaw::kContainment;
@@ -111,6 +111,7 @@ void check_assumptions(Model& m) {
       if (!reached[static_cast<std::size_t>(i)]) unreached.push_back(i);
     }
     tree.holds = unreached.empty();
+    tree.offenders = unreached;
     tree.detail = tree.holds ? std::to_string(formation.size()) + " formation agents reached from " +
                                    join_ids(m.ids, roots)
                              : "no path from a leader or target to " + join_ids(m.ids, unreached);
@@ -120,10 +121,10 @@ void check_assumptions(Model& m) {
   AssumptionCheck reach{"leader_reachable",
                         "Assumption 4: every follower receives, directly or through other "
                         "followers, the state of at least one leader",
-                        !containment.empty(), true, false, ""};
+                        !containment.empty(), true, false, "", {}};
   // Assumption 3: at least two leaders span each follower's hull.
   AssumptionCheck hull{"hull", "Assumption 3: at least two leaders span each follower's hull",
-                       !containment.empty(), true, false, ""};
+                       !containment.empty(), true, false, "", {}};
   {
     const Digraph cg = filter_senders(g, m.agents,
                                       [](const AgentParams& a) { return a.role != Role::kTarget; });
@@ -152,6 +153,8 @@ void check_assumptions(Model& m) {
       if (upstream < 2) thin.push_back(f);
     }
     reach.holds = unreached.empty();
+    reach.offenders = unreached;
+    hull.offenders = thin;
     reach.detail = reach.holds ? std::to_string(containment.size()) + " followers reach a leader"
                                : "no leader reaches " + join_ids(m.ids, unreached);
     hull.holds = thin.empty();
@@ -167,7 +170,10 @@ void check_assumptions(Model& m) {
   }
   for (const AssumptionCheck& c : m.assumptions) {
     if (c.applies && !c.holds && !c.allowed) {
-      throw ScenarioError({m.spec.source, 0, 0, "graph"},
+      // Point at the first agent that breaks it: that is where a `hears` link is missing.
+      SourceLocation where = m.spec.agents[static_cast<std::size_t>(c.offenders.front())].where;
+      where.key += ".hears";
+      throw ScenarioError(where,
                           c.statement + " fails: " + c.detail +
                               ". Add `hears` links, or list '" + c.name +
                               "' in graph.allow if this is intended");

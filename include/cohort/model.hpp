@@ -21,6 +21,7 @@ struct AssumptionCheck {
   bool holds = true;
   bool allowed = false;    // the scenario lists it in graph.allow
   std::string detail;      // which agents break it, or what was found
+  std::vector<int> offenders;  // the agents that break it
 };
 
 struct Model {

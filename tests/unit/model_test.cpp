@@ -1,0 +1,141 @@
+// compile(): the report's assumption checks on graphs that pass and graphs that fail, the
+// formation references, and the start draws.
+#include "cohort/model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cohort/io/scenario_loader.hpp"
+
+namespace cohort {
+namespace {
+
+Model compile_text(const std::string& text) { return compile(load_scenario_text(text, "t.yaml")); }
+
+const AssumptionCheck& check(const Model& m, const std::string& name) {
+  for (const AssumptionCheck& c : m.assumptions) {
+    if (c.name == name) return c;
+  }
+  throw std::logic_error("no check " + name);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    compile_text(text);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kChain = R"(name: chain
+agents:
+  - {id: T, role: target, start: [0, 0]}
+  - {id: L1, role: leader, start: [1, 0], offset: [1, 0], hears: [T]}
+  - {id: L2, role: leader, start: [0, 1], offset: [0, 1], hears: [L1]}
+  - {id: L3, role: leader, start: [-1, 0], offset: [-1, 0], hears: [L2]}
+  - {id: F1, role: follower, start: [3, 3], hears: [L1, L2]}
+  - {id: F2, role: follower, start: [4, 4], hears: [F1]}
+)";
+
+TEST(Assumptions, HoldOnADistributedChain) {
+  const Model m = compile_text(kChain);
+  EXPECT_TRUE(check(m, "spanning_tree").holds);
+  EXPECT_TRUE(check(m, "leader_reachable").holds);
+  EXPECT_TRUE(check(m, "hull").holds);  // F2 reaches L1 and L2 through F1
+  // Every leader forms around T, found upstream through the chain.
+  EXPECT_EQ(m.reference[1], 0);
+  EXPECT_EQ(m.reference[3], 0);
+  EXPECT_EQ(m.reference[4], -1);  // followers hold no formation slot
+}
+
+TEST(Assumptions, SpanningTreeFailsWhenALeaderHearsNobody) {
+  std::string text = kChain;
+  text.replace(text.find("hears: [L2]"), 11, "hears: []");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("Assumption 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("L3"), std::string::npos) << e;
+  // A containment follower cannot relay the target to a leader: (15) ignores followers.
+  text.replace(text.find("hears: []"), 9, "hears: [F1]");
+  EXPECT_NE(error_of(text).find("Assumption 2"), std::string::npos);
+}
+
+TEST(Assumptions, LeaderReachableFailsForAnIsolatedFollower) {
+  std::string text = kChain;
+  text.replace(text.find("hears: [F1]"), 11, "hears: []");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("Assumption 4"), std::string::npos) << e;
+  EXPECT_NE(e.find("F2"), std::string::npos) << e;
+}
+
+TEST(Assumptions, HullNeedsTwoLeaders) {
+  std::string text = kChain;
+  text.replace(text.find("hears: [L1, L2]"), 15, "hears: [L1]");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("Assumption 3"), std::string::npos) << e;
+  // ... unless the scenario says so.
+  const Model m = compile_text(text + "graph: {allow: [hull]}\n");
+  EXPECT_FALSE(check(m, "hull").holds);
+  EXPECT_TRUE(check(m, "hull").allowed);
+}
+
+TEST(Assumptions, RangeLinksCountAtTheStart) {
+  // F hears nobody by `hears`, but both leaders are within its comm range at t = 0.
+  const Model m = compile_text(R"(name: range
+agents:
+  - {id: A, role: leader, control: none, start: [0, 0]}
+  - {id: B, role: leader, control: none, start: [2, 0]}
+  - {id: F, role: follower, start: [1, 1], comm_range: 3}
+)");
+  EXPECT_TRUE(m.has_range_links);
+  EXPECT_TRUE(check(m, "hull").holds);
+  const Digraph g = communication_graph(m, {{0, 0, 0}, {2, 0, 0}, {1, 10, 0}});
+  EXPECT_EQ(g.in_neighbours(2).size(), 0u);  // out of range later: no link
+}
+
+TEST(Compile, PathFasterThanUmaxIsAnError) {
+  const std::string e = error_of(R"(name: fast
+agents:
+  - {id: T, role: target, start: [0, 0], u_max: 1,
+     motion: {type: sinusoid, speed: 1, amplitude: 1, frequency: 1}}
+)");
+  EXPECT_NE(e.find("u_max"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.yaml:3"), std::string::npos) << e;
+}
+
+TEST(Compile, StartsAreDrawnInsideTheirRegionsAndApart) {
+  std::string text = "name: starts\nseed: 5\nagents:\n";
+  for (int i = 0; i < 20; ++i) {
+    text += "  - {id: A" + std::to_string(i) +
+            ", role: leader, control: none, radius: 0.3, start_region: {min: [0, 0], max: [4, "
+            "4]}}\n";
+  }
+  const Model m = compile_text(text);
+  for (int i = 0; i < 20; ++i) {
+    const Vec3& p = m.start_position[static_cast<std::size_t>(i)];
+    EXPECT_GE(p.x, 0.0);
+    EXPECT_LE(p.x, 4.0);
+    EXPECT_EQ(p.z, 0.0);
+    for (int j = 0; j < i; ++j) {
+      EXPECT_GE(norm(p - m.start_position[static_cast<std::size_t>(j)]), 0.6 + 2 * 0.1);
+    }
+  }
+  // The same seed draws the same starts; another seed others.
+  EXPECT_EQ(compile_text(text).start_position, m.start_position);
+  std::string other = text;
+  other.replace(other.find("seed: 5"), 7, "seed: 6");
+  EXPECT_NE(compile_text(other).start_position, m.start_position);
+}
+
+TEST(Compile, RegionWithoutRoomIsAnError) {
+  std::string text = "name: crowded\nagents:\n";
+  for (int i = 0; i < 5; ++i) {
+    text += "  - {id: A" + std::to_string(i) +
+            ", role: leader, control: none, start_region: {min: [0, 0], max: [0.5, 0.5]}}\n";
+  }
+  EXPECT_NE(error_of(text).find("start_region"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cohort

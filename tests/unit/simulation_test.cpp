@@ -1,0 +1,140 @@
+// The simulator: determinism, the containment centroid result of Sim 2, order independence,
+// convergence of formation and formation-containment, and the stop condition.
+#include "cohort/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "cohort/io/builtin_scenarios.hpp"
+#include "cohort/io/scenario_loader.hpp"
+
+namespace cohort {
+namespace {
+
+Model compile_text(const std::string& text) { return compile(load_scenario_text(text, "t.yaml")); }
+
+bool same_bytes(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(Simulation, SameScenarioAndSeedGiveTheSameBits) {
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    const Model m = compile(load_scenario(b.name));
+    Simulation one(m);
+    Simulation two(m);
+    for (int k = 0; k < 500; ++k) {
+      one.step();
+      two.step();
+    }
+    EXPECT_TRUE(same_bytes(one.state().position, two.state().position)) << b.name;
+    EXPECT_TRUE(same_bytes(one.state().velocity, two.state().velocity)) << b.name;
+  }
+}
+
+TEST(Simulation, FollowerHearingThreeLeadersSettlesAtTheirCentroid) {
+  // Sim 2: (14) with only leaders as neighbours has its equilibrium at their mean.
+  const Model m = compile_text(R"(name: centroid
+dt: 0.01
+duration: 15
+controller: {k_c: 1.0, mu: 0.02}
+apf: {enabled: false}
+agents:
+  - {id: L1, role: leader, control: none, start: [0, 0]}
+  - {id: L2, role: leader, control: none, start: [6, 0]}
+  - {id: L3, role: leader, control: none, start: [0, 9]}
+  - {id: F, role: follower, start: [-5, -5], hears: [L1, L2, L3]}
+)");
+  Simulation sim(m);
+  sim.run();
+  const Vec3 p = sim.state().position[3];
+  EXPECT_NEAR(p.x, 2.0, 1e-3);
+  EXPECT_NEAR(p.y, 3.0, 1e-3);
+  const auto contained = measure_containment(m, sim.state(), sim.links());
+  ASSERT_EQ(contained.size(), 1u);
+  EXPECT_TRUE(contained[0].inside);
+  EXPECT_EQ(contained[0].leaders, (std::vector<int>{0, 1, 2}));
+  EXPECT_LT(contained[0].centroid_distance, 1e-3);
+}
+
+TEST(Simulation, AgentOrderInTheFileDoesNotChangeTrajectories) {
+  // Decide-then-commit: listing the agents in another order gives each the same path (up to the
+  // rounding of summing its inbox in another order).
+  const std::string head = R"(name: order
+duration: 8
+controller: {k_f: 2, gamma: 0.2, k_c: 2, mu: 0.2}
+agents:
+)";
+  const std::string a[] = {
+      "  - {id: T, role: target, start: [0, 0], u_max: 1, motion: {type: velocity, velocity: [0.3, 0.1]}}\n",
+      "  - {id: L1, role: leader, start: [3, 3], offset: [1, 1], hears: [T, L2]}\n",
+      "  - {id: L2, role: leader, start: [-3, 2], offset: [-1, 1], hears: [L1, T]}\n",
+      "  - {id: L3, role: leader, start: [0, -4], offset: [0, -1.5], hears: [L2]}\n",
+      "  - {id: F, role: follower, start: [5, -5], hears: [L1, L2, L3]}\n"};
+  const Model forward = compile_text(head + a[0] + a[1] + a[2] + a[3] + a[4]);
+  const Model backward = compile_text(head + a[4] + a[3] + a[2] + a[1] + a[0]);
+  Simulation f(forward);
+  Simulation b(backward);
+  f.run();
+  b.run();
+  for (int i = 0; i < 5; ++i) {
+    const Vec3 pf = f.state().position[static_cast<std::size_t>(i)];
+    const Vec3 pb = b.state().position[static_cast<std::size_t>(4 - i)];
+    EXPECT_NEAR(pf.x, pb.x, 1e-9) << i;
+    EXPECT_NEAR(pf.y, pb.y, 1e-9) << i;
+  }
+}
+
+TEST(Simulation, FormationContainmentConvergesAndFollowersStayInside) {
+  const Model m = compile(load_scenario("formation_containment_sine"));
+  Simulation sim(m);
+  double worst_late_error = 0.0;
+  int late_outside = 0;
+  while (!sim.finished()) {
+    sim.step();
+    if (sim.state().t > 10.0) {
+      worst_late_error = std::max(worst_late_error, sim.metrics().formation_error);
+      late_outside += 2 - sim.metrics().followers_inside;
+    }
+  }
+  EXPECT_LT(worst_late_error, 0.2);
+  EXPECT_EQ(late_outside, 0);
+  EXPECT_EQ(sim.record().safety.collisions.size(), 0u);
+}
+
+TEST(Simulation, StopsWhenGoalsAreReached) {
+  const Model m = compile_text(R"(name: goal
+duration: 100
+stop: {goals_reached: true}
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [3, 4], goal_tolerance: 0.05}
+)");
+  Simulation sim(m);
+  sim.run();
+  EXPECT_TRUE(sim.goals_reached());
+  EXPECT_LT(sim.state().t, 20.0);
+  EXPECT_LE(norm(sim.state().position[0] - Vec3{3, 4, 0}), 0.05);
+}
+
+TEST(Simulation, NonFiniteStateStopsTheRunWithAMessage) {
+  // A gain so large that the explicit step overflows: the run must stop, not write NaN.
+  const Model m = compile_text(R"(name: blowup
+dt: 1
+duration: 2000
+controller: {k_c: 1e300, k_max: 1e300, mu: 0}
+graph: {allow: [hull]}
+agents:
+  - {id: A, role: leader, control: none, start: [0, 0]}
+  - {id: F, role: follower, start: [1e10, 0], u_max: 1e308, hears: [A, G]}
+  - {id: G, role: follower, start: [-1, 0], u_max: 1e308, hears: [F]}
+)");
+  Simulation sim(m);
+  sim.run();
+  EXPECT_TRUE(sim.failed());
+  EXPECT_NE(sim.error().find("non-finite"), std::string::npos);
+  for (const Vec3& p : sim.state().position) EXPECT_TRUE(is_finite(p));
+}
+
+}  // namespace
+}  // namespace cohort
