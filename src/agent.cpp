@@ -24,9 +24,7 @@ Vec3 coincident_direction(int self, int other) {
 
 }  // namespace
 
-AgentMemory initial_memory(const AgentParams& self) {
-  return {self.gains.k_f, self.gains.k_c};
-}
+AgentMemory initial_memory(const AgentParams& self) { return {self.gains.k_f, self.gains.k_c}; }
 
 Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs) {
   Decision out;

@@ -100,11 +100,14 @@ void check_assumptions(Model& m) {
   AssumptionCheck tree{"spanning_tree",
                        "Assumption 2: a directed spanning tree rooted at the leader or virtual "
                        "target reaches every formation agent",
-                       !formation.empty(), true, false, "", {}};
+                       !formation.empty(),
+                       true,
+                       false,
+                       "",
+                       {}};
   {
-    const Digraph fg = filter_senders(g, m.agents, [](const AgentParams& a) {
-      return a.control != ControlLaw::kContainment;
-    });
+    const Digraph fg = filter_senders(
+        g, m.agents, [](const AgentParams& a) { return a.control != ControlLaw::kContainment; });
     const std::vector<bool> reached = reachable_from(fg, roots);
     std::vector<int> unreached;
     for (int i : formation) {
@@ -112,8 +115,8 @@ void check_assumptions(Model& m) {
     }
     tree.holds = unreached.empty();
     tree.offenders = unreached;
-    tree.detail = tree.holds ? std::to_string(formation.size()) + " formation agents reached from " +
-                                   join_ids(m.ids, roots)
+    tree.detail = tree.holds ? std::to_string(formation.size()) +
+                                   " formation agents reached from " + join_ids(m.ids, roots)
                              : "no path from a leader or target to " + join_ids(m.ids, unreached);
   }
 
@@ -121,13 +124,22 @@ void check_assumptions(Model& m) {
   AssumptionCheck reach{"leader_reachable",
                         "Assumption 4: every follower receives, directly or through other "
                         "followers, the state of at least one leader",
-                        !containment.empty(), true, false, "", {}};
+                        !containment.empty(),
+                        true,
+                        false,
+                        "",
+                        {}};
   // Assumption 3: at least two leaders span each follower's hull.
-  AssumptionCheck hull{"hull", "Assumption 3: at least two leaders span each follower's hull",
-                       !containment.empty(), true, false, "", {}};
+  AssumptionCheck hull{"hull",
+                       "Assumption 3: at least two leaders span each follower's hull",
+                       !containment.empty(),
+                       true,
+                       false,
+                       "",
+                       {}};
   {
-    const Digraph cg = filter_senders(g, m.agents,
-                                      [](const AgentParams& a) { return a.role != Role::kTarget; });
+    const Digraph cg =
+        filter_senders(g, m.agents, [](const AgentParams& a) { return a.role != Role::kTarget; });
     std::vector<int> unreached, thin;
     for (int f : containment) {
       // Leaders upstream of f: BFS over in-neighbours through followers.
@@ -173,10 +185,9 @@ void check_assumptions(Model& m) {
       // Point at the first agent that breaks it: that is where a `hears` link is missing.
       SourceLocation where = m.spec.agents[static_cast<std::size_t>(c.offenders.front())].where;
       where.key += ".hears";
-      throw ScenarioError(where,
-                          c.statement + " fails: " + c.detail +
-                              ". Add `hears` links, or list '" + c.name +
-                              "' in graph.allow if this is intended");
+      throw ScenarioError(where, c.statement + " fails: " + c.detail +
+                                     ". Add `hears` links, or list '" + c.name +
+                                     "' in graph.allow if this is intended");
     }
   }
 }
@@ -226,8 +237,9 @@ std::vector<Vec3> draw_starts(const ScenarioSpec& spec) {
     if (!ok) {
       SourceLocation where = a.where;
       where.key += ".start_region";
-      throw ScenarioError(where, "no start inside the region keeps clear of the other agents and "
-                                 "obstacles after 1000 draws; make the region larger");
+      throw ScenarioError(where,
+                          "no start inside the region keeps clear of the other agents and "
+                          "obstacles after 1000 draws; make the region larger");
     }
     starts.push_back(p);
   }
@@ -254,7 +266,8 @@ Model compile(ScenarioSpec spec) {
   Model m;
   m.agent_count = static_cast<int>(spec.agents.size());
   if (m.agent_count == 0) {
-    throw ScenarioError({spec.source, 0, 0, "agents"}, "the scenario has no agents; add at least one");
+    throw ScenarioError({spec.source, 0, 0, "agents"},
+                        "the scenario has no agents; add at least one");
   }
   std::map<std::string, int> index;
   for (int i = 0; i < m.agent_count; ++i) {

@@ -56,7 +56,8 @@ void Simulation::observe() {
     agent_offsets_[i] = static_cast<int>(seen_agents_.size());
     if (a.senses_obstacles) {
       for (std::size_t q = 0; q < m.obstacle_geometry.size(); ++q) {
-        const SurfacePoint s = surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q], p);
+        const SurfacePoint s =
+            surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q], p);
         if (s.distance <= a.sensor_range) {
           seen_obstacles_.push_back({static_cast<int>(q), s.distance, s.normal});
         }
@@ -82,7 +83,8 @@ void Simulation::observe() {
   inbox_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     inbox_offsets_[i] = static_cast<int>(inbox_.size());
-    for (int j : links_.in_neighbours(static_cast<int>(i))) inbox_.push_back(message_of(m, state_, j));
+    for (int j : links_.in_neighbours(static_cast<int>(i)))
+      inbox_.push_back(message_of(m, state_, j));
   }
   inbox_offsets_[n] = static_cast<int>(inbox_.size());
   profile_.communicate += seconds_since(t0);
@@ -125,12 +127,12 @@ void Simulation::step() {
   const double dt = m.spec.dt;
   for (std::size_t i = 0; i < n; ++i) {
     const AgentParams& a = m.agents[i];
-    const BodyState next = integrate(a.dynamics, a.u_max, a.planar,
-                                     {state_.position[i], state_.velocity[i], state_.heading[i]},
-                                     decisions_[i].u, dt);
+    const BodyState next =
+        integrate(a.dynamics, a.u_max, a.planar,
+                  {state_.position[i], state_.velocity[i], state_.heading[i]}, decisions_[i].u, dt);
     if (!is_finite(next.position) || !is_finite(next.velocity)) {
-      error_ = "agent " + m.ids[i] + " reached a non-finite state at t = " +
-               std::to_string(state_.t + dt) + " s";
+      error_ = "agent " + m.ids[i] +
+               " reached a non-finite state at t = " + std::to_string(state_.t + dt) + " s";
       return;
     }
     state_.position[i] = next.position;

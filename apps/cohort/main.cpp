@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("list", "List the built-in scenarios");
 
-  auto* validate = app.add_subcommand("validate", "Check a scenario and print its agents and graph");
+  auto* validate =
+      app.add_subcommand("validate", "Check a scenario and print its agents and graph");
   std::string validate_scenario;
   std::vector<std::string> validate_sets;
   validate->add_option("scenario", validate_scenario, "YAML file or built-in scenario name")

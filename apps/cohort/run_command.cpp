@@ -12,8 +12,8 @@ namespace {
 
 void print_summary(const Json& j) {
   const auto text = [](const Json& v) { return v.is_null() ? std::string("n/a") : v.dump(); };
-  std::cout << j["scenario"].get<std::string>() << ": " << j["steps"] << " steps, "
-            << j["sim_time"] << " s simulated in " << j["wall_time_s"].get<double>() << " s\n"
+  std::cout << j["scenario"].get<std::string>() << ": " << j["steps"] << " steps, " << j["sim_time"]
+            << " s simulated in " << j["wall_time_s"].get<double>() << " s\n"
             << "  formation   final " << text(j["formation"]["final_error"]) << " m, max "
             << text(j["formation"]["max_error"]) << " m, settled at "
             << text(j["formation"]["settling_time"]) << " s\n"
@@ -35,9 +35,9 @@ void print_summary(const Json& j) {
 int run_scenario(const RunOptions& options) {
   try {
     const Model model = load_model(options.scenario, options.overrides);
-    const std::filesystem::path out =
-        options.out_dir.empty() ? std::filesystem::path("out") / model.spec.name
-                                : std::filesystem::path(options.out_dir);
+    const std::filesystem::path out = options.out_dir.empty()
+                                          ? std::filesystem::path("out") / model.spec.name
+                                          : std::filesystem::path(options.out_dir);
     RunWriter writer(out, model);
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model);

@@ -33,7 +33,8 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
               << "\n\n";
     std::cout << std::left << std::setw(10) << "id" << std::setw(9) << "role" << std::setw(10)
               << "kind" << std::setw(12) << "control" << std::setw(26) << "start" << std::setw(8)
-              << "radius" << std::setw(7) << "u_max" << "hears\n";
+              << "radius" << std::setw(7) << "u_max"
+              << "hears\n";
     for (int i = 0; i < m.agent_count; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       const AgentSpec& a = s.agents[ui];
@@ -66,13 +67,15 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
         if (std::abs(l.imag()) > 1e-9) std::cout << (l.imag() > 0 ? "+" : "") << l.imag() << 'i';
       }
       std::cout << "\nzero eigenvalues: " << zeros
-                << (has_directed_spanning_tree(g) ? " (the whole graph has a directed spanning tree)"
-                                                  : " (no directed spanning tree of the whole graph)")
+                << (has_directed_spanning_tree(g)
+                        ? " (the whole graph has a directed spanning tree)"
+                        : " (no directed spanning tree of the whole graph)")
                 << '\n';
     }
     std::cout << "\nassumptions:\n";
     for (const AssumptionCheck& c : m.assumptions) {
-      const char* verdict = !c.applies ? "n/a " : (c.holds ? "ok  " : (c.allowed ? "allowed" : "FAIL"));
+      const char* verdict =
+          !c.applies ? "n/a " : (c.holds ? "ok  " : (c.allowed ? "allowed" : "FAIL"));
       std::cout << "  " << std::setw(8) << verdict << c.statement << "\n          " << c.detail
                 << '\n';
     }

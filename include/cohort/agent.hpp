@@ -24,14 +24,14 @@ struct AgentParams {
   bool senses_agents = true;
   bool planar = true;
   DynamicsSpec dynamics;
-  Vec3 offset;                // h_i (2), m
-  Vec3 origin;                // start position (origin of `motion`), m
-  PathSpec motion;            // control path (18)
+  Vec3 offset;      // h_i (2), m
+  Vec3 origin;      // start position (origin of `motion`), m
+  PathSpec motion;  // control path (18)
   bool has_goal = false;
-  Vec3 goal;                  // control goal, m
-  ControllerSpec gains;       // k_f, gamma, k_c, mu, switching, adaptive gains
-  ApfSpec apf;                // (19)-(27)
-  double dt = 0.01;           // control period, s
+  Vec3 goal;             // control goal, m
+  ControllerSpec gains;  // k_f, gamma, k_c, mu, switching, adaptive gains
+  ApfSpec apf;           // (19)-(27)
+  double dt = 0.01;      // control period, s
 };
 
 // What agent j sends each step (and what agent i receives from it).
@@ -39,9 +39,9 @@ struct Message {
   int sender = 0;
   Role role = Role::kFollower;
   ControlLaw control = ControlLaw::kContainment;
-  Vec3 position;  // p_j, m
-  Vec3 velocity;  // m/s
-  Vec3 offset;    // h_j as the sender currently uses it; 0 for references, m
+  Vec3 position;       // p_j, m
+  Vec3 velocity;       // m/s
+  Vec3 offset;         // h_j as the sender currently uses it; 0 for references, m
   double stamp = 0.0;  // time the state was measured, s
 };
 
@@ -54,8 +54,8 @@ struct SensedObstacle {
 
 // Another agent as agent i's sensor reports it.
 struct SensedAgent {
-  int index = 0;  // for a deterministic direction when two agents coincide
-  Vec3 position;  // m
+  int index = 0;        // for a deterministic direction when two agents coincide
+  Vec3 position;        // m
   double radius = 0.0;  // m
 };
 
@@ -63,8 +63,8 @@ struct SensedAgent {
 // valid for the duration of the call.
 struct Observation {
   double t = 0.0;
-  Vec3 position;  // own p_i
-  Vec3 velocity;  // own velocity
+  Vec3 position;                              // own p_i
+  Vec3 velocity;                              // own velocity
   std::span<const Message> inbox;             // from in-neighbours, ascending sender
   std::span<const SensedObstacle> obstacles;  // inside own sensor range
   std::span<const SensedAgent> agents;        // inside own sensor range, targets excluded
@@ -77,11 +77,11 @@ struct AgentMemory {
 };
 
 struct Decision {
-  Vec3 u;              // saturated velocity command (28), m/s
-  AgentMemory memory;  // memory for the next step
-  Vec3 xi;             // (7)/(15) formation error (0 unless control formation)
-  Vec3 zeta;           // (13)/(16) containment error (0 unless control containment)
-  Vec3 avoidance;      // (26)-(27) total repulsive term before saturation
+  Vec3 u;                        // saturated velocity command (28), m/s
+  AgentMemory memory;            // memory for the next step
+  Vec3 xi;                       // (7)/(15) formation error (0 unless control formation)
+  Vec3 zeta;                     // (13)/(16) containment error (0 unless control containment)
+  Vec3 avoidance;                // (26)-(27) total repulsive term before saturation
   std::int32_t apf_clamped = 0;  // APF terms that hit d <= d_min this step
 };
 

@@ -15,12 +15,12 @@ namespace cohort {
 
 // One of the report's assumptions as checked on the graph at t = 0.
 struct AssumptionCheck {
-  std::string name;        // spanning_tree | leader_reachable | hull (the `graph.allow` names)
-  std::string statement;   // "Assumption 2: ..." in words
-  bool applies = false;    // false when the scenario has no agent the assumption is about
+  std::string name;       // spanning_tree | leader_reachable | hull (the `graph.allow` names)
+  std::string statement;  // "Assumption 2: ..." in words
+  bool applies = false;   // false when the scenario has no agent the assumption is about
   bool holds = true;
-  bool allowed = false;    // the scenario lists it in graph.allow
-  std::string detail;      // which agents break it, or what was found
+  bool allowed = false;        // the scenario lists it in graph.allow
+  std::string detail;          // which agents break it, or what was found
   std::vector<int> offenders;  // the agents that break it
 };
 
@@ -28,12 +28,12 @@ struct Model {
   ScenarioSpec spec;  // as loaded (the source of scenario.resolved.yaml)
 
   int agent_count = 0;
-  std::vector<AgentParams> agents;  // [agent_count], everything agent i's decision needs
-  std::vector<std::string> ids;     // [agent_count] cold: names for output
-  std::vector<Vec3> start_position; // [agent_count] m: as given, or drawn from start_region
-  std::vector<double> comm_range;   // [agent_count] m; 0 = fixed links only
-  bool has_range_links = false;     // some agent hears by range
-  Digraph fixed_graph;              // the `hears` edges: a_ij = 1
+  std::vector<AgentParams> agents;   // [agent_count], everything agent i's decision needs
+  std::vector<std::string> ids;      // [agent_count] cold: names for output
+  std::vector<Vec3> start_position;  // [agent_count] m: as given, or drawn from start_region
+  std::vector<double> comm_range;    // [agent_count] m; 0 = fixed links only
+  bool has_range_links = false;      // some agent hears by range
+  Digraph fixed_graph;               // the `hears` edges: a_ij = 1
 
   // For agents with control formation: the index of p_k in (2) (their leader or target), else -1.
   std::vector<int> reference;  // [agent_count]

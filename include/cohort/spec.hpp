@@ -69,28 +69,28 @@ struct PathSpec {
 struct DynamicsSpec {
   DynamicsType type = DynamicsType::kSingleIntegrator;  // `type`: single_integrator (1) |
                                                         // double_integrator | unicycle
-  double accel_max = 4.0;       // `accel_max`, m/s^2, > 0 (double integrator)
-  double velocity_gain = 8.0;   // `velocity_gain`, 1/s, > 0: a = k_v (u - v) (double integrator)
-  double lookahead = 0.1;       // `lookahead`, m, > 0: the controlled point ahead of the axle
-  double omega_max = 6.0;       // `omega_max`, rad/s, > 0 (unicycle)
+  double accel_max = 4.0;      // `accel_max`, m/s^2, > 0 (double integrator)
+  double velocity_gain = 8.0;  // `velocity_gain`, 1/s, > 0: a = k_v (u - v) (double integrator)
+  double lookahead = 0.1;      // `lookahead`, m, > 0: the controlled point ahead of the axle
+  double omega_max = 6.0;      // `omega_max`, rad/s, > 0 (unicycle)
 };
 
 // Defaults shared by agents of one kind (UAV, UGV, lost robot, ...). YAML: `kinds: {name: {...}}`.
 struct KindSpec {
   std::string name;
-  double radius = 0.2;        // `radius`, m, > 0: body radius r_i
-  double u_max = 1.0;         // `u_max`, m/s, > 0: speed bound of (1)
-  double sensor_range = 2.0;  // `sensor_range`, m, > 0: what the agent's own sensor sees
+  double radius = 0.2;           // `radius`, m, > 0: body radius r_i
+  double u_max = 1.0;            // `u_max`, m/s, > 0: speed bound of (1)
+  double sensor_range = 2.0;     // `sensor_range`, m, > 0: what the agent's own sensor sees
   bool senses_obstacles = true;  // `senses_obstacles`: has an obstacle sensor (lost robots: no)
   bool senses_agents = true;     // `senses_agents`: sees other agents for (23)-(25)
-  double comm_range = 0.0;    // `comm_range`, m, >= 0: hears any agent within it; 0 = fixed only
-  bool planar = true;         // `planar`: z stays at its start value (ground robots)
-  DynamicsSpec dynamics;      // `dynamics`
+  double comm_range = 0.0;       // `comm_range`, m, >= 0: hears any agent within it; 0 = fixed only
+  bool planar = true;            // `planar`: z stays at its start value (ground robots)
+  DynamicsSpec dynamics;         // `dynamics`
 };
 
 // One agent, with its kind's defaults already filled in where the agent does not override them.
 struct AgentSpec {
-  std::string id;  // `id`: unique, [A-Za-z0-9_-]+
+  std::string id;               // `id`: unique, [A-Za-z0-9_-]+
   Role role = Role::kFollower;  // `role`: target | leader | follower
   std::string kind;             // `kind`: a key of `kinds`; "" = built-in defaults
   // `control`; default by role: target -> path, leader -> formation, follower -> containment.
@@ -106,24 +106,24 @@ struct AgentSpec {
   // Exactly one of `start` (m) and `start_region` gives the initial position.
   std::optional<Vec3> start;
   std::optional<RegionSpec> start_region;
-  double heading = 0.0;  // `heading`, rad: initial yaw (unicycle)
-  Vec3 offset;           // `offset`, m: formation vector h_i relative to the reference (2)
-  std::string reference; // `reference`: id of p_k in (2); "" = nearest upstream path/goal agent
-  std::optional<Vec3> goal;     // `goal`, m: required for control goal
-  double goal_tolerance = 0.1;  // `goal_tolerance`, m, > 0: "reached" radius for navigation
-  PathSpec motion;              // `motion`: for control path
+  double heading = 0.0;      // `heading`, rad: initial yaw (unicycle)
+  Vec3 offset;               // `offset`, m: formation vector h_i relative to the reference (2)
+  std::string reference;     // `reference`: id of p_k in (2); "" = nearest upstream path/goal agent
+  std::optional<Vec3> goal;  // `goal`, m: required for control goal
+  double goal_tolerance = 0.1;     // `goal_tolerance`, m, > 0: "reached" radius for navigation
+  PathSpec motion;                 // `motion`: for control path
   std::vector<std::string> hears;  // `hears`: fixed in-neighbours j with a_ij = 1
   SourceLocation where;            // where the agent was declared (for compile errors)
 };
 
 // Gains of (9), (14) and the options SPEC adds. YAML `controller:`.
 struct ControllerSpec {
-  double k_f = 1.0;    // `k_f`, 1/s, > 0: formation gain of (9)
-  double gamma = 0.1;  // `gamma`, m/s, >= 0: formation switching gain of (9)
-  double k_c = 1.0;    // `k_c`, 1/s, > 0: containment gain of (14)
-  double mu = 0.1;     // `mu`, m/s, >= 0: containment switching gain of (14)
+  double k_f = 1.0;                        // `k_f`, 1/s, > 0: formation gain of (9)
+  double gamma = 0.1;                      // `gamma`, m/s, >= 0: formation switching gain of (9)
+  double k_c = 1.0;                        // `k_c`, 1/s, > 0: containment gain of (14)
+  double mu = 0.1;                         // `mu`, m/s, >= 0: containment switching gain of (14)
   Switching switching = Switching::kSign;  // `switching`: sign | saturation | tanh
-  double boundary_layer = 0.05;  // `boundary_layer`, m, > 0: epsilon of sat/tanh
+  double boundary_layer = 0.05;            // `boundary_layer`, m, > 0: epsilon of sat/tanh
   double k_att = 1.0;  // `k_att`, 1/s, > 0: goal attraction u = k_att (goal - p)
   // Adaptive gains (report §4.1): k' = rate * |e|^2 - leak * (k - k0), k <= k_max.
   bool adaptive = false;         // `adaptive`
@@ -134,23 +134,23 @@ struct ControllerSpec {
 
 // Artificial potential field (19)-(27). YAML `apf:`.
 struct ApfSpec {
-  bool enabled = true;   // `enabled`: add the repulsive forces (27) to every agent that senses
-  double k_rep = 0.05;   // `k_rep`, m^3/s, > 0: gain of (20)/(24)
-  double d_safe = 0.1;   // `d_safe`, m, >= 0: buffer of (5)/(6)
-  double d_max = 1.0;    // `d_max`, m, > 0: activation distance of (20)/(24)
-  double d_min = 0.01;   // `d_min`, m, in (0, d_max): effective distances below it use the
-                         // force at d_min (direction kept) and count as a safety event
+  bool enabled = true;  // `enabled`: add the repulsive forces (27) to every agent that senses
+  double k_rep = 0.05;  // `k_rep`, m^3/s, > 0: gain of (20)/(24)
+  double d_safe = 0.1;  // `d_safe`, m, >= 0: buffer of (5)/(6)
+  double d_max = 1.0;   // `d_max`, m, > 0: activation distance of (20)/(24)
+  double d_min = 0.01;  // `d_min`, m, in (0, d_max): effective distances below it use the
+                        // force at d_min (direction kept) and count as a safety event
 };
 
 struct ObstacleSpec {
-  std::string id;  // `id`: unique; "" = "obstacle<index>"
+  std::string id;                                // `id`: unique; "" = "obstacle<index>"
   ObstacleShape shape = ObstacleShape::kSphere;  // `shape`: sphere | cylinder | box
-  Vec3 center;        // `center`, m
-  double radius = 0;  // `radius`, m, > 0 (sphere, cylinder)
+  Vec3 center;                                   // `center`, m
+  double radius = 0;                             // `radius`, m, > 0 (sphere, cylinder)
   double height = 0.0;  // `height`, m, >= 0 (cylinder): centred on center.z; 0 = unbounded
-  Vec3 half_extents;  // `half_extents`, m, > 0 (box)
-  double yaw = 0.0;   // `yaw`, rad (box)
-  PathSpec motion;    // `motion`: static by default
+  Vec3 half_extents;    // `half_extents`, m, > 0 (box)
+  double yaw = 0.0;     // `yaw`, rad (box)
+  PathSpec motion;      // `motion`: static by default
   SourceLocation where;
 };
 
@@ -171,9 +171,9 @@ struct OutputSpec {
 
 // One line of `expect:`: a summary value by dotted path and its bounds.
 struct ExpectCheck {
-  std::string path;                 // e.g. "formation.final_error"
-  std::optional<double> min;        // `min`
-  std::optional<double> max;        // `max`
+  std::string path;                   // e.g. "formation.final_error"
+  std::optional<double> min;          // `min`
+  std::optional<double> max;          // `max`
   std::optional<std::string> equals;  // `equals` (compared as text of the JSON value)
   SourceLocation where;
 };

@@ -13,8 +13,8 @@ namespace cohort {
 struct Model;
 
 struct State {
-  double t = 0.0;          // s
-  std::int64_t step = 0;   // steps taken
+  double t = 0.0;                     // s
+  std::int64_t step = 0;              // steps taken
   std::vector<Vec3> position;         // [agents] m (unicycle: the controlled point)
   std::vector<Vec3> velocity;         // [agents] m/s
   std::vector<double> heading;        // [agents] rad

@@ -50,8 +50,8 @@ Vec3 path_position(const PathSpec& path, const Vec3& origin, double t) {
     case PathType::kSinusoid:
       // (18): p_T = [x0 + v t, y0 + A sin(2 pi f t)]
       return origin + Vec3{path.speed * t,
-                           path.amplitude * std::sin(2.0 * std::numbers::pi * path.frequency * t +
-                                                     path.phase),
+                           path.amplitude *
+                               std::sin(2.0 * std::numbers::pi * path.frequency * t + path.phase),
                            0.0};
     case PathType::kWaypoints:
       return along_waypoints(path, origin, t);

@@ -38,8 +38,8 @@ BodyState unicycle(const DynamicsSpec& d, double u_max, const BodyState& body, c
 
 }  // namespace
 
-BodyState integrate(const DynamicsSpec& dynamics, double u_max, bool planar,
-                    const BodyState& body, const Vec3& u, double dt) {
+BodyState integrate(const DynamicsSpec& dynamics, double u_max, bool planar, const BodyState& body,
+                    const Vec3& u, double dt) {
   const Vec3 command = planar ? Vec3{u.x, u.y, 0.0} : u;
   BodyState next;
   switch (dynamics.type) {

@@ -65,8 +65,8 @@ void RunWriter::record(const Simulation& sim) {
       line_ += to_string(a.role);
       line_ += ',';
       line_ += a.kind;
-      for (const double v : {s.position[ui].x, s.position[ui].y, s.position[ui].z,
-                             s.velocity[ui].x, s.velocity[ui].y, s.velocity[ui].z}) {
+      for (const double v : {s.position[ui].x, s.position[ui].y, s.position[ui].z, s.velocity[ui].x,
+                             s.velocity[ui].y, s.velocity[ui].z}) {
         line_ += ',';
         append_number(line_, v);
       }
@@ -96,7 +96,8 @@ void RunWriter::record(const Simulation& sim) {
 void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
   trajectory_.close();
   metrics_.close();
-  if (!trajectory_ || !metrics_) throw std::runtime_error("writing " + staging_.string() + " failed");
+  if (!trajectory_ || !metrics_)
+    throw std::runtime_error("writing " + staging_.string() + " failed");
   {
     std::ofstream f = open_file(staging_ / "summary.json");
     f << summary.dump(2) << '\n';
@@ -107,8 +108,9 @@ void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
   std::error_code ec;
   fs::remove_all(out_dir_, ec);
   fs::rename(staging_, out_dir_, ec);
-  if (ec) throw std::runtime_error("cannot move " + staging_.string() + " to " + out_dir_.string() +
-                                   ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot move " + staging_.string() + " to " + out_dir_.string() +
+                             ": " + ec.message());
   committed_ = true;
 }
 

@@ -60,7 +60,9 @@ Json summarize(const Simulation& sim, double wall_time_s) {
   // Formation (2).
   const bool has_slots =
       std::any_of(m.reference.begin(), m.reference.end(), [](int r) { return r >= 0; });
-  Json formation = {{"final_error", nullptr}, {"max_error", nullptr}, {"settling_time", nullptr},
+  Json formation = {{"final_error", nullptr},
+                    {"max_error", nullptr},
+                    {"settling_time", nullptr},
                     {"slots", std::count_if(m.reference.begin(), m.reference.end(),
                                             [](int r) { return r >= 0; })},
                     {"final_xi_norm", last.xi_norm}};
@@ -68,7 +70,8 @@ Json summarize(const Simulation& sim, double wall_time_s) {
     formation["final_error"] = last.formation_error;
     formation["max_error"] = rec.max_formation_error;
     if (last.formation_error <= m.spec.metrics.settling_tolerance) {
-      formation["settling_time"] = rec.last_unsettled_t < 0.0 ? 0.0 : rec.last_unsettled_t + m.spec.dt;
+      formation["settling_time"] =
+          rec.last_unsettled_t < 0.0 ? 0.0 : rec.last_unsettled_t + m.spec.dt;
     }
   }
   j["formation"] = formation;
@@ -87,11 +90,12 @@ Json summarize(const Simulation& sim, double wall_time_s) {
                    {"leaders", leaders}});
     inside += c.inside ? 1 : 0;
   }
-  j["containment"] = {{"followers", contained.size()},
-                      {"followers_inside", inside},
-                      {"final_error", contained.empty() ? Json(nullptr) : Json(last.containment_error)},
-                      {"final_zeta_norm", last.zeta_norm},
-                      {"per_follower", per}};
+  j["containment"] = {
+      {"followers", contained.size()},
+      {"followers_inside", inside},
+      {"final_error", contained.empty() ? Json(nullptr) : Json(last.containment_error)},
+      {"final_zeta_norm", last.zeta_norm},
+      {"per_follower", per}};
 
   // Safety (5)-(6).
   const SafetyRecord& safety = rec.safety;
@@ -152,10 +156,12 @@ std::vector<std::string> check_expectations(const ScenarioSpec& spec, Json& summ
       }
       const double x = v->is_boolean() ? (v->get<bool>() ? 1.0 : 0.0) : v->get<double>();
       if (c.min && x < *c.min) {
-        failures.push_back(c.path + " = " + number_text(x) + ", expected >= " + number_text(*c.min));
+        failures.push_back(c.path + " = " + number_text(x) +
+                           ", expected >= " + number_text(*c.min));
       }
       if (c.max && x > *c.max) {
-        failures.push_back(c.path + " = " + number_text(x) + ", expected <= " + number_text(*c.max));
+        failures.push_back(c.path + " = " + number_text(x) +
+                           ", expected <= " + number_text(*c.max));
       }
     }
   }

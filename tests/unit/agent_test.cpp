@@ -73,9 +73,9 @@ TEST(Decide, CommandNeverExceedsUmax) {
     p.has_goal = true;
     p.goal = {x(rng), x(rng), x(rng)};
     for (int k = 0; k < 200; ++k) {
-      const Message inbox[] = {msg(1, Role::kLeader, ControlLaw::kPath, {x(rng), x(rng), x(rng)}),
-                               msg(2, Role::kFollower, ControlLaw::kFormation,
-                                   {x(rng), x(rng), x(rng)}, {1, 1, 0})};
+      const Message inbox[] = {
+          msg(1, Role::kLeader, ControlLaw::kPath, {x(rng), x(rng), x(rng)}),
+          msg(2, Role::kFollower, ControlLaw::kFormation, {x(rng), x(rng), x(rng)}, {1, 1, 0})};
       const SensedObstacle obstacle[] = {{0, 0.01 * k - 0.5, {0, 0, 1}}};
       const Vec3 at{x(rng), x(rng), x(rng)};
       const SensedAgent near[] = {{3, at + Vec3{0.3, 0, 0}, 0.2}};

@@ -67,7 +67,8 @@ controller: {k_f: 2, gamma: 0.2, k_c: 2, mu: 0.2}
 agents:
 )";
   const std::string a[] = {
-      "  - {id: T, role: target, start: [0, 0], u_max: 1, motion: {type: velocity, velocity: [0.3, 0.1]}}\n",
+      "  - {id: T, role: target, start: [0, 0], u_max: 1, motion: {type: velocity, velocity: [0.3, "
+      "0.1]}}\n",
       "  - {id: L1, role: leader, start: [3, 3], offset: [1, 1], hears: [T, L2]}\n",
       "  - {id: L2, role: leader, start: [-3, 2], offset: [-1, 1], hears: [L1, T]}\n",
       "  - {id: L3, role: leader, start: [0, -4], offset: [0, -1.5], hears: [L2]}\n",

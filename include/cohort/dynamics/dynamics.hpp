@@ -19,7 +19,7 @@ struct BodyState {
 };
 
 // One explicit-Euler step of length dt under command u. Planar bodies keep their z.
-BodyState integrate(const DynamicsSpec& dynamics, double u_max, bool planar,
-                    const BodyState& body, const Vec3& u, double dt);
+BodyState integrate(const DynamicsSpec& dynamics, double u_max, bool planar, const BodyState& body,
+                    const Vec3& u, double dt);
 
 }  // namespace cohort

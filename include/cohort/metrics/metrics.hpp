@@ -33,12 +33,12 @@ struct StepMetrics {
 // Containment of one follower at one moment.
 struct FollowerContainment {
   int index = 0;
-  bool linked = false;   // some leader reaches it through the current links
-  bool inside = false;   // hull_distance <= kInsideTolerance
-  double hull_distance = 0.0;  // m, 0 inside
+  bool linked = false;             // some leader reaches it through the current links
+  bool inside = false;             // hull_distance <= kInsideTolerance
+  double hull_distance = 0.0;      // m, 0 inside
   double centroid_distance = 0.0;  // m, to the mean of its leaders (the equilibrium of (14) when
                                    // it hears only leaders, report Sim 2)
-  std::vector<int> leaders;    // leaders upstream of it, ascending
+  std::vector<int> leaders;        // leaders upstream of it, ascending
 };
 
 inline constexpr double kInsideTolerance = 1e-6;  // m
