@@ -139,3 +139,82 @@ agents:
 
 }  // namespace
 }  // namespace cohort
+
+namespace cohort {
+namespace {
+
+// Sign changes of a follower's x-velocity over the last `window` steps of a run.
+int velocity_sign_flips(const std::string& switching) {
+  const Model m = compile(load_scenario_text(R"(name: chatter
+dt: 0.01
+duration: 10
+controller: {k_c: 1.0, mu: 0.3, switching: )" + switching +
+                                                 R"(, boundary_layer: 0.05}
+apf: {enabled: false}
+agents:
+  - {id: L1, role: leader, control: none, start: [0, 0]}
+  - {id: L2, role: leader, control: none, start: [4, 0]}
+  - {id: F, role: follower, start: [1, 3], hears: [L1, L2]}
+)",
+                                             "t.yaml"));
+  Simulation sim(m);
+  int flips = 0;
+  double last = 0.0;
+  while (!sim.finished()) {
+    sim.step();
+    const double vx = sim.state().velocity[2].x;
+    if (sim.state().t > 8.0 && vx * last < 0.0) ++flips;
+    if (vx != 0.0) last = vx;
+  }
+  return flips;
+}
+
+TEST(Switching, SignChattersAndTheBoundaryLayerDoesNot) {
+  // The report's sgn term flips every step once the error is inside mu*dt; sat and tanh settle.
+  EXPECT_GT(velocity_sign_flips("sign"), 100);
+  EXPECT_EQ(velocity_sign_flips("saturation"), 0);
+  EXPECT_EQ(velocity_sign_flips("tanh"), 0);
+}
+
+TEST(Simulation, UnicycleAndDoubleIntegratorFollowersHoldTheFormation) {
+  // Other dynamics behind the same velocity command: the formation still forms.
+  for (const char* dynamics : {"unicycle", "double_integrator"}) {
+    const Model m = compile(load_scenario_text(std::string(R"(name: dyn
+duration: 25
+controller: {k_f: 1.5, gamma: 0.3, switching: tanh, boundary_layer: 0.05}
+kinds:
+  car: {radius: 0.2, u_max: 1.5, dynamics: {type: )") +
+                                                   dynamics + R"(}}
+agents:
+  - {id: L, role: leader, control: path, start: [0, 0], motion: {type: velocity, velocity: [0.2, 0]}}
+  - {id: F1, role: follower, kind: car, control: formation, offset: [-1, 1], hears: [L], start: [-3, 2], heading: 1.0}
+  - {id: F2, role: follower, kind: car, control: formation, offset: [-1, -1], hears: [F1], start: [-2, -3]}
+)",
+                                               "t.yaml"));
+    Simulation sim(m);
+    sim.run();
+    EXPECT_LT(sim.metrics().formation_error, 0.1) << dynamics;
+    EXPECT_EQ(sim.record().safety.collisions.size(), 0u) << dynamics;
+  }
+}
+
+TEST(Simulation, MovingObstacleFollowsItsPath) {
+  const Model m = compile(load_scenario_text(R"(name: moving
+dt: 0.1
+duration: 3
+agents:
+  - {id: A, role: leader, control: none, start: [0, 10]}
+obstacles:
+  - {id: O, shape: sphere, center: [1, 2, 0], radius: 0.5, motion: {type: velocity, velocity: [1, -1, 0]}}
+)",
+                                             "t.yaml"));
+  Simulation sim(m);
+  sim.run();
+  EXPECT_NEAR(sim.state().obstacle_center[0].x, 4.0, 1e-12);
+  EXPECT_NEAR(sim.state().obstacle_center[0].y, -1.0, 1e-12);
+  // (5) measured against where the obstacle is now: |(0,10) - (4,-1)| - 0.5 - 0.2 - 0.1
+  EXPECT_NEAR(*sim.metrics().min_obstacle_margin, std::hypot(4.0, 11.0) - 0.8, 1e-9);
+}
+
+}  // namespace
+}  // namespace cohort
