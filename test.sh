@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test: the unit and conformance suites, every
 # built-in scenario with --check, the CLI tests; then the same suite under AddressSanitizer and
-# UndefinedBehaviorSanitizer (skip with COHORT_SKIP_SANITIZERS=1), and the format check.
+# UndefinedBehaviorSanitizer (skip with COHORT_SKIP_SANITIZERS=1), then clang-format and clang-tidy.
 set -euo pipefail
 cd "$(dirname "$0")"
 COHORT_LINT=1 scripts/bootstrap.sh
@@ -15,4 +15,4 @@ if [[ "${COHORT_SKIP_SANITIZERS:-0}" != 1 ]]; then
     ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)"
 fi
 
-scripts/lint.sh --format-only
+scripts/lint.sh

@@ -108,7 +108,7 @@ std::vector<std::complex<double>> laplacian_eigenvalues(const Digraph& graph) {
       Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           l.data(), n, n);
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
-  const Eigen::VectorXcd values = solver.eigenvalues();
+  const Eigen::VectorXcd& values = solver.eigenvalues();
   return {values.data(), values.data() + values.size()};
 }
 
