@@ -261,6 +261,20 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
     w.close();
   }
 
+  const GenerateSpec& g = spec.generate;
+  w.open("generate");
+  w.line("swarms", std::to_string(g.swarms));
+  w.line("leaders", std::to_string(g.leaders));
+  w.line("followers", std::to_string(g.followers));
+  w.line("spacing", g.spacing);
+  w.line("formation_radius", g.formation_radius);
+  w.line("obstacle_radius", g.obstacle_radius);
+  w.line("speed", g.speed);
+  w.line("amplitude", g.amplitude);
+  w.line("frequency", g.frequency);
+  w.line("kind", quote(g.kind));
+  w.close();
+
   w.open("graph");
   w.line("allow", id_list(spec.graph.allow));
   w.close();

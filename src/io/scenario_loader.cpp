@@ -23,8 +23,8 @@ using io::read_field;
 using io::Value;
 
 constexpr std::string_view kTopKeys[] = {
-    "name",  "description", "seed",      "dt",    "duration", "stop",   "controller", "apf",
-    "kinds", "agents",      "obstacles", "graph", "metrics",  "output", "expect"};
+    "name",  "description", "seed",      "dt",       "duration", "stop",    "controller", "apf",
+    "kinds", "agents",      "obstacles", "generate", "graph",    "metrics", "output",     "expect"};
 constexpr std::string_view kStopKeys[] = {"goals_reached"};
 constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "gamma",
@@ -77,6 +77,9 @@ constexpr std::string_view kSphereKeys[] = {"id", "shape", "center", "radius", "
 constexpr std::string_view kCylinderKeys[] = {"id",     "shape",  "center",
                                               "radius", "height", "motion"};
 constexpr std::string_view kBoxKeys[] = {"id", "shape", "center", "half_extents", "yaw", "motion"};
+constexpr std::string_view kGenerateKeys[] = {
+    "swarms",          "leaders", "followers", "spacing",   "formation_radius",
+    "obstacle_radius", "speed",   "amplitude", "frequency", "kind"};
 constexpr std::string_view kGraphKeys[] = {"allow"};
 constexpr std::string_view kAllowNames[] = {"spanning_tree", "leader_reachable", "hull"};
 constexpr std::string_view kMetricsKeys[] = {"settling_tolerance"};
@@ -207,6 +210,19 @@ std::vector<KindSpec> read_kinds(const Value& value) {
   return out;
 }
 
+// The kind called `name` (read from `node`); fails at `node` when `kinds` has no such key.
+const KindSpec& find_kind(const Value& node, const std::string& name,
+                          const std::vector<KindSpec>& kinds) {
+  std::vector<std::string> names;
+  for (const KindSpec& k : kinds) {
+    if (k.name == name) return k;
+    names.push_back(k.name);
+  }
+  node.fail("unknown kind '" + name + "'" + suggestion(name, names) +
+            (names.empty() ? "; no kinds are defined under 'kinds'"
+                           : "; kinds defined: " + list_names(names)));
+}
+
 // The nodes of an agent that name other agents, kept for the checks after all are read.
 struct AgentRefs {
   Value id;
@@ -224,17 +240,7 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
 
   if (auto kind = map.get("kind")) {
     agent.kind = io::read_string(*kind);
-    std::vector<std::string> names;
-    const KindSpec* found = nullptr;
-    for (const KindSpec& k : kinds) {
-      names.push_back(k.name);
-      if (k.name == agent.kind) found = &k;
-    }
-    if (!found) {
-      kind->fail("unknown kind '" + agent.kind + "'" + suggestion(agent.kind, names) +
-                 (names.empty() ? "; no kinds are defined under 'kinds'"
-                                : "; kinds defined: " + list_names(names)));
-    }
+    const KindSpec* found = &find_kind(*kind, agent.kind, kinds);
     agent.radius = found->radius;
     agent.u_max = found->u_max;
     agent.sensor_range = found->sensor_range;
@@ -437,6 +443,58 @@ void read_apf(const Value& value, ApfSpec& apf) {
   }
 }
 
+// `generate:`. The lattice bounds keep every swarm's start clear of its neighbours' (spacing) and
+// of the obstacles between them (obstacle_radius).
+GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kinds) {
+  const MapReader map(value, "a generate map");
+  map.check_keys(kGenerateKeys);
+  GenerateSpec g;
+  read_field(map, "swarms", g.swarms, 0);
+  read_field(map, "leaders", g.leaders, 2);
+  read_field(map, "followers", g.followers, 0);
+  read_field(map, "spacing", g.spacing, io::kPositive);
+  read_field(map, "formation_radius", g.formation_radius, io::kPositive);
+  read_field(map, "obstacle_radius", g.obstacle_radius, io::kNonNegative);
+  read_field(map, "speed", g.speed, io::kNonNegative);
+  read_field(map, "amplitude", g.amplitude, io::kNonNegative);
+  read_field(map, "frequency", g.frequency, io::kNonNegative);
+  if (auto kind = map.get("kind")) {
+    g.kind = io::read_string(*kind);
+    if (!g.kind.empty()) find_kind(*kind, g.kind, kinds);
+  }
+
+  const auto spacing = map.get("spacing");
+  const auto radius = map.get("formation_radius");
+  const double min_spacing = 2.0 * (g.formation_radius + 1.0);
+  if (!(g.spacing > min_spacing)) {
+    if (spacing) {
+      spacing->fail("expected spacing > 2 * (formation_radius + 1) = " +
+                    io::format_number(min_spacing) + ", got " + io::format_number(g.spacing));
+    }
+    (radius ? *radius : value)
+        .fail("expected formation_radius < spacing / 2 - 1 = " +
+              io::format_number(g.spacing / 2.0 - 1.0) + " with the default spacing " +
+              io::format_number(g.spacing) + ", got " + io::format_number(g.formation_radius) +
+              "; or give a larger 'spacing'");
+  }
+  const double max_obstacle = g.spacing / 2.0 - g.formation_radius - 1.0;
+  if (!(g.obstacle_radius < max_obstacle)) {
+    if (auto obstacle = map.get("obstacle_radius")) {
+      obstacle->fail("expected obstacle_radius < spacing / 2 - formation_radius - 1 = " +
+                     io::format_number(max_obstacle) +
+                     " (so no obstacle overlaps a swarm's start)" + ", got " +
+                     io::format_number(g.obstacle_radius));
+    }
+    (spacing ? *spacing : (radius ? *radius : value))
+        .fail("the default obstacle_radius " + io::format_number(g.obstacle_radius) +
+              " needs spacing / 2 - formation_radius - 1 > " +
+              io::format_number(g.obstacle_radius) + ", got " + io::format_number(max_obstacle) +
+              "; give a larger spacing, a smaller formation_radius or a smaller obstacle_radius "
+              "(0 = no obstacles)");
+  }
+  return g;
+}
+
 GraphSpec read_graph(const Value& value) {
   const MapReader map(value, "a graph map");
   map.check_keys(kGraphKeys);
@@ -475,9 +533,24 @@ ScenarioSpec interpret(const Value& root) {
   if (auto apf = top.get("apf")) read_apf(*apf, spec.apf);
   if (auto kinds = top.get("kinds")) spec.kinds = read_kinds(*kinds);
 
-  const Value agents = top.require("agents", "agents: a non-empty list of agents");
-  const std::vector<Value> items = io::read_list(agents, "agents");
-  if (items.empty()) agents.fail("expected a non-empty list of agents, got an empty list");
+  if (auto generate = top.get("generate")) spec.generate = read_generate(*generate, spec.kinds);
+
+  // With generated swarms the list may be empty or missing; without, there must be an agent.
+  const bool generated = spec.generate.swarms > 0;
+  std::vector<Value> items;
+  if (auto agents = top.get("agents"); agents || !generated) {
+    const Value list =
+        agents ? *agents
+               : top.require("agents",
+                             "agents: a non-empty list of agents (or 'generate: {swarms: N}' to "
+                             "generate swarms of them)");
+    items = io::read_list(list, "agents");
+    if (items.empty() && !generated) {
+      list.fail(
+          "expected a non-empty list of agents, got an empty list; or generate swarms of agents "
+          "with 'generate: {swarms: N}'");
+    }
+  }
   std::vector<AgentRefs> refs(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     AgentSpec agent = read_agent(items[i], spec.kinds, refs[i]);
@@ -511,8 +584,7 @@ ScenarioSpec interpret(const Value& root) {
   if (auto output = top.get("output")) {
     const MapReader map(*output, "an output map");
     map.check_keys(kOutputKeys);
-    if (auto every = map.get("trajectory_every"))
-      spec.output.trajectory_every = io::read_int(*every, 1);
+    read_field(map, "trajectory_every", spec.output.trajectory_every, 1);
   }
   if (auto expect = top.get("expect")) spec.expect = read_expect(*expect);
   return spec;
@@ -544,8 +616,10 @@ ScenarioSpec load_scenario_text(const std::string& text, const std::string& sour
                         "YAML syntax error: " + e.msg);
   }
   if (root.IsNull()) {
-    throw ScenarioError({source, 0, 0, ""},
-                        "the scenario is empty; expected a map with at least 'name' and 'agents'");
+    throw ScenarioError(
+        {source, 0, 0, ""},
+        "the scenario is empty; expected a map with at least 'name' and 'agents' (or "
+        "'generate')");
   }
   if (!root.IsMap()) {
     throw ScenarioError(

@@ -140,6 +140,10 @@ inline void read_field(const MapReader& map, std::string_view key, double& out,
                        const Range& range = kAnyNumber) {
   if (auto v = map.get(key)) out = read_number(*v, range);
 }
+// Integers >= `min` (counts, steps).
+inline void read_field(const MapReader& map, std::string_view key, int& out, int min) {
+  if (auto v = map.get(key)) out = read_int(*v, min);
+}
 inline void read_field(const MapReader& map, std::string_view key, bool& out) {
   if (auto v = map.get(key)) out = read_bool(*v);
 }

@@ -595,6 +595,162 @@ TEST(ScenarioResolvedYaml, RoundTripsExactly) {
   EXPECT_EQ(second.source, "resolved.yaml");
 }
 
+// A scenario of generated swarms only; `lines` are the keys of `generate:` after `swarms: 2`.
+std::string generated(const std::string& lines = "") {
+  return "name: gen\n"
+         "kinds:\n"
+         "  ugv: {radius: 0.3}\n"
+         "generate:\n"
+         "  swarms: 2\n" +
+         lines + "\n";
+}
+
+TEST(ScenarioGenerate, DefaultsWhenAbsent) {
+  const GenerateSpec g = load(kMinimal).generate;
+  EXPECT_EQ(g.swarms, 0);
+  EXPECT_EQ(g.leaders, 4);
+  EXPECT_EQ(g.followers, 5);
+  EXPECT_EQ(g.spacing, 12.0);
+  EXPECT_EQ(g.formation_radius, 2.5);
+  EXPECT_EQ(g.obstacle_radius, 0.6);
+  EXPECT_EQ(g.speed, 0.3);
+  EXPECT_EQ(g.amplitude, 1.0);
+  EXPECT_EQ(g.frequency, 0.05);
+  EXPECT_EQ(g.kind, "");
+}
+
+TEST(ScenarioGenerate, ReadsEveryKey) {
+  const ScenarioSpec spec =
+      load(generated("  leaders: 6\n"
+                     "  followers: 0\n"
+                     "  spacing: 20\n"
+                     "  formation_radius: 4\n"
+                     "  obstacle_radius: 0\n"
+                     "  speed: 0\n"
+                     "  amplitude: 0.5\n"
+                     "  frequency: 0.2\n"
+                     "  kind: ugv"));
+  EXPECT_TRUE(spec.agents.empty());
+  const GenerateSpec& g = spec.generate;
+  EXPECT_EQ(g.swarms, 2);
+  EXPECT_EQ(g.leaders, 6);
+  EXPECT_EQ(g.followers, 0);
+  EXPECT_EQ(g.spacing, 20.0);
+  EXPECT_EQ(g.formation_radius, 4.0);
+  EXPECT_EQ(g.obstacle_radius, 0.0);
+  EXPECT_EQ(g.speed, 0.0);
+  EXPECT_EQ(g.amplitude, 0.5);
+  EXPECT_EQ(g.frequency, 0.2);
+  EXPECT_EQ(g.kind, "ugv");
+  // Other keys keep their defaults; file agents come as written.
+  EXPECT_EQ(load(generated("  followers: 1")).generate.leaders, 4);
+  EXPECT_EQ(load(kMinimal + "generate: {swarms: 1}\n").agents.size(), 1u);
+}
+
+TEST(ScenarioGenerate, RangeErrors) {
+  expect_error_at("name: t\ngenerate:\n  swarms: -1\n", "swarms: -1", "generate.swarms",
+                  "expected an integer >= 0, got -1");
+  expect_error_at(generated("  swarm: 3"), "swarm:", "generate.swarm", "did you mean 'swarms'?");
+  expect_error_at("name: t\ngenerate:\n  swarms: 1.5\n", "swarms", "generate.swarms",
+                  "expected an integer >= 0");
+  expect_error_at(generated("  leaders: 1"), "leaders", "generate.leaders",
+                  "expected an integer >= 2, got 1");
+  expect_error_at(generated("  followers: -2"), "followers", "generate.followers",
+                  "expected an integer >= 0, got -2");
+  expect_error_at(generated("  formation_radius: 0"), "formation_radius",
+                  "generate.formation_radius", "expected a number > 0, got 0");
+  expect_error_at(generated("  obstacle_radius: -0.1"), "obstacle_radius",
+                  "generate.obstacle_radius", ">= 0");
+  expect_error_at(generated("  speed: -1"), "speed", "generate.speed", ">= 0");
+  expect_error_at(generated("  amplitude: .inf"), "amplitude", "generate.amplitude", "finite");
+  expect_error_at(generated("  frequency: .nan"), "frequency", "generate.frequency", "finite");
+  expect_error_at(generated("  kind: ugb"), "kind: ugb", "generate.kind",
+                  "unknown kind 'ugb'; did you mean 'ugv'?");
+  // spacing > 2 * (formation_radius + 1), reported at spacing with the bound.
+  expect_error_at(generated("  formation_radius: 2\n  spacing: 6"), "spacing", "generate.spacing",
+                  "expected spacing > 2 * (formation_radius + 1) = 6, got 6");
+  // With the default spacing (12) the culprit is formation_radius.
+  expect_error_at(generated("  formation_radius: 5"), "formation_radius",
+                  "generate.formation_radius", "formation_radius < spacing / 2 - 1 = 5");
+  // obstacle_radius < spacing / 2 - formation_radius - 1 = 10 / 2 - 2 - 1 = 2.
+  expect_error_at(generated("  spacing: 10\n  formation_radius: 2\n  obstacle_radius: 2"),
+                  "obstacle_radius", "generate.obstacle_radius",
+                  "expected obstacle_radius < spacing / 2 - formation_radius - 1 = 2");
+  // The default obstacle_radius (0.6) no longer fits: reported at spacing.
+  expect_error_at(generated("  spacing: 7.2\n  formation_radius: 2.5"), "spacing",
+                  "generate.spacing", "the default obstacle_radius 0.6");
+  // obstacle_radius 0 (no obstacles) fits any valid spacing.
+  EXPECT_EQ(load(generated("  spacing: 7.2\n  obstacle_radius: 0")).generate.spacing, 7.2);
+}
+
+TEST(ScenarioGenerate, AgentsMayBeEmptyOnlyWithSwarms) {
+  EXPECT_TRUE(load("name: t\ngenerate: {swarms: 1}\n").agents.empty());
+  EXPECT_TRUE(load("name: t\nagents: []\ngenerate: {swarms: 1}\n").agents.empty());
+  expect_error_at("name: t\nagents: []\ngenerate: {swarms: 0}\n", "agents", "agents",
+                  "non-empty list of agents, got an empty list; or generate");
+  const ScenarioError missing = load_error("name: t\ngenerate: {leaders: 3}\n");
+  EXPECT_EQ(missing.where().line, 1);
+  EXPECT_TRUE(contains(missing.message(), "missing key 'agents'")) << missing.what();
+  EXPECT_TRUE(contains(missing.message(), "generate: {swarms: N}")) << missing.what();
+  // An agents list that is there is still checked.
+  expect_error_at("name: t\nagents: {}\ngenerate: {swarms: 1}\n", "agents", "agents",
+                  "expected a list of agents");
+}
+
+TEST(ScenarioGenerate, Override) {
+  const ScenarioSpec spec = load(kMinimal, {parse_override("generate.swarms=1000")});
+  EXPECT_EQ(spec.generate.swarms, 1000);
+  EXPECT_EQ(spec.generate.leaders, 4);
+  const ScenarioSpec only = load("name: t\nagents: []\n", {parse_override("generate.swarms=3"),
+                                                           parse_override("generate.spacing=30")});
+  EXPECT_EQ(only.generate.swarms, 3);
+  EXPECT_EQ(only.generate.spacing, 30.0);
+  const ScenarioSpec replaced =
+      load(generated("  leaders: 3"), {parse_override("generate.leaders=8")});
+  EXPECT_EQ(replaced.generate.leaders, 8);
+  EXPECT_EQ(replaced.generate.swarms, 2);
+  const ScenarioError e = load_error(kMinimal, {parse_override("generate.swarms=-1")});
+  EXPECT_EQ(e.where().file, "--set generate.swarms=-1");
+  EXPECT_EQ(e.where().key, "generate.swarms");
+  EXPECT_TRUE(contains(e.message(), "integer >= 0")) << e.what();
+}
+
+TEST(ScenarioGenerate, RoundTrips) {
+  const std::string text = generated(
+      "  leaders: 3\n"
+      "  followers: 7\n"
+      "  spacing: 15.5\n"
+      "  formation_radius: 0.30000000000000004\n"
+      "  obstacle_radius: 1.25\n"
+      "  speed: 0.7\n"
+      "  amplitude: 2\n"
+      "  frequency: 1e-3\n"
+      "  kind: ugv");
+  const ScenarioSpec first = load(text);
+  const std::string yaml = to_resolved_yaml(first);
+  EXPECT_TRUE(contains(yaml, "generate:\n  swarms: 2\n  leaders: 3\n")) << yaml;
+  const ScenarioSpec second = load_scenario_text(yaml, "resolved.yaml");
+  EXPECT_EQ(to_resolved_yaml(second), yaml);
+  const GenerateSpec& a = first.generate;
+  const GenerateSpec& b = second.generate;
+  EXPECT_EQ(b.swarms, a.swarms);
+  EXPECT_EQ(b.leaders, a.leaders);
+  EXPECT_EQ(b.followers, a.followers);
+  EXPECT_EQ(b.spacing, a.spacing);
+  EXPECT_EQ(b.formation_radius, 0.1 + 0.2);
+  EXPECT_EQ(b.obstacle_radius, a.obstacle_radius);
+  EXPECT_EQ(b.speed, a.speed);
+  EXPECT_EQ(b.amplitude, a.amplitude);
+  EXPECT_EQ(b.frequency, 1e-3);
+  EXPECT_EQ(b.kind, "ugv");
+  EXPECT_TRUE(second.agents.empty());
+  // Defaults are written out too, and an empty kind reads back as "".
+  const ScenarioSpec plain = load_scenario_text(to_resolved_yaml(load(kMinimal)), "r.yaml");
+  EXPECT_EQ(plain.generate.swarms, 0);
+  EXPECT_EQ(plain.generate.kind, "");
+  EXPECT_EQ(plain.generate.frequency, 0.05);
+}
+
 TEST(ScenarioLoad, FileAndUnknownName) {
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "cohort_scenario_loader_test.yaml";
