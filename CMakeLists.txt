@@ -22,6 +22,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
 
 # Warnings as errors on our own targets only; no fused multiply-add so results do not depend on
 # what the compiler chose to contract (determinism across builds and machines).
@@ -46,7 +47,7 @@ target_include_directories(cohort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
                                          $<INSTALL_INTERFACE:include>
                                   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cohort PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-                             PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:cohort_options>)
+                             PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX $<BUILD_INTERFACE:cohort_options>)
 set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                         POSITION_INDEPENDENT_CODE ON)
 

@@ -24,12 +24,21 @@ Vec3 coincident_direction(int self, int other) {
 
 }  // namespace
 
-AgentMemory initial_memory(const AgentParams& self) { return {self.gains.k_f, self.gains.k_c}; }
+const ControlProfile& default_profile() {
+  static const ControlProfile kDefault{};
+  return kDefault;
+}
+
+AgentMemory initial_memory(const AgentParams& self) {
+  return {self.profile->gains.k_f, self.profile->gains.k_c};
+}
 
 Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs) {
   Decision out;
   out.memory = memory;
-  const ControllerSpec& g = self.gains;
+  const ControllerSpec& g = self.profile->gains;
+  const ApfSpec& apf = self.profile->apf;
+  const double dt = self.profile->dt;
   const Vec3& p = obs.position;
 
   // Nominal command by control law.
@@ -39,17 +48,19 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
       // (7)/(15) then (9)
       out.xi = formation_error(p, self.offset, obs.inbox);
       nominal = consensus_control(out.xi, memory.k_f, g.gamma, g.switching, g.boundary_layer);
-      out.memory.k_f = adapt(memory.k_f, g.k_f, out.xi, g, self.dt);
+      out.memory.k_f = adapt(memory.k_f, g.k_f, out.xi, g, dt);
       break;
     case ControlLaw::kContainment:
       // (13)/(16) then (14)
       out.zeta = containment_error(p, obs.inbox);
       nominal = consensus_control(out.zeta, memory.k_c, g.mu, g.switching, g.boundary_layer);
-      out.memory.k_c = adapt(memory.k_c, g.k_c, out.zeta, g, self.dt);
+      out.memory.k_c = adapt(memory.k_c, g.k_c, out.zeta, g, dt);
       break;
     case ControlLaw::kPath:
       // (18): the velocity that lands on the prescribed path at t + dt.
-      nominal = (path_position(self.motion, self.origin, obs.t + self.dt) - p) / self.dt;
+      nominal = self.motion == nullptr
+                    ? (self.origin - p) / dt
+                    : (path_position(*self.motion, self.origin, obs.t + dt) - p) / dt;
       break;
     case ControlLaw::kGoal:
       nominal = self.has_goal ? (self.goal - p) * g.k_att : Vec3{};
@@ -60,12 +71,12 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
 
   // (26)-(27): repulsion from what the agent's own sensor sees. Path-driven agents follow their
   // prescription exactly and agents told to hold still hold still: neither avoids.
-  if (self.apf.enabled && self.control != ControlLaw::kPath && self.control != ControlLaw::kNone) {
+  if (apf.enabled && self.control != ControlLaw::kPath && self.control != ControlLaw::kNone) {
     Vec3 total;
     for (const SensedObstacle& o : obs.obstacles) {
       // (19) effective distance; grad d is the surface normal.
-      const double d = obstacle_effective_distance(o.distance, self.radius, self.apf.d_safe);
-      const ApfForce f = apf_force(d, o.normal, self.apf);
+      const double d = obstacle_effective_distance(o.distance, self.radius, apf.d_safe);
+      const ApfForce f = apf_force(d, o.normal, apf);
       total += f.force;
       out.apf_clamped += f.clamped ? 1 : 0;
     }
@@ -73,9 +84,9 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
       // (23) effective distance; grad d points from j to i.
       const Vec3 diff = p - a.position;
       const double dist = norm(diff);
-      const double d = agent_effective_distance(dist, self.radius, a.radius, self.apf.d_safe);
+      const double d = agent_effective_distance(dist, self.radius, a.radius, apf.d_safe);
       const Vec3 grad = dist > 0.0 ? diff / dist : coincident_direction(self.index, a.index);
-      const ApfForce f = apf_force(d, grad, self.apf);
+      const ApfForce f = apf_force(d, grad, apf);
       total += f.force;
       out.apf_clamped += f.clamped ? 1 : 0;
     }

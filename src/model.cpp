@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <map>
+#include <numbers>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
+#include "cohort/spatial/point_grid.hpp"
 #include "cohort/state.hpp"
 
 namespace cohort {
@@ -16,87 +17,85 @@ bool is_reference_law(ControlLaw law) {
   return law == ControlLaw::kPath || law == ControlLaw::kGoal || law == ControlLaw::kNone;
 }
 
-// A leader for containment: an agent with a body that does not itself seek containment.
-bool is_hull_leader(const AgentParams& a) {
-  return a.role != Role::kTarget && a.control != ControlLaw::kContainment;
-}
-
-AgentParams make_params(const ScenarioSpec& spec, const AgentSpec& a, int index) {
-  AgentParams p;
-  p.index = index;
-  p.role = a.role;
-  p.control = a.control;
-  p.radius = a.radius;
-  p.u_max = a.u_max;
-  p.sensor_range = a.sensor_range;
-  p.senses_obstacles = a.senses_obstacles;
-  p.senses_agents = a.senses_agents;
-  p.planar = a.planar;
-  p.dynamics = a.dynamics;
-  p.offset = a.offset;
-  p.motion = a.motion;
-  p.has_goal = a.goal.has_value();
-  p.goal = a.goal.value_or(Vec3{});
-  p.gains = spec.controller;
-  p.apf = spec.apf;
-  p.dt = spec.dt;
-  return p;
-}
-
-// The graph restricted to edges whose sender passes `keep`.
-Digraph filter_senders(const Digraph& g, const std::vector<AgentParams>& agents, auto keep) {
-  std::vector<std::pair<int, int>> edges;
-  for (int i = 0; i < g.nodes; ++i) {
-    for (int j : g.in_neighbours(i)) {
-      if (keep(agents[static_cast<std::size_t>(j)])) edges.emplace_back(i, j);
-    }
-  }
-  return make_digraph(g.nodes, edges);
-}
-
 std::string join_ids(const std::vector<std::string>& ids, const std::vector<int>& which) {
   std::string out;
-  for (int i : which) out += (out.empty() ? "" : ", ") + ids[static_cast<std::size_t>(i)];
+  const std::size_t shown = std::min<std::size_t>(which.size(), 10);
+  for (std::size_t k = 0; k < shown; ++k) {
+    if (!out.empty()) out.append(", ");
+    out.append(ids[static_cast<std::size_t>(which[k])]);
+  }
+  if (which.size() > shown) out.append(" and " + std::to_string(which.size() - shown) + " more");
   return out;
 }
 
-// Nearest upstream reference of formation agent i through formation agents (BFS over
-// in-neighbours, lowest index first at equal depth); -1 when none.
-int find_reference(const Digraph& g, const std::vector<AgentParams>& agents, int i) {
-  std::vector<bool> seen(static_cast<std::size_t>(g.nodes), false);
-  std::deque<int> queue{i};
-  seen[static_cast<std::size_t>(i)] = true;
-  while (!queue.empty()) {
-    const int v = queue.front();
-    queue.pop_front();
-    for (int j : g.in_neighbours(v)) {
-      const auto uj = static_cast<std::size_t>(j);
-      if (seen[uj]) continue;
-      seen[uj] = true;
-      if (is_reference_law(agents[uj].control)) return j;
-      if (agents[uj].control == ControlLaw::kFormation) queue.push_back(j);
+// Breadth-first search over in-neighbours from one start, with a visit stamp per node so that
+// repeated searches cost only what they visit (no O(N) reset per search).
+class UpstreamSearch {
+ public:
+  explicit UpstreamSearch(int nodes) : stamp_(static_cast<std::size_t>(nodes), 0) {}
+
+  // Visits the nodes upstream of `start`: calls classify(j), which returns true to expand j
+  // (continue through it) and false to stop there. Nodes are visited once, nearest first, lowest
+  // index first at equal depth.
+  template <class Classify>
+  void run(const Digraph& g, int start, Classify&& classify) {
+    ++current_;
+    queue_.clear();
+    queue_.push_back(start);
+    stamp_[static_cast<std::size_t>(start)] = current_;
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      for (int j : g.in_neighbours(queue_[head])) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (stamp_[uj] == current_) continue;
+        stamp_[uj] = current_;
+        if (classify(j)) queue_.push_back(j);
+      }
     }
   }
-  return -1;
+
+ private:
+  std::vector<std::uint32_t> stamp_;
+  std::vector<int> queue_;
+  std::uint32_t current_ = 0;
+};
+
+// Leaders reaching each containment follower through followers; targets do not count (16).
+void upstream_leaders(const Model& m, const Digraph& g, std::vector<int>& offsets,
+                      std::vector<int>& leaders) {
+  offsets.assign(static_cast<std::size_t>(m.agent_count) + 1, 0);
+  leaders.clear();
+  UpstreamSearch search(m.agent_count);
+  for (int f = 0; f < m.agent_count; ++f) {
+    const auto uf = static_cast<std::size_t>(f);
+    offsets[uf] = static_cast<int>(leaders.size());
+    if (m.agents[uf].control != ControlLaw::kContainment) continue;
+    const std::size_t first = leaders.size();
+    search.run(g, f, [&](int j) {
+      const AgentParams& a = m.agents[static_cast<std::size_t>(j)];
+      if (a.role == Role::kTarget) return false;
+      if (a.control == ControlLaw::kContainment) return true;
+      leaders.push_back(j);
+      return false;
+    });
+    std::sort(leaders.begin() + static_cast<std::ptrdiff_t>(first), leaders.end());
+  }
+  offsets[static_cast<std::size_t>(m.agent_count)] = static_cast<int>(leaders.size());
 }
 
-void check_assumptions(Model& m) {
-  const Digraph g = communication_graph(m, m.start_position);
+void check_assumptions(Model& m, const Digraph& g) {
   const auto allowed = [&](const std::string& name) {
     const auto& allow = m.spec.graph.allow;
     return std::find(allow.begin(), allow.end(), name) != allow.end();
   };
-
-  std::vector<int> formation, containment, roots, leaders;
+  std::vector<int> formation, containment, roots;
   for (const AgentParams& a : m.agents) {
     if (a.control == ControlLaw::kFormation) formation.push_back(a.index);
     if (a.control == ControlLaw::kContainment) containment.push_back(a.index);
     if (is_reference_law(a.control)) roots.push_back(a.index);
-    if (is_hull_leader(a)) leaders.push_back(a.index);
   }
 
   // Assumption 2: information from a reference reaches every formation agent, through agents
-  // whose messages enter (7)/(15).
+  // whose messages enter (7)/(15) (containment followers' do not).
   AssumptionCheck tree{"spanning_tree",
                        "Assumption 2: a directed spanning tree rooted at the leader or virtual "
                        "target reaches every formation agent",
@@ -106,21 +105,38 @@ void check_assumptions(Model& m) {
                        "",
                        {}};
   {
-    const Digraph fg = filter_senders(
-        g, m.agents, [](const AgentParams& a) { return a.control != ControlLaw::kContainment; });
-    const std::vector<bool> reached = reachable_from(fg, roots);
-    std::vector<int> unreached;
-    for (int i : formation) {
-      if (!reached[static_cast<std::size_t>(i)]) unreached.push_back(i);
+    std::vector<bool> reached(static_cast<std::size_t>(m.agent_count), false);
+    // Forward reachability from the roots over edges whose sender is not a containment agent.
+    std::vector<std::vector<int>> out(static_cast<std::size_t>(m.agent_count));
+    for (int i = 0; i < g.nodes; ++i) {
+      for (int j : g.in_neighbours(i)) {
+        if (m.agents[static_cast<std::size_t>(j)].control != ControlLaw::kContainment) {
+          out[static_cast<std::size_t>(j)].push_back(i);
+        }
+      }
     }
-    tree.holds = unreached.empty();
-    tree.offenders = unreached;
-    tree.detail = tree.holds ? std::to_string(formation.size()) +
-                                   " formation agents reached from " + join_ids(m.ids, roots)
-                             : "no path from a leader or target to " + join_ids(m.ids, unreached);
+    std::vector<int> queue(roots);
+    for (int r : roots) reached[static_cast<std::size_t>(r)] = true;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      for (int i : out[static_cast<std::size_t>(queue[head])]) {
+        if (!reached[static_cast<std::size_t>(i)]) {
+          reached[static_cast<std::size_t>(i)] = true;
+          queue.push_back(i);
+        }
+      }
+    }
+    for (int i : formation) {
+      if (!reached[static_cast<std::size_t>(i)]) tree.offenders.push_back(i);
+    }
+    tree.holds = tree.offenders.empty();
+    tree.detail =
+        tree.holds
+            ? std::to_string(formation.size()) + " formation agents reached from a leader or target"
+            : "no path from a leader or target to " + join_ids(m.ids, tree.offenders);
   }
 
-  // Assumption 4 (as SPEC reads it): every containment follower is reached from a leader.
+  // Assumption 4 (as SPEC reads it): a leader reaches every containment follower; Assumption 3:
+  // at least two leaders span each follower's hull.
   AssumptionCheck reach{"leader_reachable",
                         "Assumption 4: every follower receives, directly or through other "
                         "followers, the state of at least one leader",
@@ -129,7 +145,6 @@ void check_assumptions(Model& m) {
                         false,
                         "",
                         {}};
-  // Assumption 3: at least two leaders span each follower's hull.
   AssumptionCheck hull{"hull",
                        "Assumption 3: at least two leaders span each follower's hull",
                        !containment.empty(),
@@ -138,41 +153,20 @@ void check_assumptions(Model& m) {
                        "",
                        {}};
   {
-    const Digraph cg =
-        filter_senders(g, m.agents, [](const AgentParams& a) { return a.role != Role::kTarget; });
-    std::vector<int> unreached, thin;
+    std::vector<int> offsets, leaders;
+    upstream_leaders(m, g, offsets, leaders);
     for (int f : containment) {
-      // Leaders upstream of f: BFS over in-neighbours through followers.
-      int upstream = 0;
-      std::vector<bool> seen(static_cast<std::size_t>(cg.nodes), false);
-      std::deque<int> queue{f};
-      seen[static_cast<std::size_t>(f)] = true;
-      while (!queue.empty()) {
-        const int v = queue.front();
-        queue.pop_front();
-        for (int j : cg.in_neighbours(v)) {
-          const auto uj = static_cast<std::size_t>(j);
-          if (seen[uj]) continue;
-          seen[uj] = true;
-          if (is_hull_leader(m.agents[uj])) {
-            ++upstream;
-          } else {
-            queue.push_back(j);
-          }
-        }
-      }
-      if (upstream == 0) unreached.push_back(f);
-      if (upstream < 2) thin.push_back(f);
+      const int count =
+          offsets[static_cast<std::size_t>(f) + 1] - offsets[static_cast<std::size_t>(f)];
+      if (count == 0) reach.offenders.push_back(f);
+      if (count < 2) hull.offenders.push_back(f);
     }
-    reach.holds = unreached.empty();
-    reach.offenders = unreached;
-    hull.offenders = thin;
+    reach.holds = reach.offenders.empty();
     reach.detail = reach.holds ? std::to_string(containment.size()) + " followers reach a leader"
-                               : "no leader reaches " + join_ids(m.ids, unreached);
-    hull.holds = thin.empty();
+                               : "no leader reaches " + join_ids(m.ids, reach.offenders);
+    hull.holds = hull.offenders.empty();
     hull.detail = hull.holds ? "every follower hears two or more leaders"
-                             : "fewer than two leaders reach " + join_ids(m.ids, thin);
-    (void)leaders;
+                             : "fewer than two leaders reach " + join_ids(m.ids, hull.offenders);
   }
 
   for (AssumptionCheck* c : {&tree, &reach, &hull}) {
@@ -183,7 +177,7 @@ void check_assumptions(Model& m) {
   for (const AssumptionCheck& c : m.assumptions) {
     if (c.applies && !c.holds && !c.allowed) {
       // Point at the first agent that breaks it: that is where a `hears` link is missing.
-      SourceLocation where = m.spec.agents[static_cast<std::size_t>(c.offenders.front())].where;
+      SourceLocation where = m.where(c.offenders.front());
       where.key += ".hears";
       throw ScenarioError(where, c.statement + " fails: " + c.detail +
                                      ". Add `hears` links, or list '" + c.name +
@@ -192,7 +186,173 @@ void check_assumptions(Model& m) {
   }
 }
 
+void compute_references(Model& m, const Digraph& g) {
+  // Formation references p_k of (2): explicit, else the nearest upstream reference through
+  // formation agents.
+  std::map<std::string, int> index;
+  for (int i = 0; i < m.listed_count; ++i) index.emplace(m.ids[static_cast<std::size_t>(i)], i);
+  m.reference.assign(static_cast<std::size_t>(m.agent_count), -1);
+  UpstreamSearch search(m.agent_count);
+  for (int i = 0; i < m.agent_count; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (m.agents[ui].control != ControlLaw::kFormation) continue;
+    if (i < m.listed_count && !m.spec.agents[ui].reference.empty()) {
+      const AgentSpec& a = m.spec.agents[ui];
+      const auto it = index.find(a.reference);
+      if (it == index.end()) {
+        SourceLocation where = a.where;
+        where.key += ".reference";
+        throw ScenarioError(where, "'" + a.reference + "' is not an agent id");
+      }
+      m.reference[ui] = it->second;
+      continue;
+    }
+    int found = -1;
+    search.run(g, i, [&](int j) {
+      if (found >= 0) return false;
+      const ControlLaw law = m.agents[static_cast<std::size_t>(j)].control;
+      if (is_reference_law(law)) {
+        found = j;
+        return false;
+      }
+      return law == ControlLaw::kFormation;
+    });
+    m.reference[ui] = found;
+  }
+}
+
+// Appends one agent's cold data; its AgentParams is pushed by the caller.
+void add_cold(Model& m, std::string id, std::uint16_t kind, const Vec3& start, double heading,
+              double goal_tolerance, double comm_range) {
+  m.ids.push_back(std::move(id));
+  m.kind.push_back(kind);
+  m.start_position.push_back(start);
+  m.start_heading.push_back(heading);
+  m.goal_tolerance.push_back(goal_tolerance);
+  m.comm_range.push_back(comm_range);
+}
+
+// The swarms of `generate:` (spec.hpp GenerateSpec): appended after the listed agents.
+void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
+  const GenerateSpec& gen = m.spec.generate;
+  if (gen.swarms <= 0) return;
+  KindSpec kind;
+  std::uint16_t kind_index = 0;
+  for (std::size_t k = 0; k < m.spec.kinds.size(); ++k) {
+    if (m.spec.kinds[k].name == gen.kind) {
+      kind = m.spec.kinds[k];
+      kind_index = static_cast<std::uint16_t>(k + 1);
+    }
+  }
+  const DynamicsSpec* dynamics = &m.dynamics.back();  // reserved for the generated agents
+  const int per_swarm = 1 + gen.leaders + gen.followers;
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(gen.swarms))));
+  std::mt19937_64 rng(m.spec.seed ^ 0x5bd1e995ULL);
+  const auto jitter = [&](double half) { return (2.0 * uniform01(rng) - 1.0) * half; };
+  const double two_pi = 2.0 * std::numbers::pi;
+
+  PathSpec sinusoid;
+  sinusoid.type = PathType::kSinusoid;
+  sinusoid.speed = gen.speed;
+  sinusoid.amplitude = gen.amplitude;
+  sinusoid.frequency = gen.frequency;
+  const double target_speed = path_max_speed(sinusoid);
+
+  for (int s = 0; s < gen.swarms; ++s) {
+    const Vec3 center{(s % side) * gen.spacing, (s / side) * gen.spacing, 0.0};
+    const std::string prefix = "s" + std::to_string(s) + ".";
+    const int base = static_cast<int>(m.agents.size());
+
+    // The virtual target (18): a sinusoid along +x with a phase of its own.
+    sinusoid.phase = two_pi * uniform01(rng);
+    m.motions.push_back(sinusoid);
+    AgentParams t;
+    t.index = base;
+    t.role = Role::kTarget;
+    t.control = ControlLaw::kPath;
+    t.senses_obstacles = t.senses_agents = false;
+    t.radius = 0.1;
+    t.u_max = target_speed * 1.01 + 1e-9;
+    t.sensor_range = kind.sensor_range;
+    t.origin = center;
+    t.motion = &m.motions.back();
+    t.profile = &m.profiles.front();
+    m.agents.push_back(t);
+    add_cold(m, prefix + "T", 0, center, 0.0, 0.1, 0.0);
+
+    // Leaders on a regular polygon around the target, in a ring fed by the target at 0 and L/2.
+    for (int k = 0; k < gen.leaders; ++k) {
+      const double a = two_pi * k / gen.leaders;
+      AgentParams l;
+      l.index = base + 1 + k;
+      l.role = Role::kLeader;
+      l.control = ControlLaw::kFormation;
+      l.senses_obstacles = kind.senses_obstacles;
+      l.senses_agents = kind.senses_agents;
+      l.planar = kind.planar;
+      l.radius = kind.radius;
+      l.u_max = kind.u_max;
+      l.sensor_range = kind.sensor_range;
+      l.offset = {gen.formation_radius * std::cos(a), gen.formation_radius * std::sin(a), 0.0};
+      l.profile = &m.profiles.front();
+      l.dynamics = dynamics;
+      const Vec3 start = center + l.offset + Vec3{jitter(0.3), jitter(0.3), 0.0};
+      l.origin = start;
+      m.agents.push_back(l);
+      add_cold(m, prefix + "L" + std::to_string(k), kind_index, start, 0.0, 0.1, 0.0);
+      if (k == 0 || k == gen.leaders / 2) edges.emplace_back(l.index, base);
+      edges.emplace_back(l.index, base + 1 + (k + gen.leaders - 1) % gen.leaders);
+    }
+
+    // Followers on a small ring inside; each hears three consecutive leaders (whose centroid is
+    // inside the polygon, away from its edges) and the previous follower.
+    for (int k = 0; k < gen.followers; ++k) {
+      const double a = two_pi * (k + 0.5) / std::max(1, gen.followers);
+      AgentParams f;
+      f.index = base + 1 + gen.leaders + k;
+      f.role = Role::kFollower;
+      f.control = ControlLaw::kContainment;
+      f.senses_obstacles = kind.senses_obstacles;
+      f.senses_agents = kind.senses_agents;
+      f.planar = kind.planar;
+      f.radius = kind.radius;
+      f.u_max = kind.u_max;
+      f.sensor_range = kind.sensor_range;
+      f.profile = &m.profiles.front();
+      f.dynamics = dynamics;
+      const double ring = 0.5 * gen.formation_radius;
+      const Vec3 start =
+          center + Vec3{ring * std::cos(a) + jitter(0.1), ring * std::sin(a) + jitter(0.1), 0.0};
+      f.origin = start;
+      m.agents.push_back(f);
+      add_cold(m, prefix + "F" + std::to_string(k), kind_index, start, 0.0, 0.1, 0.0);
+      for (int j = 0; j < std::min(3, gen.leaders); ++j) {
+        edges.emplace_back(f.index, base + 1 + (k + j) % gen.leaders);
+      }
+      if (k > 0) edges.emplace_back(f.index, f.index - 1);
+    }
+    (void)per_swarm;
+
+    // One cylinder per lattice cell, ahead of the swarm in its lane.
+    if (gen.obstacle_radius > 0.0) {
+      ObstacleSpec o;
+      o.shape = ObstacleShape::kCylinder;
+      o.radius = gen.obstacle_radius;
+      o.center = center + Vec3{0.5 * gen.spacing, jitter(1.5), 0.0};
+      m.obstacle_geometry.push_back(make_geometry(o));
+      m.obstacle_ids.push_back(prefix + "O");
+      m.obstacle_start.push_back(o.center);
+      m.obstacle_motion.push_back(o.motion);
+    }
+  }
+}
+
 }  // namespace
+
+SourceLocation Model::where(int i) const {
+  if (i < listed_count) return spec.agents[static_cast<std::size_t>(i)].where;
+  return {spec.source, 0, 0, "generate (agent " + ids[static_cast<std::size_t>(i)] + ")"};
+}
 
 std::vector<Vec3> draw_starts(const ScenarioSpec& spec) {
   std::mt19937_64 rng(spec.seed);
@@ -246,39 +406,155 @@ std::vector<Vec3> draw_starts(const ScenarioSpec& spec) {
   return starts;
 }
 
-Digraph communication_graph(const Model& model, const std::vector<Vec3>& positions) {
-  std::vector<std::pair<int, int>> edges;
-  for (int i = 0; i < model.agent_count; ++i) {
-    for (int j : model.fixed_graph.in_neighbours(i)) edges.emplace_back(i, j);
-    const double range = model.comm_range[static_cast<std::size_t>(i)];
-    if (range <= 0.0) continue;
-    for (int j = 0; j < model.agent_count; ++j) {
-      if (j != i && norm(positions[static_cast<std::size_t>(j)] -
-                         positions[static_cast<std::size_t>(i)]) <= range) {
-        edges.emplace_back(i, j);
+void communication_graph(const Model& model, std::span<const Vec3> positions, const PointGrid* grid,
+                         Digraph& out) {
+  // Fixed edges plus, for every agent i with comm_range > 0, every agent within that range
+  // (the receiver's range): CSR built in one pass, in ascending sender order per receiver.
+  const int n = model.agent_count;
+  out.nodes = n;
+  out.offsets.resize(static_cast<std::size_t>(n) + 1);
+  out.sources.clear();
+  for (int i = 0; i < n; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    out.offsets[ui] = static_cast<int>(out.sources.size());
+    const std::size_t first = out.sources.size();
+    for (int j : model.fixed_graph.in_neighbours(i)) out.sources.push_back(j);
+    const double range = model.comm_range[ui];
+    if (range > 0.0) {
+      const auto add = [&](int j) {
+        if (j != i) out.sources.push_back(j);
+      };
+      if (grid != nullptr) {
+        grid->for_each_within(positions[ui], range, add);
+      } else {
+        // The all-pairs search, with the grid's own test (|d|^2 <= r^2) so both agree exactly.
+        for (int j = 0; j < n; ++j) {
+          if (norm_squared(positions[static_cast<std::size_t>(j)] - positions[ui]) <=
+              range * range) {
+            add(j);
+          }
+        }
       }
+      std::sort(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end());
+      out.sources.erase(
+          std::unique(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end()),
+          out.sources.end());
     }
   }
-  return make_digraph(model.agent_count, edges);
+  out.offsets[static_cast<std::size_t>(n)] = static_cast<int>(out.sources.size());
+}
+
+Digraph communication_graph(const Model& model, const std::vector<Vec3>& positions) {
+  PointGrid grid;
+  if (model.has_range_links) grid.build(positions, std::max(model.max_sensor_range, 1e-3));
+  Digraph g;
+  communication_graph(model, positions, &grid, g);
+  return g;
 }
 
 Model compile(ScenarioSpec spec) {
   Model m;
-  m.agent_count = static_cast<int>(spec.agents.size());
-  if (m.agent_count == 0) {
-    throw ScenarioError({spec.source, 0, 0, "agents"},
-                        "the scenario has no agents; add at least one");
+  m.spec = std::move(spec);
+  const ScenarioSpec& s = m.spec;
+  const std::size_t listed = s.agents.size();
+  const std::size_t generated =
+      s.generate.swarms > 0
+          ? static_cast<std::size_t>(s.generate.swarms) *
+                static_cast<std::size_t>(1 + s.generate.leaders + s.generate.followers)
+          : 0;
+  if (listed + generated == 0) {
+    throw ScenarioError({s.source, 0, 0, "agents"},
+                        "the scenario has no agents; list some under `agents` or set "
+                        "generate.swarms");
   }
+  m.listed_count = static_cast<int>(listed);
+
+  // Shared tables first, sized once: the agents point into them.
+  m.profiles.push_back({s.controller, s.apf, s.dt});
+  m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
+  m.dynamics.reserve(listed + 1);
+  for (const AgentSpec& a : s.agents) m.dynamics.push_back(a.dynamics);
+  {
+    DynamicsSpec generated_dynamics;
+    for (const KindSpec& k : s.kinds) {
+      if (k.name == s.generate.kind) generated_dynamics = k.dynamics;
+    }
+    m.dynamics.push_back(generated_dynamics);
+  }
+  m.kind_names.push_back("");
+  for (const KindSpec& k : s.kinds) m.kind_names.push_back(k.name);
+
+  m.agents.reserve(listed + generated);
+  const std::vector<Vec3> listed_starts = draw_starts(s);
   std::map<std::string, int> index;
-  for (int i = 0; i < m.agent_count; ++i) {
-    const AgentSpec& a = spec.agents[static_cast<std::size_t>(i)];
-    if (!index.emplace(a.id, i).second) {
+  for (std::size_t i = 0; i < listed; ++i) {
+    const AgentSpec& a = s.agents[i];
+    if (!index.emplace(a.id, static_cast<int>(i)).second) {
       throw ScenarioError(a.where, "duplicate agent id '" + a.id + "'; ids must be unique");
     }
-    m.ids.push_back(a.id);
-    m.agents.push_back(make_params(spec, a, i));
-    m.comm_range.push_back(a.comm_range);
-    m.has_range_links = m.has_range_links || a.comm_range > 0.0;
+    AgentParams p;
+    p.index = static_cast<int>(i);
+    p.role = a.role;
+    p.control = a.control;
+    p.senses_obstacles = a.senses_obstacles;
+    p.senses_agents = a.senses_agents;
+    p.planar = a.planar;
+    p.has_goal = a.goal.has_value();
+    p.radius = a.radius;
+    p.u_max = a.u_max;
+    p.sensor_range = a.sensor_range;
+    p.offset = a.offset;
+    p.origin = listed_starts[i];
+    p.goal = a.goal.value_or(Vec3{});
+    p.profile = &m.profiles.front();
+    p.dynamics = &m.dynamics[i];
+    if (a.control == ControlLaw::kPath) {
+      // Paths must be within the agent's speed bound (1), or the agent cannot follow them.
+      const double needed = path_max_speed(a.motion);
+      if (needed > a.u_max * (1.0 + 1e-12)) {
+        SourceLocation where = a.where;
+        where.key += ".motion";
+        throw ScenarioError(where, "the motion needs up to " + std::to_string(needed) +
+                                       " m/s but u_max is " + std::to_string(a.u_max) +
+                                       "; lower the speed or raise u_max");
+      }
+      m.motions.push_back(a.motion);
+      p.motion = &m.motions.back();
+    }
+    m.agents.push_back(p);
+    std::uint16_t kind = 0;
+    for (std::size_t k = 0; k < s.kinds.size(); ++k) {
+      if (s.kinds[k].name == a.kind) kind = static_cast<std::uint16_t>(k + 1);
+    }
+    add_cold(m, a.id, kind, listed_starts[i], a.heading, a.goal_tolerance, a.comm_range);
+  }
+
+  // Fixed links from `hears`, then the generated swarms with theirs.
+  std::vector<std::pair<int, int>> edges;
+  for (std::size_t i = 0; i < listed; ++i) {
+    const AgentSpec& a = s.agents[i];
+    for (const std::string& j : a.hears) {
+      const auto it = index.find(j);
+      if (it == index.end() || it->second == static_cast<int>(i)) {
+        SourceLocation where = a.where;
+        where.key += ".hears";
+        throw ScenarioError(where, "'" + j + "' is not another agent's id");
+      }
+      edges.emplace_back(static_cast<int>(i), it->second);
+    }
+  }
+  for (const ObstacleSpec& o : s.obstacles) {
+    m.obstacle_geometry.push_back(make_geometry(o));
+    m.obstacle_ids.push_back(o.id);
+    m.obstacle_start.push_back(o.center);
+    m.obstacle_motion.push_back(o.motion);
+    m.obstacles_move = m.obstacles_move || o.motion.type != PathType::kStatic;
+  }
+  generate_swarms(m, edges);
+  m.agent_count = static_cast<int>(m.agents.size());
+  m.fixed_graph = make_digraph(m.agent_count, edges);
+
+  for (const AgentParams& a : m.agents) {
     switch (a.role) {
       case Role::kTarget:
         ++m.targets;
@@ -290,70 +566,20 @@ Model compile(ScenarioSpec spec) {
         ++m.followers;
         break;
     }
-    if (a.role != Role::kTarget) m.physical.push_back(i);
-  }
-
-  // Fixed links from `hears`.
-  std::vector<std::pair<int, int>> edges;
-  for (int i = 0; i < m.agent_count; ++i) {
-    const AgentSpec& a = spec.agents[static_cast<std::size_t>(i)];
-    for (const std::string& j : a.hears) {
-      const auto it = index.find(j);
-      if (it == index.end() || it->second == i) {
-        SourceLocation where = a.where;
-        where.key += ".hears";
-        throw ScenarioError(where, "'" + j + "' is not another agent's id");
-      }
-      edges.emplace_back(i, it->second);
+    if (a.role != Role::kTarget) {
+      m.physical.push_back(a.index);
+      m.max_radius = std::max(m.max_radius, a.radius);
     }
+    m.max_sensor_range = std::max(m.max_sensor_range, a.sensor_range);
   }
-  m.fixed_graph = make_digraph(m.agent_count, edges);
+  for (double r : m.comm_range) m.has_range_links = m.has_range_links || r > 0.0;
 
-  // Paths must be within the agent's speed bound (1), or the agent cannot follow them.
-  for (const AgentParams& a : m.agents) {
-    if (a.control != ControlLaw::kPath) continue;
-    const double needed = path_max_speed(a.motion);
-    if (needed > a.u_max * (1.0 + 1e-12)) {
-      SourceLocation where = spec.agents[static_cast<std::size_t>(a.index)].where;
-      where.key += ".motion";
-      throw ScenarioError(where, "the motion needs up to " + std::to_string(needed) +
-                                     " m/s but u_max is " + std::to_string(a.u_max) +
-                                     "; lower the speed or raise u_max");
-    }
-  }
+  const Digraph initial = communication_graph(m, m.start_position);
+  check_assumptions(m, initial);
+  compute_references(m, initial);
+  upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);
 
-  m.spec = std::move(spec);
-  m.start_position = draw_starts(m.spec);
-  for (AgentParams& a : m.agents) a.origin = m.start_position[static_cast<std::size_t>(a.index)];
-
-  for (const ObstacleSpec& o : m.spec.obstacles) {
-    m.obstacle_geometry.push_back(make_geometry(o));
-    m.obstacle_ids.push_back(o.id);
-  }
-
-  check_assumptions(m);
-
-  // Formation references p_k of (2): explicit, else the nearest upstream reference.
-  m.reference.assign(static_cast<std::size_t>(m.agent_count), -1);
-  const Digraph initial_graph = communication_graph(m, m.start_position);
-  for (int i = 0; i < m.agent_count; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
-    if (m.agents[ui].control != ControlLaw::kFormation) continue;
-    const AgentSpec& a = m.spec.agents[ui];
-    if (!a.reference.empty()) {
-      const auto it = index.find(a.reference);
-      if (it == index.end()) {
-        SourceLocation where = a.where;
-        where.key += ".reference";
-        throw ScenarioError(where, "'" + a.reference + "' is not an agent id");
-      }
-      m.reference[ui] = it->second;
-    } else {
-      m.reference[ui] = find_reference(initial_graph, m.agents, i);
-    }
-  }
-
-  m.steps = static_cast<int>(std::llround(m.spec.duration / m.spec.dt));
+  m.steps = static_cast<int>(std::llround(s.duration / s.dt));
   return m;
 }
 

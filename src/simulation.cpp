@@ -1,9 +1,15 @@
 #include "cohort/simulation.hpp"
 
-#include <chrono>
+#include <omp.h>
 
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
 #include "cohort/dynamics/dynamics.hpp"
+#include "cohort/geometry/hull.hpp"
 #include "cohort/geometry/shapes.hpp"
 
 namespace cohort {
@@ -13,6 +19,18 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Agents per block of measure(): partial sums are per block and added in block order, so the
+// totals do not depend on how many threads there are.
+constexpr int kChunk = 2048;
+
+// Below this many agents a step is too short to share: the threads would mostly wait.
+constexpr int kParallelAgents = 4096;
+
+const DynamicsSpec& single_integrator() {
+  static const DynamicsSpec kSingle{};
+  return kSingle;
 }
 
 Message message_of(const Model& model, const State& state, int j) {
@@ -30,119 +48,393 @@ Message message_of(const Model& model, const State& state, int j) {
   return m;
 }
 
+void sort_unique(std::vector<int>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
 }  // namespace
 
-Simulation::Simulation(const Model& model) : model_(model), state_(initial_state(model)) {
+struct Simulation::Scratch {
+  std::vector<Message> inbox;
+  std::vector<SensedObstacle> obstacles;
+  std::vector<SensedAgent> agents;
+  std::vector<int> candidates;
+  std::vector<int> queue;
+  std::vector<Vec3> hull;
+};
+
+struct Simulation::ChunkTotals {
+  double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
+  int followers_inside = 0, apf_clamped = 0;
+  double min_obstacle = std::numeric_limits<double>::infinity();
+  double min_agent = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<int, int>> obstacle_violations, agent_violations, collisions;
+};
+
+Simulation::Simulation(const Model& model, SimulationOptions options)
+    : model_(model), options_(options), state_(initial_state(model)) {
+  threads_ = options.threads > 0 ? options.threads : omp_get_num_procs();
+  parallel_ = threads_ > 1 && model.agent_count >= kParallelAgents;
   const auto n = static_cast<std::size_t>(model.agent_count);
   decisions_.resize(n);
-  inbox_offsets_.resize(n + 1);
-  obstacle_offsets_.resize(n + 1);
-  agent_offsets_.resize(n + 1);
+  bad_state_.assign(n, 0);
+  scratch_.resize(static_cast<std::size_t>(threads_));
+  chunks_.resize((n + kChunk - 1) / kChunk);
+  // One cell covers the widest query: a sensor range, or a pair that can break (6).
+  cell_ = std::max(
+      {model.max_sensor_range, 2.0 * model.max_radius + 2.0 * model.spec.apf.d_safe, 1e-3});
+  obstacle_grid_.build(model.obstacle_geometry, state_.obstacle_center, cell_);
   observe();
+}
+
+Simulation::~Simulation() = default;
+
+const Digraph& Simulation::links() const {
+  return model_.has_range_links ? range_links_ : model_.fixed_graph;
+}
+
+Observation Simulation::observe_agent(int i, std::vector<Message>& inbox,
+                                      std::vector<SensedObstacle>& obstacles,
+                                      std::vector<SensedAgent>& agents) const {
+  std::vector<int> candidates;
+  return observe_into(i, inbox, obstacles, agents, candidates);
+}
+
+Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
+                                     std::vector<SensedObstacle>& obstacles,
+                                     std::vector<SensedAgent>& agents,
+                                     std::vector<int>& candidates) const {
+  const Model& m = model_;
+  const auto ui = static_cast<std::size_t>(i);
+  const AgentParams& a = m.agents[ui];
+  const Vec3& p = state_.position[ui];
+  const bool brute = options_.search == NeighbourSearch::kBrute;
+  const double range = a.sensor_range;
+
+  // Sense, obstacles: the signed surface distance and normal of those within range.
+  obstacles.clear();
+  if (a.senses_obstacles && !m.obstacle_geometry.empty()) {
+    const auto sense = [&](int q) {
+      const auto uq = static_cast<std::size_t>(q);
+      const SurfacePoint s =
+          surface_distance(m.obstacle_geometry[uq], state_.obstacle_center[uq], p);
+      if (s.distance <= range) obstacles.push_back({q, s.distance, s.normal});
+    };
+    if (brute) {
+      for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) sense(q);
+    } else {
+      candidates.clear();
+      obstacle_grid_.for_each_candidate(p, range, [&](int q) { candidates.push_back(q); });
+      sort_unique(candidates);
+      for (int q : candidates) sense(q);
+    }
+  }
+
+  // Sense, bodies: other agents with a body within range, in ascending index.
+  agents.clear();
+  if (a.senses_agents) {
+    const double r2 = range * range;
+    const auto sense = [&](int j) {
+      const auto uj = static_cast<std::size_t>(j);
+      if (j == i || m.agents[uj].role == Role::kTarget) return;
+      agents.push_back({j, state_.position[uj], m.agents[uj].radius});
+    };
+    if (brute) {
+      for (int j : m.physical) {
+        if (norm_squared(state_.position[static_cast<std::size_t>(j)] - p) <= r2) sense(j);
+      }
+    } else {
+      agent_grid_.for_each_within(p, range, sense);
+      std::sort(agents.begin(), agents.end(),
+                [](const SensedAgent& x, const SensedAgent& y) { return x.index < y.index; });
+    }
+  }
+
+  // Communicate: the state each in-neighbour published at t.
+  inbox.clear();
+  for (int j : links().in_neighbours(i)) inbox.push_back(message_of(m, state_, j));
+
+  Observation obs;
+  obs.t = state_.t;
+  obs.position = p;
+  obs.velocity = state_.velocity[ui];
+  obs.inbox = inbox;
+  obs.obstacles = obstacles;
+  obs.agents = agents;
+  return obs;
 }
 
 void Simulation::observe() {
   const Model& m = model_;
-  const auto n = static_cast<std::size_t>(m.agent_count);
+  const int n = m.agent_count;
+  const bool brute = options_.search == NeighbourSearch::kBrute;
 
-  // Sense: each agent's own sensor, obstacles and bodies within its range.
+  // Index: the grids the neighbour queries read, and the range links.
   auto t0 = Clock::now();
-  seen_obstacles_.clear();
-  seen_agents_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    const AgentParams& a = m.agents[i];
-    const Vec3& p = state_.position[i];
-    obstacle_offsets_[i] = static_cast<int>(seen_obstacles_.size());
-    agent_offsets_[i] = static_cast<int>(seen_agents_.size());
-    if (a.senses_obstacles) {
-      for (std::size_t q = 0; q < m.obstacle_geometry.size(); ++q) {
-        const SurfacePoint s =
-            surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q], p);
-        if (s.distance <= a.sensor_range) {
-          seen_obstacles_.push_back({static_cast<int>(q), s.distance, s.normal});
-        }
-      }
-    }
-    if (a.senses_agents) {
-      for (int j : m.physical) {
-        const auto uj = static_cast<std::size_t>(j);
-        if (uj == i) continue;
-        if (norm(state_.position[uj] - p) <= a.sensor_range) {
-          seen_agents_.push_back({j, state_.position[uj], m.agents[uj].radius});
-        }
-      }
-    }
+  if (!brute) {
+    agent_grid_.build(state_.position, cell_);
+    if (m.obstacles_move) obstacle_grid_.build(m.obstacle_geometry, state_.obstacle_center, cell_);
   }
-  obstacle_offsets_[n] = static_cast<int>(seen_obstacles_.size());
-  agent_offsets_[n] = static_cast<int>(seen_agents_.size());
-  profile_.sense += seconds_since(t0);
-
-  // Communicate: every agent publishes its state at t; i receives from its in-neighbours.
-  t0 = Clock::now();
-  links_ = m.has_range_links ? communication_graph(m, state_.position) : m.fixed_graph;
-  inbox_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    inbox_offsets_[i] = static_cast<int>(inbox_.size());
-    for (int j : links_.in_neighbours(static_cast<int>(i)))
-      inbox_.push_back(message_of(m, state_, j));
+  if (m.has_range_links) {
+    communication_graph(m, state_.position, brute ? nullptr : &agent_grid_, range_links_);
   }
-  inbox_offsets_[n] = static_cast<int>(inbox_.size());
-  profile_.communicate += seconds_since(t0);
+  profile_.index += seconds_since(t0);
 
-  // Decide: every agent from its own observation of the snapshot at t.
+  // Sense, communicate and decide, agent by agent from the snapshot at t.
   t0 = Clock::now();
-  for (std::size_t i = 0; i < n; ++i) {
-    Observation obs;
-    obs.t = state_.t;
-    obs.position = state_.position[i];
-    obs.velocity = state_.velocity[i];
-    const auto span_of = [](const auto& buffer, const std::vector<int>& offsets, std::size_t k) {
-      return std::span(buffer.data() + offsets[k], buffer.data() + offsets[k + 1]);
-    };
-    obs.inbox = span_of(inbox_, inbox_offsets_, i);
-    obs.obstacles = span_of(seen_obstacles_, obstacle_offsets_, i);
-    obs.agents = span_of(seen_agents_, agent_offsets_, i);
-    decisions_[i] = decide(m.agents[i], state_.memory[i], obs);
+#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_)
+  for (int i = 0; i < n; ++i) {
+    Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates);
+    const auto ui = static_cast<std::size_t>(i);
+    decisions_[ui] = decide(m.agents[ui], state_.memory[ui], obs);
   }
   profile_.decide += seconds_since(t0);
 
-  // Measure the objectives on the true state at t.
   t0 = Clock::now();
-  metrics_ = measure_step(m, state_, decisions_, links_, record_.safety);
-  record_.max_formation_error = std::max(record_.max_formation_error, metrics_.formation_error);
-  if (metrics_.formation_error > m.spec.metrics.settling_tolerance) {
-    record_.last_unsettled_t = state_.t;
-  }
-  record_.apf_clamped += metrics_.apf_clamped;
+  measure();
   profile_.measure += seconds_since(t0);
+}
+
+void Simulation::measure() {
+  const Model& m = model_;
+  const int n = m.agent_count;
+  const double d_safe = m.spec.apf.d_safe;
+  const bool brute = options_.search == NeighbourSearch::kBrute;
+  const int chunk_count = static_cast<int>(chunks_.size());
+
+#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_)
+  for (int c = 0; c < chunk_count; ++c) {
+    ChunkTotals& t = chunks_[static_cast<std::size_t>(c)];
+    Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
+    t.followers_inside = t.apf_clamped = 0;
+    t.min_obstacle = t.min_agent = std::numeric_limits<double>::infinity();
+    t.obstacle_violations.clear();
+    t.agent_violations.clear();
+    t.collisions.clear();
+    const int end = std::min(n, (c + 1) * kChunk);
+    for (int i = c * kChunk; i < end; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const AgentParams& a = m.agents[ui];
+      const Vec3& p = state_.position[ui];
+      const Decision& d = decisions_[ui];
+      t.xi_sq += norm_squared(d.xi);
+      t.zeta_sq += norm_squared(d.zeta);
+      t.apf_clamped += d.apf_clamped;
+
+      // (2): formation error against the reference each slot is defined from.
+      const int ref = m.reference[ui];
+      if (ref >= 0) {
+        t.formation_sq +=
+            norm_squared(p - state_.position[static_cast<std::size_t>(ref)] - a.offset);
+      }
+
+      // (4)/(12): distance to the hull of the leaders that reach the follower.
+      if (a.control == ControlLaw::kContainment) {
+        s.hull.clear();
+        if (m.has_range_links) {
+          s.candidates.clear();
+          leaders_reaching(m, links(), i, s.candidates, s.queue);
+          for (int k : s.candidates) s.hull.push_back(state_.position[static_cast<std::size_t>(k)]);
+        } else {
+          for (int k : m.upstream(i))
+            s.hull.push_back(state_.position[static_cast<std::size_t>(k)]);
+        }
+        if (!s.hull.empty()) {
+          const double h = distance_to_hull(p, s.hull);
+          t.containment_sq += h * h;
+          t.followers_inside += h <= kInsideTolerance ? 1 : 0;
+        }
+      }
+
+      if (a.role == Role::kTarget) continue;
+      // (5): every obstacle whose box comes within one cell; the rest are farther than a cell.
+      const auto obstacle_pair = [&](int q) {
+        const auto uq = static_cast<std::size_t>(q);
+        const double sd =
+            surface_distance(m.obstacle_geometry[uq], state_.obstacle_center[uq], p).distance;
+        const double margin = obstacle_effective_distance(sd, a.radius, d_safe);
+        t.min_obstacle = std::min(t.min_obstacle, margin);
+        if (margin < 0.0) t.obstacle_violations.emplace_back(i, q);
+        if (sd < a.radius) t.collisions.emplace_back(i, -1 - q);
+      };
+      if (brute) {
+        for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) obstacle_pair(q);
+      } else if (!m.obstacle_geometry.empty()) {
+        s.candidates.clear();
+        obstacle_grid_.for_each_candidate(p, cell_, [&](int q) { s.candidates.push_back(q); });
+        sort_unique(s.candidates);
+        for (int q : s.candidates) obstacle_pair(q);
+      }
+      // (6): every body within one cell (pairs farther apart cannot break it).
+      const auto agent_pair = [&](int j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (j == i || m.agents[uj].role == Role::kTarget) return;
+        const double dist = norm(p - state_.position[uj]);
+        const double margin = agent_effective_distance(dist, a.radius, m.agents[uj].radius, d_safe);
+        t.min_agent = std::min(t.min_agent, margin);
+        if (i < j && margin < 0.0) t.agent_violations.emplace_back(i, j);
+        if (i < j && dist < a.radius + m.agents[uj].radius) t.collisions.emplace_back(i, j);
+      };
+      if (brute) {
+        for (int j : m.physical) agent_pair(j);
+      } else {
+        agent_grid_.for_each_within(p, cell_, agent_pair);
+      }
+    }
+  }
+
+  // Add the blocks up in block order.
+  StepMetrics row;
+  row.t = state_.t;
+  double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
+  double min_obstacle = std::numeric_limits<double>::infinity();
+  double min_agent = min_obstacle;
+  SafetyRecord& safety = record_.safety;
+  for (const ChunkTotals& t : chunks_) {
+    formation_sq += t.formation_sq;
+    xi_sq += t.xi_sq;
+    zeta_sq += t.zeta_sq;
+    containment_sq += t.containment_sq;
+    row.followers_inside += t.followers_inside;
+    row.apf_clamped += t.apf_clamped;
+    min_obstacle = std::min(min_obstacle, t.min_obstacle);
+    min_agent = std::min(min_agent, t.min_agent);
+    safety.obstacle_violations.insert(t.obstacle_violations.begin(), t.obstacle_violations.end());
+    safety.agent_violations.insert(t.agent_violations.begin(), t.agent_violations.end());
+    safety.collisions.insert(t.collisions.begin(), t.collisions.end());
+  }
+  row.formation_error = std::sqrt(formation_sq);
+  row.xi_norm = std::sqrt(xi_sq);
+  row.zeta_norm = std::sqrt(zeta_sq);
+  row.containment_error = std::sqrt(containment_sq);
+
+  // The minima over all pairs. A pair outside one cell of each other has a margin above
+  // cell - (r_i + r_j + 2 d_safe); when nothing closer was found, search wider.
+  if (m.physical.size() >= 2) {
+    const double horizon = cell_ - 2.0 * m.max_radius - 2.0 * d_safe;
+    if (brute || min_agent <= horizon) {
+      row.min_agent_margin = min_agent;
+    } else {
+      row.min_agent_margin = exact_min_agent_margin(min_agent);
+    }
+  }
+  if (!m.obstacle_geometry.empty() && !m.physical.empty()) {
+    const double horizon = cell_ - m.max_radius - d_safe;
+    if (brute || min_obstacle <= horizon) {
+      row.min_obstacle_margin = min_obstacle;
+    } else {
+      row.min_obstacle_margin = exact_min_obstacle_margin(min_obstacle);
+    }
+  }
+  if (row.min_obstacle_margin) {
+    if (!safety.min_obstacle_margin || *row.min_obstacle_margin < *safety.min_obstacle_margin)
+      safety.min_obstacle_margin = row.min_obstacle_margin;
+  }
+  if (row.min_agent_margin) {
+    if (!safety.min_agent_margin || *row.min_agent_margin < *safety.min_agent_margin)
+      safety.min_agent_margin = row.min_agent_margin;
+  }
+
+  metrics_ = row;
+  record_.max_formation_error = std::max(record_.max_formation_error, row.formation_error);
+  if (row.formation_error > m.spec.metrics.settling_tolerance) record_.last_unsettled_t = state_.t;
+  record_.apf_clamped += row.apf_clamped;
+}
+
+double Simulation::exact_min_agent_margin(double at_most) const {
+  // Nearest body of each body by rings of cells, stopping once a ring cannot hold anything
+  // closer than the best so far. Only runs when no two bodies are within one cell.
+  const Model& m = model_;
+  const double d_safe = m.spec.apf.d_safe;
+  double best = at_most;
+  for (int i : m.physical) {
+    const auto ui = static_cast<std::size_t>(i);
+    const Vec3& p = state_.position[ui];
+    const double r_i = m.agents[ui].radius;
+    for (int ring = 0;; ++ring) {
+      // Anything in ring k is at least (k - 1) cells away.
+      const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size());
+      if (agent_effective_distance(nearest, r_i, m.max_radius, d_safe) >= best) break;
+      const bool inside = agent_grid_.for_each_in_ring(p, ring, [&](int j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (j == i || m.agents[uj].role == Role::kTarget) return;
+        best = std::min(best, agent_effective_distance(norm(p - state_.position[uj]), r_i,
+                                                       m.agents[uj].radius, d_safe));
+      });
+      if (!inside) break;
+    }
+  }
+  return best;
+}
+
+double Simulation::exact_min_obstacle_margin(double at_most) const {
+  // No body is within a cell of any obstacle: for each obstacle, search the agent grid outward
+  // from its box for the nearest body.
+  const Model& m = model_;
+  const double d_safe = m.spec.apf.d_safe;
+  double best = at_most;
+  for (std::size_t q = 0; q < m.obstacle_geometry.size(); ++q) {
+    double box[4];
+    obstacle_xy_bounds(m.obstacle_geometry[q], state_.obstacle_center[q], box);
+    const Vec3 center{0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.0};
+    const double reach = 0.5 * std::hypot(box[1] - box[0], box[3] - box[2]);
+    for (int ring = 0;; ++ring) {
+      const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size() - reach);
+      if (obstacle_effective_distance(nearest, m.max_radius, d_safe) >= best) break;
+      const bool inside = agent_grid_.for_each_in_ring(center, ring, [&](int j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (m.agents[uj].role == Role::kTarget) return;
+        const double sd =
+            surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q], state_.position[uj])
+                .distance;
+        best = std::min(best, obstacle_effective_distance(sd, m.agents[uj].radius, d_safe));
+      });
+      if (!inside) break;
+    }
+  }
+  return best;
 }
 
 void Simulation::step() {
   if (finished()) return;
   const Model& m = model_;
-  const auto n = static_cast<std::size_t>(m.agent_count);
+  const int n = m.agent_count;
 
   // Act: apply every decision taken at t, move obstacles, advance time.
   const auto t0 = Clock::now();
   const double dt = m.spec.dt;
-  for (std::size_t i = 0; i < n; ++i) {
-    const AgentParams& a = m.agents[i];
-    const BodyState next =
-        integrate(a.dynamics, a.u_max, a.planar,
-                  {state_.position[i], state_.velocity[i], state_.heading[i]}, decisions_[i].u, dt);
-    if (!is_finite(next.position) || !is_finite(next.velocity)) {
-      error_ = "agent " + m.ids[i] +
-               " reached a non-finite state at t = " + std::to_string(state_.t + dt) + " s";
-      return;
-    }
-    state_.position[i] = next.position;
-    state_.velocity[i] = next.velocity;
-    state_.heading[i] = next.heading;
-    state_.memory[i] = decisions_[i].memory;
+  bool any_bad = false;
+#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_) \
+    reduction(||                                                               \
+              : any_bad)
+  for (int i = 0; i < n; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const AgentParams& a = m.agents[ui];
+    const DynamicsSpec& dynamics = a.dynamics != nullptr ? *a.dynamics : single_integrator();
+    const BodyState next = integrate(dynamics, a.u_max, a.planar,
+                                     {state_.position[ui], state_.velocity[ui], state_.heading[ui]},
+                                     decisions_[ui].u, dt);
+    const bool bad = !is_finite(next.position) || !is_finite(next.velocity);
+    bad_state_[ui] = bad ? 1 : 0;
+    any_bad = any_bad || bad;
+    if (bad) continue;
+    state_.position[ui] = next.position;
+    state_.velocity[ui] = next.velocity;
+    state_.heading[ui] = next.heading;
+    state_.memory[ui] = decisions_[ui].memory;
+  }
+  if (any_bad) {
+    const auto first = std::find(bad_state_.begin(), bad_state_.end(), 1) - bad_state_.begin();
+    error_ = "agent " + m.ids[static_cast<std::size_t>(first)] +
+             " reached a non-finite state at t = " + std::to_string(state_.t + dt) + " s";
+    return;
   }
   for (std::size_t q = 0; q < state_.obstacle_center.size(); ++q) {
-    const ObstacleSpec& o = m.spec.obstacles[q];
-    state_.obstacle_center[q] = path_position(o.motion, o.center, state_.t + dt);
+    state_.obstacle_center[q] =
+        path_position(m.obstacle_motion[q], m.obstacle_start[q], state_.t + dt);
   }
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
@@ -157,8 +449,8 @@ bool Simulation::goals_reached() const {
   for (const AgentParams& a : model_.agents) {
     if (!a.has_goal || a.control != ControlLaw::kGoal) continue;
     any = true;
-    const double d = norm(state_.position[static_cast<std::size_t>(a.index)] - a.goal);
-    if (d > model_.spec.agents[static_cast<std::size_t>(a.index)].goal_tolerance) return false;
+    const auto ui = static_cast<std::size_t>(a.index);
+    if (norm(state_.position[ui] - a.goal) > model_.goal_tolerance[ui]) return false;
   }
   return any;
 }

@@ -13,14 +13,10 @@ State initial_state(const Model& model) {
   const auto n = static_cast<std::size_t>(model.agent_count);
   s.position = model.start_position;
   s.velocity.assign(n, Vec3{});
-  s.heading.resize(n);
+  s.heading = model.start_heading;
   s.memory.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    s.heading[i] = model.spec.agents[i].heading;
-    s.memory[i] = initial_memory(model.agents[i]);
-  }
-  s.obstacle_center.reserve(model.spec.obstacles.size());
-  for (const ObstacleSpec& o : model.spec.obstacles) s.obstacle_center.push_back(o.center);
+  for (std::size_t i = 0; i < n; ++i) s.memory[i] = initial_memory(model.agents[i]);
+  s.obstacle_center = model.obstacle_start;
   return s;
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <complex>
 #include <iomanip>
 #include <iostream>
@@ -18,6 +19,8 @@ std::string vec_text(const Vec3& v) {
 
 // Above this many agents the dense Laplacian spectrum is not printed (O(n^3)).
 constexpr int kSpectrumLimit = 60;
+// Above this many agents only the first are listed.
+constexpr int kAgentRows = 40;
 
 }  // namespace
 
@@ -35,24 +38,28 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
               << "kind" << std::setw(12) << "control" << std::setw(26) << "start" << std::setw(8)
               << "radius" << std::setw(7) << "u_max"
               << "hears\n";
-    for (int i = 0; i < m.agent_count; ++i) {
+    // Large generated scenarios: the first agents only.
+    const int shown = std::min(m.agent_count, kAgentRows);
+    for (int i = 0; i < shown; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      const AgentSpec& a = s.agents[ui];
+      const AgentParams& a = m.agents[ui];
       std::string hears;
       for (int j : m.fixed_graph.in_neighbours(i)) {
         if (!hears.empty()) hears.append(" ");
         hears.append(m.ids[static_cast<std::size_t>(j)]);
       }
-      if (a.comm_range > 0) {
+      if (m.comm_range[ui] > 0) {
         std::ostringstream range;
-        range << (hears.empty() ? "" : " ") << "+range " << a.comm_range << " m";
+        range << (hears.empty() ? "" : " ") << "+range " << m.comm_range[ui] << " m";
         hears.append(range.str());
       }
-      std::cout << std::setw(10) << a.id << std::setw(9) << to_string(a.role) << std::setw(10)
-                << (a.kind.empty() ? "-" : a.kind) << std::setw(12) << to_string(a.control)
+      const std::string& kind = m.kind_names[m.kind[ui]];
+      std::cout << std::setw(10) << m.ids[ui] << std::setw(9) << to_string(a.role) << std::setw(10)
+                << (kind.empty() ? "-" : kind) << std::setw(12) << to_string(a.control)
                 << std::setw(26) << vec_text(m.start_position[ui]) << std::setw(8) << a.radius
                 << std::setw(7) << a.u_max << (hears.empty() ? "-" : hears) << '\n';
     }
+    if (shown < m.agent_count) std::cout << "... and " << m.agent_count - shown << " more\n";
 
     const Digraph g = communication_graph(m, m.start_position);
     std::cout << "\ngraph at t = 0: " << g.edge_count() << " directed links"

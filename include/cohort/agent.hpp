@@ -12,26 +12,36 @@
 
 namespace cohort {
 
-// What agent i knows about itself; fixed for a run (built by compile() from the scenario).
-struct AgentParams {
-  int index = 0;  // position in the Model's agent arrays (also the message sender id)
-  Role role = Role::kFollower;
-  ControlLaw control = ControlLaw::kContainment;
-  double radius = 0.2;        // r_i, m
-  double u_max = 1.0;         // (1), m/s
-  double sensor_range = 2.0;  // m
-  bool senses_obstacles = true;
-  bool senses_agents = true;
-  bool planar = true;
-  DynamicsSpec dynamics;
-  Vec3 offset;      // h_i (2), m
-  Vec3 origin;      // start position (origin of `motion`), m
-  PathSpec motion;  // control path (18)
-  bool has_goal = false;
-  Vec3 goal;             // control goal, m
+// Gains and field shared by a group of agents (today: the whole scenario). One table in the
+// Model; each agent points at its entry, so the per-agent record stays small.
+struct ControlProfile {
   ControllerSpec gains;  // k_f, gamma, k_c, mu, switching, adaptive gains
   ApfSpec apf;           // (19)-(27)
   double dt = 0.01;      // control period, s
+};
+
+// The profile a default-constructed AgentParams points at (the scenario defaults).
+const ControlProfile& default_profile();
+
+// What agent i knows about itself; fixed for a run (built by compile() from the scenario).
+// Hot data of the step: 144 bytes; shared parts live behind the pointers.
+struct AgentParams {
+  std::int32_t index = 0;  // position in the Model's agent arrays (also the message sender id)
+  Role role = Role::kFollower;
+  ControlLaw control = ControlLaw::kContainment;
+  bool senses_obstacles = true;
+  bool senses_agents = true;
+  bool planar = true;
+  bool has_goal = false;
+  double radius = 0.2;                                 // r_i, m
+  double u_max = 1.0;                                  // (1), m/s
+  double sensor_range = 2.0;                           // m
+  Vec3 offset;                                         // h_i (2), m
+  Vec3 origin;                                         // start position (origin of `motion`), m
+  Vec3 goal;                                           // control goal, m
+  const ControlProfile* profile = &default_profile();  // never null
+  const PathSpec* motion = nullptr;                    // control path (18); null otherwise
+  const DynamicsSpec* dynamics = nullptr;              // null = single integrator (1)
 };
 
 // What agent j sends each step (and what agent i receives from it).

@@ -3,12 +3,15 @@
 // spec precomputed (per-agent parameters, the fixed graph in CSR, formation references, obstacle
 // geometry, the report's assumption checks). Every step takes `const Model&`.
 
+#include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "cohort/agent.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/graph/digraph.hpp"
+#include "cohort/spatial/point_grid.hpp"
 #include "cohort/spec.hpp"
 
 namespace cohort {
@@ -24,28 +27,68 @@ struct AssumptionCheck {
   std::vector<int> offenders;  // the agents that break it
 };
 
+// Move-only: the per-agent records point into the Model's own tables (profiles, motions,
+// dynamics), whose buffers a move keeps in place.
 struct Model {
-  ScenarioSpec spec;  // as loaded (the source of scenario.resolved.yaml)
+  Model() = default;
+  Model(Model&&) = default;
+  Model& operator=(Model&&) = default;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  ScenarioSpec spec;  // as loaded (the source of scenario.resolved.yaml); its `agents` are the
+                      // listed ones only, the generated ones exist in the arrays below
 
   int agent_count = 0;
-  std::vector<AgentParams> agents;   // [agent_count], everything agent i's decision needs
-  std::vector<std::string> ids;      // [agent_count] cold: names for output
-  std::vector<Vec3> start_position;  // [agent_count] m: as given, or drawn from start_region
-  std::vector<double> comm_range;    // [agent_count] m; 0 = fixed links only
-  bool has_range_links = false;      // some agent hears by range
-  Digraph fixed_graph;               // the `hears` edges: a_ij = 1
+  int listed_count = 0;  // agents [0, listed_count) come from spec.agents, the rest from generate
+
+  // Shared tables the per-agent records point into.
+  std::vector<ControlProfile> profiles;  // [1] gains, field, dt
+  std::vector<PathSpec> motions;         // prescribed motions of path agents
+  std::vector<DynamicsSpec> dynamics;    // one per listed agent + one for generated agents
+
+  // Hot: everything agent i's decision needs about itself.
+  std::vector<AgentParams> agents;  // [agent_count]
+
+  // Cold, per agent: names and set-up values for output and state initialisation.
+  std::vector<std::string> ids;         // [agent_count]
+  std::vector<std::uint16_t> kind;      // [agent_count] index into kind_names
+  std::vector<std::string> kind_names;  // [kinds + 1]; entry 0 is "" (no kind)
+  std::vector<Vec3> start_position;     // [agent_count] m: given, or drawn from the seed
+  std::vector<double> start_heading;    // [agent_count] rad
+  std::vector<double> goal_tolerance;   // [agent_count] m
+  std::vector<double> comm_range;       // [agent_count] m; 0 = fixed links only
+  bool has_range_links = false;         // some agent hears by range
+  Digraph fixed_graph;                  // the `hears` edges: a_ij = 1
 
   // For agents with control formation: the index of p_k in (2) (their leader or target), else -1.
   std::vector<int> reference;  // [agent_count]
-  std::vector<int> physical;   // indices of agents that have a body (role != target)
+  // Leaders whose state reaches each containment follower over the fixed graph, ascending (the
+  // hull of (4)/(12)); valid when !has_range_links (range links change it every step).
+  std::vector<int> upstream_offsets;  // [agent_count + 1]
+  std::vector<int> upstream_leaders;
+  std::vector<int> physical;  // indices of agents that have a body (role != target)
   int leaders = 0, followers = 0, targets = 0;
+  double max_sensor_range = 0.0;  // m, over all agents
+  double max_radius = 0.0;        // m, over bodies
 
   std::vector<ObstacleGeometry> obstacle_geometry;  // [obstacles]
   std::vector<std::string> obstacle_ids;            // [obstacles]
+  std::vector<Vec3> obstacle_start;                 // [obstacles] m
+  std::vector<PathSpec> obstacle_motion;            // [obstacles]
+  bool obstacles_move = false;
 
   std::vector<AssumptionCheck> assumptions;
 
   int steps = 0;  // duration / dt, rounded to nearest
+
+  // Where agent i was declared (its list entry, or the generate section).
+  SourceLocation where(int i) const;
+  std::span<const int> upstream(int follower) const {
+    const auto f = static_cast<std::size_t>(follower);
+    return {upstream_leaders.data() + upstream_offsets[f],
+            upstream_leaders.data() + upstream_offsets[f + 1]};
+  }
 };
 
 // Validates the scenario as a whole and builds the Model. Throws ScenarioError (naming the
@@ -53,13 +96,19 @@ struct Model {
 // u_max, or a report assumption fails that the scenario does not allow in graph.allow.
 Model compile(ScenarioSpec spec);
 
-// The graph of the links present when agents are at `positions`: the fixed edges plus, for every
-// agent i with comm_range > 0, every agent j within that range (receiver's range).
 // Draws the starts: given ones as they are; start regions uniformly, in agent order, from the
 // scenario's seed, redrawing a sample that overlaps an earlier agent (with 2 d_safe) or an
 // obstacle (with d_safe). Throws ScenarioError when a region has no room after 1000 draws.
 std::vector<Vec3> draw_starts(const ScenarioSpec& spec);
 
+// The graph of the links present when agents are at `positions`: the fixed edges plus, for every
+// agent i with comm_range > 0, every agent j within that range (receiver's range). In-neighbours
+// ascending.
 Digraph communication_graph(const Model& model, const std::vector<Vec3>& positions);
+
+// The same into `out`, reusing its buffers. With range links, `grid` must index `positions`
+// (any cell size), or be null for the all-pairs search.
+void communication_graph(const Model& model, std::span<const Vec3> positions, const PointGrid* grid,
+                         Digraph& out);
 
 }  // namespace cohort

@@ -1,7 +1,7 @@
 #pragma once
 // The simulator: one step is sense -> communicate -> decide -> act. Every agent decides from the
 // snapshot at t (its observation built from the state at t), then all commands are applied, so
-// the result cannot depend on the order agents are visited in.
+// the result cannot depend on the order agents are visited in, nor on the number of threads.
 
 #include <cstdint>
 #include <string>
@@ -11,13 +11,28 @@
 #include "cohort/graph/digraph.hpp"
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/model.hpp"
+#include "cohort/spatial/obstacle_grid.hpp"
+#include "cohort/spatial/point_grid.hpp"
 #include "cohort/state.hpp"
 
 namespace cohort {
 
+enum class NeighbourSearch : std::uint8_t {
+  kGrid,   // cell lists rebuilt every step: O(N) at constant density
+  kBrute,  // all pairs: O(N^2), for checks and for the benchmark's ratio
+};
+
+struct SimulationOptions {
+  int threads = 0;  // worker threads for the step; 0 = every core
+  NeighbourSearch search = NeighbourSearch::kGrid;
+};
+
 // Wall time spent in each phase, summed over steps, s.
 struct StepProfile {
-  double sense = 0, communicate = 0, decide = 0, act = 0, measure = 0;
+  double index = 0;    // rebuilding the spatial grids and the range links
+  double decide = 0;   // sense + communicate + decide, per agent, in parallel
+  double act = 0;      // integrating the dynamics
+  double measure = 0;  // the objectives and safety margins
   std::int64_t steps = 0;
 };
 
@@ -32,7 +47,10 @@ struct RunRecord {
 class Simulation {
  public:
   // The model must outlive the simulation.
-  explicit Simulation(const Model& model);
+  explicit Simulation(const Model& model, SimulationOptions options = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   // Advances one dt: applies the decisions taken at t, then observes, decides and measures at
   // t + dt. Does nothing once finished().
@@ -52,28 +70,47 @@ class Simulation {
   const StepMetrics& metrics() const { return metrics_; }                // measured at state().t
   const RunRecord& record() const { return record_; }
   const StepProfile& profile() const { return profile_; }
-  const Digraph& links() const { return links_; }  // the links in use at state().t
+  const Digraph& links() const;  // the links in use at state().t
+  int threads() const { return threads_; }
   bool goals_reached() const;
 
+  // What agent i observes at state().t, in the caller's buffers (the same inputs the step gives
+  // decide; for the distributed runtime and tests).
+  Observation observe_agent(int i, std::vector<Message>& inbox,
+                            std::vector<SensedObstacle>& obstacles,
+                            std::vector<SensedAgent>& agents) const;
+
  private:
-  void observe();  // sense, communicate, decide and measure at state_.t
+  struct Scratch;  // per-thread observation and measurement buffers
+  struct ChunkTotals;
+
+  void observe();  // index, sense, communicate, decide and measure at state_.t
+  Observation observe_into(int i, std::vector<Message>& inbox,
+                           std::vector<SensedObstacle>& obstacles, std::vector<SensedAgent>& agents,
+                           std::vector<int>& candidates) const;
+  void measure();
+  double exact_min_agent_margin(double at_most) const;
+  double exact_min_obstacle_margin(double at_most) const;
 
   const Model& model_;
+  SimulationOptions options_;
+  int threads_ = 1;
+  bool parallel_ = false;  // threads_ > 1 and enough agents to share
   State state_;
   std::vector<Decision> decisions_;  // [agents]
   StepMetrics metrics_;
   RunRecord record_;
   StepProfile profile_;
   std::string error_;
-  Digraph links_;
+  Digraph range_links_;  // fixed + range links at state_.t (used when the model has range links)
 
-  // Per-step scratch: observation buffers in CSR form, reused every step.
-  std::vector<Message> inbox_;                  // [sum of in-degrees]
-  std::vector<int> inbox_offsets_;              // [agents + 1]
-  std::vector<SensedObstacle> seen_obstacles_;  // [sum of sensed obstacles]
-  std::vector<int> obstacle_offsets_;           // [agents + 1]
-  std::vector<SensedAgent> seen_agents_;        // [sum of sensed agents]
-  std::vector<int> agent_offsets_;              // [agents + 1]
+  PointGrid agent_grid_;        // every agent, cells >= the widest query of the step
+  ObstacleGrid obstacle_grid_;  // rebuilt each step only when obstacles move
+  double cell_ = 1.0;           // m, the agent grid's minimum cell size
+
+  std::vector<Scratch> scratch_;         // [threads]
+  std::vector<ChunkTotals> chunks_;      // [ceil(agents / kChunk)] partial sums of measure()
+  std::vector<std::uint8_t> bad_state_;  // [agents] act(): 1 where the state turned non-finite
 };
 
 }  // namespace cohort

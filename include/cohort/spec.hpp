@@ -183,6 +183,25 @@ struct StopSpec {
   bool goals_reached = false;  // `goals_reached`: every agent with a goal is within tolerance
 };
 
+// A generated field of swarms, for runs at scale (`cohort bench`): `swarms` swarms on a square
+// lattice `spacing` apart, each a virtual target on a sinusoid (18) along +x, `leaders` leaders
+// in a regular polygon around it (15)+(9) and `followers` followers inside (16)+(14); one
+// cylinder obstacle at the centre of every lattice cell between swarms. The density of agents and
+// obstacles is the same for every `swarms`, so the work per agent stays constant as N grows.
+// YAML `generate:`; the generated agents come after those of `agents`.
+struct GenerateSpec {
+  int swarms = 0;                 // `swarms`, >= 0: 0 = generate nothing
+  int leaders = 4;                // `leaders`, >= 2: per swarm
+  int followers = 5;              // `followers`, >= 0: per swarm
+  double spacing = 12.0;          // `spacing`, m, > 2 * (formation_radius + 1)
+  double formation_radius = 2.5;  // `formation_radius`, m, > 0: leaders' circumradius
+  double obstacle_radius = 0.6;   // `obstacle_radius`, m, >= 0: 0 = no obstacles
+  double speed = 0.3;             // `speed`, m/s, >= 0: the targets' speed along +x
+  double amplitude = 1.0;         // `amplitude`, m, >= 0: the targets' sinusoid
+  double frequency = 0.05;        // `frequency`, Hz, >= 0
+  std::string kind;               // `kind`: kind of leaders and followers ("" = defaults)
+};
+
 struct ScenarioSpec {
   std::string name;         // `name`: [A-Za-z0-9_-]+, names the output folder
   std::string description;  // `description`: one line for `cohort list`
@@ -195,6 +214,7 @@ struct ScenarioSpec {
   std::vector<KindSpec> kinds;
   std::vector<AgentSpec> agents;
   std::vector<ObstacleSpec> obstacles;
+  GenerateSpec generate;
   GraphSpec graph;
   MetricsSpec metrics;
   OutputSpec output;

@@ -56,15 +56,14 @@ void RunWriter::record(const Simulation& sim) {
   if (s.step % model_.spec.output.trajectory_every == 0 || sim.finished()) {
     for (int i = 0; i < model_.agent_count; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      const AgentSpec& a = model_.spec.agents[ui];
       line_.clear();
       append_number(line_, s.t);
       line_ += ',';
-      line_ += a.id;
+      line_ += model_.ids[ui];
       line_ += ',';
-      line_ += to_string(a.role);
+      line_ += to_string(model_.agents[ui].role);
       line_ += ',';
-      line_ += a.kind;
+      line_ += model_.kind_names[model_.kind[ui]];
       for (const double v : {s.position[ui].x, s.position[ui].y, s.position[ui].z, s.velocity[ui].x,
                              s.velocity[ui].y, s.velocity[ui].z}) {
         line_ += ',';

@@ -114,7 +114,7 @@ Json summarize(const Simulation& sim, double wall_time_s) {
     if (!a.has_goal) continue;
     ++with_goal;
     const double d = norm(s.position[static_cast<std::size_t>(a.index)] - a.goal);
-    if (d <= m.spec.agents[static_cast<std::size_t>(a.index)].goal_tolerance) ++reached;
+    if (d <= m.goal_tolerance[static_cast<std::size_t>(a.index)]) ++reached;
     if (!worst || d > *worst) worst = d;
   }
   j["navigation"] = {{"agents_with_goal", with_goal},

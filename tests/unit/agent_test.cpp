@@ -11,17 +11,25 @@
 namespace cohort {
 namespace {
 
+// The gains every test agent points at; params() resets them to the tests' base values.
+ControlProfile& profile() {
+  static ControlProfile kProfile;
+  return kProfile;
+}
+
 AgentParams params(ControlLaw law) {
+  profile() = ControlProfile{};
   AgentParams p;
+  p.profile = &profile();
   p.index = 0;
   p.role = law == ControlLaw::kContainment ? Role::kFollower : Role::kLeader;
   p.control = law;
   p.u_max = 1.5;
   p.planar = false;
-  p.gains.k_f = 2;
-  p.gains.k_c = 2;
-  p.gains.gamma = 0.3;
-  p.gains.mu = 0.3;
+  profile().gains.k_f = 2;
+  profile().gains.k_c = 2;
+  profile().gains.gamma = 0.3;
+  profile().gains.mu = 0.3;
   return p;
 }
 
@@ -113,9 +121,9 @@ TEST(Decide, RepelledByWhatItSensesOnly) {
   p.has_goal = true;
   p.goal = {10, 0, 0};
   p.radius = 0.2;
-  p.apf.d_safe = 0.1;
-  p.apf.d_max = 1.0;
-  p.apf.k_rep = 0.5;
+  profile().apf.d_safe = 0.1;
+  profile().apf.d_max = 1.0;
+  profile().apf.k_rep = 0.5;
   // An obstacle surface 0.6 ahead: effective distance 0.3, pushes back along -x.
   const SensedObstacle ahead[] = {{0, 0.6, {-1, 0, 0}}};
   const Decision with = run(p, {0, 0, 0}, {}, ahead);
@@ -135,10 +143,12 @@ TEST(Decide, RepelledByWhatItSensesOnly) {
 
 TEST(Decide, PathAgentLandsOnItsPath) {
   AgentParams p = params(ControlLaw::kPath);
-  p.motion.type = PathType::kVelocity;
-  p.motion.velocity = {0.5, 0.25, 0};
+  PathSpec motion;
+  motion.type = PathType::kVelocity;
+  motion.velocity = {0.5, 0.25, 0};
+  p.motion = &motion;
   p.origin = {1, 1, 0};
-  p.dt = 0.1;
+  profile().dt = 0.1;
   Observation obs;
   obs.t = 2.0;
   obs.position = {2, 1.5, 0};  // exactly on the path at t = 2
@@ -149,10 +159,10 @@ TEST(Decide, PathAgentLandsOnItsPath) {
 
 TEST(Decide, AdaptiveGainGrowsWithErrorAndStaysBounded) {
   AgentParams p = params(ControlLaw::kFormation);
-  p.gains.adaptive = true;
-  p.gains.adaptation_rate = 10;
-  p.gains.k_max = 3;
-  p.dt = 0.1;
+  profile().gains.adaptive = true;
+  profile().gains.adaptation_rate = 10;
+  profile().gains.k_max = 3;
+  profile().dt = 0.1;
   const Message ref[] = {msg(1, Role::kTarget, ControlLaw::kPath, {0, 0, 0})};
   Observation obs;
   obs.position = {1, 0, 0};

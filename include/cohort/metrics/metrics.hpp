@@ -1,6 +1,7 @@
 #pragma once
 // The report's objectives (§2.3) measured on the true state: formation error (2), containment
-// error (4)/(12) as the distance to the leaders' hull, and the safety margins (5)-(6).
+// error (4)/(12) as the distance to the leaders' hull, and the safety margins (5)-(6). The step
+// measures them in Simulation::measure(); the functions here serve the summary and tests.
 
 #include <cstdint>
 #include <optional>
@@ -52,12 +53,14 @@ struct SafetyRecord {
   std::optional<double> min_agent_margin;
 };
 
+// The leaders whose state reaches `follower` over `graph` through other followers (targets do
+// not count, (16)), ascending, into `out`; `queue` is scratch. Small graphs: cost grows with the
+// square of what it visits.
+void leaders_reaching(const Model& model, const Digraph& graph, int follower, std::vector<int>& out,
+                      std::vector<int>& queue);
+
 // Containment of every follower with control containment, over the links `graph`.
 std::vector<FollowerContainment> measure_containment(const Model& model, const State& state,
                                                      const Digraph& graph);
-
-// Measures one row and folds its safety events into `safety`.
-StepMetrics measure_step(const Model& model, const State& state, std::span<const Decision> decided,
-                         const Digraph& graph, SafetyRecord& safety);
 
 }  // namespace cohort
