@@ -34,8 +34,11 @@ AgentMemory initial_memory(const AgentParams& self) {
 }
 
 Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs) {
-  Decision out;
-  out.memory = memory;
+  // Locals, assembled into the Decision at the end: zero-filling the 120-byte result first
+  // showed up in the profile (docs/performance.md).
+  AgentMemory next = memory;
+  Vec3 xi, zeta, avoidance;
+  std::int32_t clamped = 0;
   const ControllerSpec& g = self.profile->gains;
   const ApfSpec& apf = self.profile->apf;
   const double dt = self.profile->dt;
@@ -46,15 +49,15 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
   switch (self.control) {
     case ControlLaw::kFormation:
       // (7)/(15) then (9)
-      out.xi = formation_error(p, self.offset, obs.inbox);
-      nominal = consensus_control(out.xi, memory.k_f, g.gamma, g.switching, g.boundary_layer);
-      out.memory.k_f = adapt(memory.k_f, g.k_f, out.xi, g, dt);
+      xi = formation_error(p, self.offset, obs.inbox);
+      nominal = consensus_control(xi, memory.k_f, g.gamma, g.switching, g.boundary_layer);
+      next.k_f = adapt(memory.k_f, g.k_f, xi, g, dt);
       break;
     case ControlLaw::kContainment:
       // (13)/(16) then (14)
-      out.zeta = containment_error(p, obs.inbox);
-      nominal = consensus_control(out.zeta, memory.k_c, g.mu, g.switching, g.boundary_layer);
-      out.memory.k_c = adapt(memory.k_c, g.k_c, out.zeta, g, dt);
+      zeta = containment_error(p, obs.inbox);
+      nominal = consensus_control(zeta, memory.k_c, g.mu, g.switching, g.boundary_layer);
+      next.k_c = adapt(memory.k_c, g.k_c, zeta, g, dt);
       break;
     case ControlLaw::kPath:
       // (18): the velocity that lands on the prescribed path at t + dt.
@@ -78,26 +81,27 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
       const double d = obstacle_effective_distance(o.distance, self.radius, apf.d_safe);
       const ApfForce f = apf_force(d, o.normal, apf);
       total += f.force;
-      out.apf_clamped += f.clamped ? 1 : 0;
+      clamped += f.clamped ? 1 : 0;
     }
     for (const SensedAgent& a : obs.agents) {
-      // (23) effective distance; grad d points from j to i.
+      // (23) effective distance; grad d points from j to i. Bodies beyond d_max exert nothing:
+      // skip them before the division.
       const Vec3 diff = p - a.position;
       const double dist = norm(diff);
       const double d = agent_effective_distance(dist, self.radius, a.radius, apf.d_safe);
+      if (d > apf.d_max) continue;
       const Vec3 grad = dist > 0.0 ? diff / dist : coincident_direction(self.index, a.index);
       const ApfForce f = apf_force(d, grad, apf);
       total += f.force;
-      out.apf_clamped += f.clamped ? 1 : 0;
+      clamped += f.clamped ? 1 : 0;
     }
-    out.avoidance = total;
+    avoidance = total;
     nominal += total;
   }
 
   // (28) then the bound of (1).
   if (self.planar) nominal.z = 0.0;
-  out.u = clamp_norm(nominal, self.u_max);
-  return out;
+  return {clamp_norm(nominal, self.u_max), next, xi, zeta, avoidance, clamped};
 }
 
 }  // namespace cohort

@@ -333,12 +333,13 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     }
     (void)per_swarm;
 
-    // One cylinder per lattice cell, ahead of the swarm in its lane.
+    // One cylinder per lattice cell, in the swarm's lane just ahead of its leading edge: the swarm
+    // meets it within seconds and has to part around it (APF at work from the first steps).
     if (gen.obstacle_radius > 0.0) {
       ObstacleSpec o;
       o.shape = ObstacleShape::kCylinder;
       o.radius = gen.obstacle_radius;
-      o.center = center + Vec3{0.5 * gen.spacing, jitter(1.5), 0.0};
+      o.center = center + Vec3{gen.formation_radius + 1.5 + gen.obstacle_radius, jitter(1.0), 0.0};
       m.obstacle_geometry.push_back(make_geometry(o));
       m.obstacle_ids.push_back(prefix + "O");
       m.obstacle_start.push_back(o.center);
@@ -551,6 +552,10 @@ Model compile(ScenarioSpec spec) {
     m.obstacles_move = m.obstacles_move || o.motion.type != PathType::kStatic;
   }
   generate_swarms(m, edges);
+  for (const ObstacleGeometry& g : m.obstacle_geometry) {
+    m.obstacle_xy_extent.push_back(
+        g.shape == ObstacleShape::kBox ? std::hypot(g.half_extents.x, g.half_extents.y) : g.radius);
+  }
   m.agent_count = static_cast<int>(m.agents.size());
   m.fixed_graph = make_digraph(m.agent_count, edges);
 
@@ -566,6 +571,7 @@ Model compile(ScenarioSpec spec) {
         ++m.followers;
         break;
     }
+    m.body_radius.push_back(a.role == Role::kTarget ? -1.0 : a.radius);
     if (a.role != Role::kTarget) {
       m.physical.push_back(a.index);
       m.max_radius = std::max(m.max_radius, a.radius);

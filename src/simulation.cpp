@@ -33,10 +33,11 @@ const DynamicsSpec& single_integrator() {
   return kSingle;
 }
 
-Message message_of(const Model& model, const State& state, int j) {
+// Writes agent j's message in place (building it on the stack and copying it in stalled on
+// store forwarding: measured, docs/performance.md).
+void publish(const Model& model, const State& state, int j, Message& m) {
   const auto uj = static_cast<std::size_t>(j);
   const AgentParams& a = model.agents[uj];
-  Message m;
   m.sender = j;
   m.role = a.role;
   m.control = a.control;
@@ -45,17 +46,24 @@ Message message_of(const Model& model, const State& state, int j) {
   // A reference sends h = 0: (7) and (15) use p_k itself for it.
   m.offset = a.control == ControlLaw::kFormation ? a.offset : Vec3{};
   m.stamp = state.t;
-  return m;
 }
 
-void sort_unique(std::vector<int>& v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
+// Insertion sort: a sensor sees a handful of bodies, already nearly in order cell by cell, where
+// std::sort's set-up costs more than the sort.
+void sort_by_index(std::vector<SensedAgent>& v) {
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    const SensedAgent x = v[k];
+    std::size_t j = k;
+    for (; j > 0 && v[j - 1].index > x.index; --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
 }
 
 }  // namespace
 
-struct Simulation::Scratch {
+// Aligned to a cache line: threads write their own entries, never a neighbour's line.
+struct alignas(64) Simulation::Scratch {
+  SafetyTally tally;
   std::vector<Message> inbox;
   std::vector<SensedObstacle> obstacles;
   std::vector<SensedAgent> agents;
@@ -64,12 +72,9 @@ struct Simulation::Scratch {
   std::vector<Vec3> hull;
 };
 
-struct Simulation::ChunkTotals {
+struct alignas(64) Simulation::ChunkTotals {
   double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
   int followers_inside = 0, apf_clamped = 0;
-  double min_obstacle = std::numeric_limits<double>::infinity();
-  double min_agent = std::numeric_limits<double>::infinity();
-  std::vector<std::pair<int, int>> obstacle_violations, agent_violations, collisions;
 };
 
 Simulation::Simulation(const Model& model, SimulationOptions options)
@@ -80,11 +85,31 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   decisions_.resize(n);
   bad_state_.assign(n, 0);
   scratch_.resize(static_cast<std::size_t>(threads_));
+  // Capacities up front, so the step does not grow them later on: what a sensor or an inbox can
+  // hold, capped for large scenarios (a crowd denser than the cap grows its buffer once).
+  std::size_t max_in = 0;
+  for (int i = 0; i < model.agent_count; ++i) {
+    max_in = std::max(max_in, model.fixed_graph.in_neighbours(i).size());
+  }
+  const std::size_t cap = 1024;
+  const std::size_t bodies = std::min(model.physical.size(), cap);
+  const std::size_t obstacles = std::min(model.obstacle_geometry.size(), cap);
+  for (Scratch& s : scratch_) {
+    s.inbox.resize(model.has_range_links ? std::min(n, cap) : max_in);
+    s.agents.reserve(bodies);
+    s.obstacles.reserve(obstacles);
+    s.candidates.reserve(std::max(obstacles, bodies));
+    s.queue.reserve(std::min(n, cap));
+    s.hull.reserve(std::min(n, cap));
+    s.tally.agent_violations.reserve(64);
+    s.tally.obstacle_violations.reserve(64);
+    s.tally.collisions.reserve(64);
+  }
   chunks_.resize((n + kChunk - 1) / kChunk);
   // One cell covers the widest query: a sensor range, or a pair that can break (6).
   cell_ = std::max(
       {model.max_sensor_range, 2.0 * model.max_radius + 2.0 * model.spec.apf.d_safe, 1e-3});
-  obstacle_grid_.build(model.obstacle_geometry, state_.obstacle_center, cell_);
+  obstacle_grid_.build(model.obstacle_geometry, state_.obstacle_center, cell_, cell_);
   observe();
 }
 
@@ -98,68 +123,103 @@ Observation Simulation::observe_agent(int i, std::vector<Message>& inbox,
                                       std::vector<SensedObstacle>& obstacles,
                                       std::vector<SensedAgent>& agents) const {
   std::vector<int> candidates;
-  return observe_into(i, inbox, obstacles, agents, candidates);
+  return observe_into(i, inbox, obstacles, agents, candidates, nullptr);
 }
 
 Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
                                      std::vector<SensedObstacle>& obstacles,
-                                     std::vector<SensedAgent>& agents,
-                                     std::vector<int>& candidates) const {
+                                     std::vector<SensedAgent>& agents, std::vector<int>& candidates,
+                                     SafetyTally* tally) const {
   const Model& m = model_;
   const auto ui = static_cast<std::size_t>(i);
   const AgentParams& a = m.agents[ui];
   const Vec3& p = state_.position[ui];
   const bool brute = options_.search == NeighbourSearch::kBrute;
   const double range = a.sensor_range;
+  const double r2 = range * range;
+  const double d_safe = m.spec.apf.d_safe;
+  // The same neighbour query also tallies (5)-(6) for the metrics, when asked to: one pass over
+  // the neighbourhood serves the agent's sensor and the safety measurement.
+  const bool body = a.role != Role::kTarget;
+  SafetyTally* const safety = body ? tally : nullptr;
 
   // Sense, obstacles: the signed surface distance and normal of those within range.
   obstacles.clear();
-  if (a.senses_obstacles && !m.obstacle_geometry.empty()) {
-    const auto sense = [&](int q) {
+  if ((a.senses_obstacles || safety != nullptr) && !m.obstacle_geometry.empty()) {
+    // Beyond this, an obstacle is neither sensed nor near enough to set the tally's minimum (the
+    // all-pairs search looks at every one).
+    const double reach = brute ? std::numeric_limits<double>::infinity() : cell_;
+    const auto visit = [&](int q) {
       const auto uq = static_cast<std::size_t>(q);
-      const SurfacePoint s =
-          surface_distance(m.obstacle_geometry[uq], state_.obstacle_center[uq], p);
-      if (s.distance <= range) obstacles.push_back({q, s.distance, s.normal});
+      const Vec3& c = state_.obstacle_center[uq];
+      // A cheap lower bound first: the x-y distance to the centre less the shape's x-y extent.
+      const double dx = p.x - c.x, dy = p.y - c.y, bound = reach + m.obstacle_xy_extent[uq];
+      if (dx * dx + dy * dy > bound * bound) return;
+      const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
+      if (a.senses_obstacles && s.distance <= range) obstacles.push_back({q, s.distance, s.normal});
+      if (safety != nullptr) {
+        const double margin = obstacle_effective_distance(s.distance, a.radius, d_safe);  // (5)
+        safety->min_obstacle = std::min(safety->min_obstacle, margin);
+        if (margin < 0.0) safety->obstacle_violations.emplace_back(i, q);
+        if (s.distance < a.radius) safety->collisions.emplace_back(i, -1 - q);
+      }
     };
     if (brute) {
-      for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) sense(q);
+      for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) visit(q);
     } else {
-      candidates.clear();
-      obstacle_grid_.for_each_candidate(p, range, [&](int q) { candidates.push_back(q); });
-      sort_unique(candidates);
-      for (int q : candidates) sense(q);
+      // The grid's reach (one cell) covers the sensor range and the tally's horizon.
+      if (obstacle_grid_.sorted()) {
+        obstacle_grid_.for_each_candidate(p, visit);
+      } else {
+        candidates.clear();
+        obstacle_grid_.for_each_candidate(p, [&](int q) { candidates.push_back(q); });
+        std::sort(candidates.begin(), candidates.end());
+        for (int q : candidates) visit(q);
+      }
     }
   }
 
   // Sense, bodies: other agents with a body within range, in ascending index.
   agents.clear();
-  if (a.senses_agents) {
-    const double r2 = range * range;
-    const auto sense = [&](int j) {
+  if (a.senses_agents || safety != nullptr) {
+    const auto visit = [&](int j) {
       const auto uj = static_cast<std::size_t>(j);
-      if (j == i || m.agents[uj].role == Role::kTarget) return;
-      agents.push_back({j, state_.position[uj], m.agents[uj].radius});
+      const double r_j = m.body_radius[uj];
+      if (j == i || r_j < 0.0) return;
+      const Vec3& q = state_.position[uj];
+      const double d2 = norm_squared(q - p);
+      if (a.senses_agents && d2 <= r2) agents.push_back({j, q, r_j});
+      if (safety != nullptr && j > i) {  // each pair once, (6)
+        // The square root only for pairs that can lower the minimum or break (6).
+        const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
+        if (d2 < reach * reach) {
+          const double dist = std::sqrt(d2);
+          const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
+          safety->min_agent = std::min(safety->min_agent, margin);
+          if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
+          if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
+        }
+      }
     };
     if (brute) {
-      for (int j : m.physical) {
-        if (norm_squared(state_.position[static_cast<std::size_t>(j)] - p) <= r2) sense(j);
-      }
+      for (int j : m.physical) visit(j);
     } else {
-      agent_grid_.for_each_within(p, range, sense);
-      std::sort(agents.begin(), agents.end(),
-                [](const SensedAgent& x, const SensedAgent& y) { return x.index < y.index; });
+      agent_grid_.for_each_within(p, safety != nullptr ? std::max(range, cell_) : range, visit);
+      sort_by_index(agents);
     }
   }
 
-  // Communicate: the state each in-neighbour published at t.
-  inbox.clear();
-  for (int j : links().in_neighbours(i)) inbox.push_back(message_of(m, state_, j));
+  // Communicate: the state each in-neighbour published at t. The buffer only grows: every field
+  // is written, so no element needs initialising first.
+  const std::span<const int> senders = links().in_neighbours(i);
+  if (inbox.size() < senders.size()) inbox.resize(senders.size());
+  for (std::size_t k = 0; k < senders.size(); ++k) publish(m, state_, senders[k], inbox[k]);
 
   Observation obs;
   obs.t = state_.t;
   obs.position = p;
   obs.velocity = state_.velocity[ui];
-  obs.inbox = inbox;
+  obs.inbox = std::span<const Message>(inbox.data(), senders.size());
   obs.obstacles = obstacles;
   obs.agents = agents;
   return obs;
@@ -173,8 +233,10 @@ void Simulation::observe() {
   // Index: the grids the neighbour queries read, and the range links.
   auto t0 = Clock::now();
   if (!brute) {
-    agent_grid_.build(state_.position, cell_);
-    if (m.obstacles_move) obstacle_grid_.build(m.obstacle_geometry, state_.obstacle_center, cell_);
+    agent_grid_.build(state_.position, cell_, parallel_ ? threads_ : 1);
+    if (m.obstacles_move) {
+      obstacle_grid_.build(m.obstacle_geometry, state_.obstacle_center, cell_, cell_);
+    }
   }
   if (m.has_range_links) {
     communication_graph(m, state_.position, brute ? nullptr : &agent_grid_, range_links_);
@@ -183,12 +245,14 @@ void Simulation::observe() {
 
   // Sense, communicate and decide, agent by agent from the snapshot at t.
   t0 = Clock::now();
+  for (Scratch& s : scratch_) s.tally.clear();
 #pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_)
   for (int i = 0; i < n; ++i) {
     Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates);
+    const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
     const auto ui = static_cast<std::size_t>(i);
-    decisions_[ui] = decide(m.agents[ui], state_.memory[ui], obs);
+    const Decision d = decide(m.agents[ui], state_.memory[ui], obs);
+    decisions_[ui] = {d.u, d.memory, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped};
   }
   profile_.decide += seconds_since(t0);
 
@@ -210,18 +274,14 @@ void Simulation::measure() {
     Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
     t.followers_inside = t.apf_clamped = 0;
-    t.min_obstacle = t.min_agent = std::numeric_limits<double>::infinity();
-    t.obstacle_violations.clear();
-    t.agent_violations.clear();
-    t.collisions.clear();
     const int end = std::min(n, (c + 1) * kChunk);
     for (int i = c * kChunk; i < end; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       const AgentParams& a = m.agents[ui];
       const Vec3& p = state_.position[ui];
-      const Decision& d = decisions_[ui];
-      t.xi_sq += norm_squared(d.xi);
-      t.zeta_sq += norm_squared(d.zeta);
+      const Commitment& d = decisions_[ui];
+      t.xi_sq += d.xi_sq;
+      t.zeta_sq += d.zeta_sq;
       t.apf_clamped += d.apf_clamped;
 
       // (2): formation error against the reference each slot is defined from.
@@ -248,41 +308,6 @@ void Simulation::measure() {
           t.followers_inside += h <= kInsideTolerance ? 1 : 0;
         }
       }
-
-      if (a.role == Role::kTarget) continue;
-      // (5): every obstacle whose box comes within one cell; the rest are farther than a cell.
-      const auto obstacle_pair = [&](int q) {
-        const auto uq = static_cast<std::size_t>(q);
-        const double sd =
-            surface_distance(m.obstacle_geometry[uq], state_.obstacle_center[uq], p).distance;
-        const double margin = obstacle_effective_distance(sd, a.radius, d_safe);
-        t.min_obstacle = std::min(t.min_obstacle, margin);
-        if (margin < 0.0) t.obstacle_violations.emplace_back(i, q);
-        if (sd < a.radius) t.collisions.emplace_back(i, -1 - q);
-      };
-      if (brute) {
-        for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) obstacle_pair(q);
-      } else if (!m.obstacle_geometry.empty()) {
-        s.candidates.clear();
-        obstacle_grid_.for_each_candidate(p, cell_, [&](int q) { s.candidates.push_back(q); });
-        sort_unique(s.candidates);
-        for (int q : s.candidates) obstacle_pair(q);
-      }
-      // (6): every body within one cell (pairs farther apart cannot break it).
-      const auto agent_pair = [&](int j) {
-        const auto uj = static_cast<std::size_t>(j);
-        if (j == i || m.agents[uj].role == Role::kTarget) return;
-        const double dist = norm(p - state_.position[uj]);
-        const double margin = agent_effective_distance(dist, a.radius, m.agents[uj].radius, d_safe);
-        t.min_agent = std::min(t.min_agent, margin);
-        if (i < j && margin < 0.0) t.agent_violations.emplace_back(i, j);
-        if (i < j && dist < a.radius + m.agents[uj].radius) t.collisions.emplace_back(i, j);
-      };
-      if (brute) {
-        for (int j : m.physical) agent_pair(j);
-      } else {
-        agent_grid_.for_each_within(p, cell_, agent_pair);
-      }
     }
   }
 
@@ -290,8 +315,8 @@ void Simulation::measure() {
   StepMetrics row;
   row.t = state_.t;
   double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
-  double min_obstacle = std::numeric_limits<double>::infinity();
-  double min_agent = min_obstacle;
+  double min_agent = std::numeric_limits<double>::infinity();
+  double min_obstacle = min_agent;
   SafetyRecord& safety = record_.safety;
   for (const ChunkTotals& t : chunks_) {
     formation_sq += t.formation_sq;
@@ -300,8 +325,12 @@ void Simulation::measure() {
     containment_sq += t.containment_sq;
     row.followers_inside += t.followers_inside;
     row.apf_clamped += t.apf_clamped;
-    min_obstacle = std::min(min_obstacle, t.min_obstacle);
+  }
+  // The safety tallies of the decide pass: a minimum and sets, so thread order cannot matter.
+  for (const Scratch& sc : scratch_) {
+    const SafetyTally& t = sc.tally;
     min_agent = std::min(min_agent, t.min_agent);
+    min_obstacle = std::min(min_obstacle, t.min_obstacle);
     safety.obstacle_violations.insert(t.obstacle_violations.begin(), t.obstacle_violations.end());
     safety.agent_violations.insert(t.agent_violations.begin(), t.agent_violations.end());
     safety.collisions.insert(t.collisions.begin(), t.collisions.end());
@@ -322,12 +351,10 @@ void Simulation::measure() {
     }
   }
   if (!m.obstacle_geometry.empty() && !m.physical.empty()) {
+    // Obstacles whose box is farther than a cell from a body are farther than a cell from it.
     const double horizon = cell_ - m.max_radius - d_safe;
-    if (brute || min_obstacle <= horizon) {
-      row.min_obstacle_margin = min_obstacle;
-    } else {
-      row.min_obstacle_margin = exact_min_obstacle_margin(min_obstacle);
-    }
+    row.min_obstacle_margin =
+        brute || min_obstacle <= horizon ? min_obstacle : exact_min_obstacle_margin(min_obstacle);
   }
   if (row.min_obstacle_margin) {
     if (!safety.min_obstacle_margin || *row.min_obstacle_margin < *safety.min_obstacle_margin)
@@ -360,9 +387,10 @@ double Simulation::exact_min_agent_margin(double at_most) const {
       if (agent_effective_distance(nearest, r_i, m.max_radius, d_safe) >= best) break;
       const bool inside = agent_grid_.for_each_in_ring(p, ring, [&](int j) {
         const auto uj = static_cast<std::size_t>(j);
-        if (j == i || m.agents[uj].role == Role::kTarget) return;
-        best = std::min(best, agent_effective_distance(norm(p - state_.position[uj]), r_i,
-                                                       m.agents[uj].radius, d_safe));
+        const double r_j = m.body_radius[uj];
+        if (j == i || r_j < 0.0) return;
+        best = std::min(best,
+                        agent_effective_distance(norm(p - state_.position[uj]), r_i, r_j, d_safe));
       });
       if (!inside) break;
     }
@@ -371,31 +399,47 @@ double Simulation::exact_min_agent_margin(double at_most) const {
 }
 
 double Simulation::exact_min_obstacle_margin(double at_most) const {
-  // No body is within a cell of any obstacle: for each obstacle, search the agent grid outward
-  // from its box for the nearest body.
+  // For each obstacle, search the agent grid outward from its box for the nearest body, until a
+  // ring cannot hold anything closer than the best so far: exact, and O(obstacles) at constant
+  // density.
   const Model& m = model_;
   const double d_safe = m.spec.apf.d_safe;
-  double best = at_most;
-  for (std::size_t q = 0; q < m.obstacle_geometry.size(); ++q) {
-    double box[4];
-    obstacle_xy_bounds(m.obstacle_geometry[q], state_.obstacle_center[q], box);
-    const Vec3 center{0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.0};
-    const double reach = 0.5 * std::hypot(box[1] - box[0], box[3] - box[2]);
-    for (int ring = 0;; ++ring) {
-      const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size() - reach);
-      if (obstacle_effective_distance(nearest, m.max_radius, d_safe) >= best) break;
-      const bool inside = agent_grid_.for_each_in_ring(center, ring, [&](int j) {
-        const auto uj = static_cast<std::size_t>(j);
-        if (m.agents[uj].role == Role::kTarget) return;
-        const double sd =
-            surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q], state_.position[uj])
-                .distance;
-        best = std::min(best, obstacle_effective_distance(sd, m.agents[uj].radius, d_safe));
-      });
-      if (!inside) break;
+  const int count = static_cast<int>(m.obstacle_geometry.size());
+  double overall = at_most;
+  // Each thread prunes with its own best: the minimum is exact either way.
+#pragma omp parallel num_threads(threads_) if (parallel_) reduction(min : overall)
+  {
+    double best = at_most;
+#pragma omp for schedule(static)
+    for (int qi = 0; qi < count; ++qi) {
+      const auto q = static_cast<std::size_t>(qi);
+      double box[4];
+      obstacle_xy_bounds(m.obstacle_geometry[q], state_.obstacle_center[q], box);
+      const Vec3 center{0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.0};
+      const double reach = 0.5 * std::hypot(box[1] - box[0], box[3] - box[2]);
+      for (int ring = 0;; ++ring) {
+        const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size() - reach);
+        if (obstacle_effective_distance(nearest, m.max_radius, d_safe) >= best) break;
+        const bool inside = agent_grid_.for_each_in_ring(center, ring, [&](int j) {
+          const auto uj = static_cast<std::size_t>(j);
+          const double r_j = m.body_radius[uj];
+          if (r_j < 0.0) return;
+          // A cheap lower bound first: the body is no closer than its distance to the box centre
+          // minus the box's half diagonal.
+          const Vec3 d = state_.position[uj] - center;
+          const double xy = std::sqrt(d.x * d.x + d.y * d.y);
+          if (obstacle_effective_distance(xy - reach, r_j, d_safe) >= best) return;
+          const double sd = surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q],
+                                             state_.position[uj])
+                                .distance;
+          best = std::min(best, obstacle_effective_distance(sd, r_j, d_safe));
+        });
+        if (!inside) break;
+      }
     }
+    overall = std::min(overall, best);
   }
-  return best;
+  return overall;
 }
 
 void Simulation::step() {

@@ -28,3 +28,12 @@ if(COHORT_BUILD_APPS)
     set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "COHORT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()
+
+# Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not
+# under the sanitizers, which replace the allocator themselves.
+if(NOT COHORT_SANITIZE)
+  add_executable(cohort_alloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/alloc/no_alloc_test.cpp)
+  target_link_libraries(cohort_alloc_tests PRIVATE cohort::cohort GTest::gtest GTest::gtest_main
+                                                   cohort_options)
+  gtest_discover_tests(cohort_alloc_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -17,7 +17,20 @@ struct RunOptions {
   bool quiet = false;
 };
 
+struct BenchOptions {
+  std::vector<long> agents{10000, 100000, 1000000};
+  std::vector<int> threads{1, 0};  // 0 = every core
+  int steps = 20;
+  int warmup = 3;
+  bool brute = false;
+  bool json = false;
+  std::string scenario = "scale_swarms";
+  std::vector<std::string> overrides;  // --set KEY=VALUE on the scenario
+};
+
 int list_scenarios();
+int bench(const BenchOptions& options);
+int bench_one(const BenchOptions& options, long agents, int threads);
 int validate_scenario(const std::string& scenario, const std::vector<std::string>& overrides);
 int run_scenario(const RunOptions& options);
 

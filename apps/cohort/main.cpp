@@ -27,6 +27,32 @@ int main(int argc, char** argv) {
   run->add_flag("--check", options.check, "Exit 1 unless every expectation of `expect:` holds");
   run->add_flag("--quiet", options.quiet, "Print nothing but errors");
 
+  auto* bench =
+      app.add_subcommand("bench", "Time the step on the generated swarm field at growing N");
+  cohort::cli::BenchOptions bench_options;
+  bench->add_option("--agents", bench_options.agents, "Agent counts")->capture_default_str();
+  bench->add_option("--threads", bench_options.threads, "Thread counts (0 = every core)")
+      ->capture_default_str();
+  bench->add_option("--steps", bench_options.steps, "Timed steps")->capture_default_str();
+  bench->add_option("--warmup", bench_options.warmup, "Untimed steps first")->capture_default_str();
+  bench->add_option("--scenario", bench_options.scenario, "A scenario with a generate: section")
+      ->capture_default_str();
+  bench->add_flag("--brute", bench_options.brute, "All-pairs neighbour search instead of the grid");
+  bench->add_option("--set", bench_options.overrides, "Override a scenario value: KEY=VALUE");
+  bench->add_flag("--json", bench_options.json, "Print one JSON array and nothing else");
+
+  // One configuration in this process (what `bench` runs in each child).
+  auto* bench_one = app.add_subcommand("bench-one", "")->group("");
+  long one_agents = 10000;
+  int one_threads = 0;
+  bench_one->add_option("--agents", one_agents);
+  bench_one->add_option("--threads", one_threads);
+  bench_one->add_option("--steps", bench_options.steps);
+  bench_one->add_option("--warmup", bench_options.warmup);
+  bench_one->add_option("--scenario", bench_options.scenario);
+  bench_one->add_flag("--brute", bench_options.brute);
+  bench_one->add_option("--set", bench_options.overrides);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +65,10 @@ int main(int argc, char** argv) {
   }
 
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
+  if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
+  if (app.got_subcommand("bench-one")) {
+    return cohort::cli::bench_one(bench_options, one_agents, one_threads);
+  }
   if (app.got_subcommand("validate")) {
     return cohort::cli::validate_scenario(validate_scenario, validate_sets);
   }

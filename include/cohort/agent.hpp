@@ -24,8 +24,9 @@ struct ControlProfile {
 const ControlProfile& default_profile();
 
 // What agent i knows about itself; fixed for a run (built by compile() from the scenario).
-// Hot data of the step: 144 bytes; shared parts live behind the pointers.
+// Hot data of the step: 136 bytes; shared parts live behind the pointers.
 struct AgentParams {
+  // The fields the act and measure phases read come first, so they share a cache line.
   std::int32_t index = 0;  // position in the Model's agent arrays (also the message sender id)
   Role role = Role::kFollower;
   ControlLaw control = ControlLaw::kContainment;
@@ -33,15 +34,15 @@ struct AgentParams {
   bool senses_agents = true;
   bool planar = true;
   bool has_goal = false;
-  double radius = 0.2;                                 // r_i, m
   double u_max = 1.0;                                  // (1), m/s
-  double sensor_range = 2.0;                           // m
+  const DynamicsSpec* dynamics = nullptr;              // null = single integrator (1)
   Vec3 offset;                                         // h_i (2), m
+  double radius = 0.2;                                 // r_i, m
+  double sensor_range = 2.0;                           // m
   Vec3 origin;                                         // start position (origin of `motion`), m
   Vec3 goal;                                           // control goal, m
   const ControlProfile* profile = &default_profile();  // never null
   const PathSpec* motion = nullptr;                    // control path (18); null otherwise
-  const DynamicsSpec* dynamics = nullptr;              // null = single integrator (1)
 };
 
 // What agent j sends each step (and what agent i receives from it).

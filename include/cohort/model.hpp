@@ -67,7 +67,9 @@ struct Model {
   // hull of (4)/(12)); valid when !has_range_links (range links change it every step).
   std::vector<int> upstream_offsets;  // [agent_count + 1]
   std::vector<int> upstream_leaders;
-  std::vector<int> physical;  // indices of agents that have a body (role != target)
+  std::vector<int> physical;        // indices of agents that have a body (role != target)
+  std::vector<double> body_radius;  // [agent_count] r_i, m; -1 for targets (no body): the one
+                                    // value the neighbour loops read per candidate
   int leaders = 0, followers = 0, targets = 0;
   double max_sensor_range = 0.0;  // m, over all agents
   double max_radius = 0.0;        // m, over bodies
@@ -76,6 +78,8 @@ struct Model {
   std::vector<std::string> obstacle_ids;            // [obstacles]
   std::vector<Vec3> obstacle_start;                 // [obstacles] m
   std::vector<PathSpec> obstacle_motion;            // [obstacles]
+  std::vector<double> obstacle_xy_extent;           // [obstacles] m: farthest x-y reach of the
+                                                    // shape from its centre (radius, box corner)
   bool obstacles_move = false;
 
   std::vector<AssumptionCheck> assumptions;

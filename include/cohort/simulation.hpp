@@ -66,8 +66,17 @@ class Simulation {
 
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
-  const std::vector<Decision>& decisions() const { return decisions_; }  // taken at state().t
-  const StepMetrics& metrics() const { return metrics_; }                // measured at state().t
+  // What the step keeps of agent i's decision at state().t: the command, the next memory and
+  // the squared error norms for the metrics (one cache line; the full Decision is decide()'s).
+  struct Commitment {
+    Vec3 u;  // m/s
+    AgentMemory memory;
+    double xi_sq = 0.0;    // |xi_i|^2, m^2
+    double zeta_sq = 0.0;  // |zeta_i|^2, m^2
+    std::int32_t apf_clamped = 0;
+  };
+  const std::vector<Commitment>& commitments() const { return decisions_; }
+  const StepMetrics& metrics() const { return metrics_; }  // measured at state().t
   const RunRecord& record() const { return record_; }
   const StepProfile& profile() const { return profile_; }
   const Digraph& links() const;  // the links in use at state().t
@@ -75,7 +84,8 @@ class Simulation {
   bool goals_reached() const;
 
   // What agent i observes at state().t, in the caller's buffers (the same inputs the step gives
-  // decide; for the distributed runtime and tests).
+  // decide; for the distributed runtime and tests). `inbox` may end up longer than the
+  // observation's span over it.
   Observation observe_agent(int i, std::vector<Message>& inbox,
                             std::vector<SensedObstacle>& obstacles,
                             std::vector<SensedAgent>& agents) const;
@@ -85,9 +95,22 @@ class Simulation {
   struct ChunkTotals;
 
   void observe();  // index, sense, communicate, decide and measure at state_.t
+  // Safety events found while sensing (the metrics' share of the neighbour query).
+  struct SafetyTally {
+    double min_agent = 1e300;     // min (6) margin over the pairs (i, j > i) seen
+    double min_obstacle = 1e300;  // min (5) margin over the obstacles seen
+    std::vector<std::pair<int, int>> agent_violations, obstacle_violations, collisions;
+    void clear() {
+      min_agent = 1e300;
+      min_obstacle = 1e300;
+      agent_violations.clear();
+      obstacle_violations.clear();
+      collisions.clear();
+    }
+  };
   Observation observe_into(int i, std::vector<Message>& inbox,
                            std::vector<SensedObstacle>& obstacles, std::vector<SensedAgent>& agents,
-                           std::vector<int>& candidates) const;
+                           std::vector<int>& candidates, SafetyTally* tally) const;
   void measure();
   double exact_min_agent_margin(double at_most) const;
   double exact_min_obstacle_margin(double at_most) const;
@@ -97,7 +120,7 @@ class Simulation {
   int threads_ = 1;
   bool parallel_ = false;  // threads_ > 1 and enough agents to share
   State state_;
-  std::vector<Decision> decisions_;  // [agents]
+  std::vector<Commitment> decisions_;  // [agents]
   StepMetrics metrics_;
   RunRecord record_;
   StepProfile profile_;

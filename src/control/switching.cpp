@@ -17,7 +17,8 @@ Vec3 switching_term(const Vec3& x, Switching kind, double eps) {
     case Switching::kSign:
       return sign(x);
     case Switching::kSaturation: {
-      const auto sat = [eps](double v) { return std::clamp(v / eps, -1.0, 1.0); };
+      const double inv = 1.0 / eps;
+      const auto sat = [inv](double v) { return std::clamp(v * inv, -1.0, 1.0); };
       return {sat(x.x), sat(x.y), sat(x.z)};
     }
     case Switching::kTanh:

@@ -84,10 +84,44 @@ bool affine_minimizer(const Corral& c, double alpha[kMaxCorral]) {
   return true;
 }
 
+// Fast path for the common case of the containment metric: a planar hull (every vertex and the
+// point at one height, as for ground robots) of a few vertices with the point inside. In the
+// plane a point is in the hull exactly when it is in some triangle of three vertices
+// (Caratheodory), a test of a few determinants; when no triangle holds it, Wolfe's algorithm
+// below gives the distance.
+constexpr std::size_t kFastPathVertices = 6;
+
+bool inside_planar_triangles(const Vec3& p, std::span<const Vec3> v) {
+  const std::size_t n = v.size();
+  if (n < 3 || n > kFastPathVertices) return false;
+  for (const Vec3& w : v) {
+    if (w.z != p.z) return false;
+  }
+  const auto cross = [&](const Vec3& a, const Vec3& b) {  // z of (a - p) x (b - p)
+    return (a.x - p.x) * (b.y - p.y) - (a.y - p.y) * (b.x - p.x);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double ij = cross(v[i], v[j]);
+      for (std::size_t k = j + 1; k < n; ++k) {
+        const double jk = cross(v[j], v[k]);
+        const double ki = cross(v[k], v[i]);
+        // p is inside (or on) triangle ijk when the three signed areas share a sign; a triangle
+        // of zero area holds nothing here.
+        const bool positive = ij >= 0.0 && jk >= 0.0 && ki >= 0.0;
+        const bool negative = ij <= 0.0 && jk <= 0.0 && ki <= 0.0;
+        if ((positive || negative) && (ij != 0.0 || jk != 0.0 || ki != 0.0)) return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 double distance_to_hull(const Vec3& point, std::span<const Vec3> vertices) {
   if (vertices.empty()) return 0.0;  // precondition violated; a defined answer beats UB
+  if (inside_planar_triangles(point, vertices)) return 0.0;
 
   // Shift so the question becomes the min-norm point of conv(p_j), p_j = v_j - point; start from
   // the nearest vertex.

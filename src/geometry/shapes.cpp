@@ -16,6 +16,12 @@ double side(double v) { return v < 0.0 ? -1.0 : 1.0; }
 // Unit vector along `v` and |v|; scales by the largest component first so tiny (even subnormal)
 // offsets still normalise exactly instead of underflowing to 0/0.
 Vec3 unit_or_default(const Vec3& v, double& length) {
+  // Fast path: a length well inside the normal range needs no rescaling.
+  const double n2 = norm_squared(v);
+  if (n2 > 1e-280 && n2 < 1e280) {
+    length = std::sqrt(n2);
+    return v * (1.0 / length);
+  }
   const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
   if (!(m > 0.0) || !std::isfinite(m)) {
     length = (m > 0.0) ? m : 0.0;

@@ -21,24 +21,22 @@ void obstacle_xy_bounds(const ObstacleGeometry& g, const Vec3& center, double ou
   out[3] = center.y + hy;
 }
 
-int ObstacleGrid::column_of(double x) const {
-  return static_cast<int>(std::clamp(std::floor((x - x0_) / cell_), 0.0, nx_ - 1.0));
-}
-int ObstacleGrid::row_of(double y) const {
-  return static_cast<int>(std::clamp(std::floor((y - y0_) / cell_), 0.0, ny_ - 1.0));
-}
-
 void ObstacleGrid::build(std::span<const ObstacleGeometry> geometry, std::span<const Vec3> centers,
-                         double cell) {
+                         double cell, double reach) {
   count_ = geometry.size();
   global_.clear();
   boxes_.resize(4 * count_);
   cell_ = cell;
+  reach_ = reach;
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   double y_min = x_min, y_max = -x_min;
   for (std::size_t q = 0; q < count_; ++q) {
     double* b = &boxes_[4 * q];
     obstacle_xy_bounds(geometry[q], centers[q], b);
+    b[0] -= reach;
+    b[1] += reach;
+    b[2] -= reach;
+    b[3] += reach;
     x_min = std::min(x_min, b[0]);
     x_max = std::max(x_max, b[1]);
     y_min = std::min(y_min, b[2]);
@@ -63,7 +61,17 @@ void ObstacleGrid::build(std::span<const ObstacleGeometry> geometry, std::span<c
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
 
   // Two passes: count the cells each obstacle covers, then fill.
+  // Capped cell and listing counts: reserve the caps (small obstacle sets) so that moving
+  // obstacles rebuild without allocating.
+  start_.reserve(static_cast<std::size_t>(max_cells) + 1);
+  if (count_ <= 1024) items_.reserve(count_ * kMaxCellsPerObstacle);
   start_.assign(cells + 1, 0);
+  const auto column_of = [&](double x) {
+    return static_cast<int>(std::clamp(std::floor((x - x0_) / cell_), 0.0, nx_ - 1.0));
+  };
+  const auto row_of = [&](double y) {
+    return static_cast<int>(std::clamp(std::floor((y - y0_) / cell_), 0.0, ny_ - 1.0));
+  };
   const auto span_of = [&](std::size_t q, int& xl, int& xh, int& yl, int& yh) {
     const double* b = &boxes_[4 * q];
     xl = column_of(b[0]);

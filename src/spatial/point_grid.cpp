@@ -4,15 +4,29 @@
 #include <limits>
 
 namespace cohort {
+namespace {
 
-void PointGrid::build(std::span<const Vec3> points, double min_cell) {
+constexpr std::size_t kParallelPoints = 65536;
+
+}  // namespace
+
+void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads) {
   points_ = points;
   const std::size_t n = points.size();
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+  // Large sets share the per-point passes among threads; minima, maxima and cells do not depend
+  // on who computes them.
+  const bool parallel = threads > 1 && n >= kParallelPoints;
+  const auto count = static_cast<std::int64_t>(n);
   if (n > 0) {
     x_min = y_min = std::numeric_limits<double>::infinity();
     x_max = y_max = -std::numeric_limits<double>::infinity();
-    for (const Vec3& p : points) {
+#pragma omp parallel for num_threads(threads) if (parallel) reduction(min             \
+                                                                      : x_min, y_min) \
+    reduction(max                                                                     \
+              : x_max, y_max)
+    for (std::int64_t i = 0; i < count; ++i) {
+      const Vec3& p = points[static_cast<std::size_t>(i)];
       x_min = std::min(x_min, p.x);
       x_max = std::max(x_max, p.x);
       y_min = std::min(y_min, p.y);
@@ -34,18 +48,26 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell) {
 
   // Counting sort by cell; scattering in index order keeps each cell ascending.
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  // The cell count is capped, so one reservation at the cap means rebuilding never allocates.
+  start_.reserve(static_cast<std::size_t>(max_cells) + 1);
   start_.assign(cells + 1, 0);
   cell_of_.resize(n);
   items_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c =
+#pragma omp parallel for num_threads(threads) if (parallel)
+  for (std::int64_t k = 0; k < count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    cell_of_[i] =
         static_cast<std::uint32_t>(row_of(points[i].y)) * static_cast<std::uint32_t>(nx_) +
         static_cast<std::uint32_t>(column_of(points[i].x));
-    cell_of_[i] = c;
-    ++start_[c + 1];
   }
+  for (std::size_t i = 0; i < n; ++i) ++start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-  for (std::size_t i = 0; i < n; ++i) items_[start_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  sorted_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t slot = start_[cell_of_[i]]++;
+    items_[slot] = static_cast<std::uint32_t>(i);
+    sorted_[slot] = points[i];
+  }
   // start_[c] now holds the end of cell c; shift back to starts.
   for (std::size_t c = cells; c > 0; --c) start_[c] = start_[c - 1];
   start_[0] = 0;

@@ -77,16 +77,24 @@ TEST(ObstacleGrid, CandidatesIncludeEveryObstacleWithinRange) {
     geometry.push_back(make_geometry(o));
     centers.push_back(o.center);
   }
-  ObstacleGrid grid;
-  grid.build(geometry, centers, 2.0);
-  for (int k = 0; k < 2000; ++k) {
-    const Vec3 p{u(rng), u(rng), 0};
-    const double r = 0.2 + (k % 9) * 0.5;
-    std::vector<int> got;
-    grid.for_each_candidate(p, r, [&](int q) { got.push_back(q); });
-    for (int q = 0; q < 300; ++q) {
-      if (surface_distance(geometry[q], centers[q], p).distance <= r) {
-        EXPECT_NE(std::find(got.begin(), got.end(), q), got.end()) << q;
+  for (const double reach : {0.5, 2.0, 4.5}) {
+    ObstacleGrid grid;
+    grid.build(geometry, centers, 2.0, reach);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 p{u(rng) * 1.2, u(rng) * 1.2, 0};
+      const double r = reach * (k % 5) / 4.0;
+      std::vector<int> got;
+      grid.for_each_candidate(p, [&](int q) { got.push_back(q); });
+      std::vector<int> unique = got;
+      std::sort(unique.begin(), unique.end());
+      EXPECT_EQ(std::unique(unique.begin(), unique.end()), unique.end());  // no obstacle twice
+      if (grid.sorted()) {
+        EXPECT_EQ(got, unique);
+      }
+      for (int q = 0; q < 300; ++q) {
+        if (surface_distance(geometry[q], centers[q], p).distance <= r) {
+          EXPECT_NE(std::find(got.begin(), got.end(), q), got.end()) << q;
+        }
       }
     }
   }

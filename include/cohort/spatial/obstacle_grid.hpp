@@ -1,8 +1,9 @@
 #pragma once
-// Obstacles binned by their x-y bounding boxes on a uniform grid, for "which obstacles may be
-// within r of p". An obstacle is listed in every cell its box overlaps; one that would cover more
-// than kMaxCellsPerObstacle cells (long walls, unbounded shapes) is kept in a list checked by
-// every query. Candidates may repeat across cells: callers deduplicate.
+// Obstacles binned on a uniform x-y grid for "which obstacles may be within r of p" with r up to a
+// reach fixed at build time. Each cell lists, once and in ascending index, every obstacle whose
+// x-y bounding box comes within `reach` of the cell, so a query reads one list: no duplicates to
+// remove and no cell loop. An obstacle that would be listed in more than kMaxCellsPerObstacle
+// cells (long walls, unbounded shapes) is kept in a list every query sees instead.
 
 #include <cstdint>
 #include <span>
@@ -15,43 +16,41 @@ namespace cohort {
 
 class ObstacleGrid {
  public:
-  static constexpr int kMaxCellsPerObstacle = 64;
+  static constexpr int kMaxCellsPerObstacle = 256;
 
-  // Bins the obstacles (geometry[q] centred at centers[q]) with cells `cell` wide (> 0).
-  void build(std::span<const ObstacleGeometry> geometry, std::span<const Vec3> centers,
-             double cell);
+  // Bins the obstacles (geometry[q] centred at centers[q]) with cells `cell` wide (> 0) for
+  // queries of radius up to `reach` (>= 0).
+  void build(std::span<const ObstacleGeometry> geometry, std::span<const Vec3> centers, double cell,
+             double reach);
 
-  // Calls visit(q) for every obstacle whose bounding box comes within r of p in x-y.
+  // Calls visit(q) for a superset of the obstacles within r <= reach of p (3D distance to the
+  // surface): first the always-listed ones, then those of p's cell; each part ascending, no
+  // obstacle twice. `sorted()` says whether the whole sequence is ascending.
   template <class Visit>
-  void for_each_candidate(const Vec3& p, double r, Visit&& visit) const {
+  void for_each_candidate(const Vec3& p, Visit&& visit) const {
     for (std::uint32_t q : global_) visit(static_cast<int>(q));
-    if (nx_ == 0) return;
-    const int x_lo = column_of(p.x - r), x_hi = column_of(p.x + r);
-    const int y_lo = row_of(p.y - r), y_hi = row_of(p.y + r);
-    for (int y = y_lo; y <= y_hi; ++y) {
-      for (int x = x_lo; x <= x_hi; ++x) {
-        const auto cell = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
-                          static_cast<std::size_t>(x);
-        for (std::uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
-          visit(static_cast<int>(items_[s]));
-        }
-      }
-    }
+    if (nx_ == 0 || p.x < x0_ || p.y < y0_) return;
+    const double fx = (p.x - x0_) / cell_;
+    const double fy = (p.y - y0_) / cell_;
+    if (fx >= nx_ || fy >= ny_) return;  // beyond the grid nothing is within reach
+    const auto cell =
+        static_cast<std::size_t>(fy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(fx);
+    for (std::uint32_t s = start_[cell]; s < start_[cell + 1]; ++s)
+      visit(static_cast<int>(items_[s]));
   }
 
+  bool sorted() const { return global_.empty(); }
+  double reach() const { return reach_; }
   std::size_t size() const { return count_; }
 
  private:
-  int column_of(double x) const;
-  int row_of(double y) const;
-
   std::size_t count_ = 0;
-  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
+  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0, reach_ = 0.0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> start_;   // [cells + 1]
   std::vector<std::uint32_t> items_;   // obstacle indices, grouped by cell
   std::vector<std::uint32_t> global_;  // obstacles every query sees
-  std::vector<double> boxes_;          // [4 * obstacles] x_lo, x_hi, y_lo, y_hi (scratch)
+  std::vector<double> boxes_;          // [4 * obstacles] x_lo, x_hi, y_lo, y_hi, grown by reach
 };
 
 // The x-y bounding box of an obstacle: {x_lo, x_hi, y_lo, y_hi}.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "cohort/vec3.hpp"
@@ -17,15 +18,18 @@ namespace cohort {
 class PointGrid {
  public:
   // Indexes `points` with cells at least `min_cell` wide (> 0). Cells grow when the points are
-  // so spread out that there would be more than 2 * points + 64 of them.
-  void build(std::span<const Vec3> points, double min_cell);
+  // so spread out that there would be more than 2 * points + 64 of them. Large sets use up to
+  // `threads` threads for the per-point passes; the result is the same for any count.
+  void build(std::span<const Vec3> points, double min_cell, int threads = 1);
 
   double cell_size() const { return cell_; }
   int columns() const { return nx_; }
   int rows() const { return ny_; }
 
-  // Calls visit(j) for every indexed point j with |points[j] - p| <= r (3D), cell by cell.
-  // Within a cell, points come in ascending index.
+  // Calls visit(j) — or visit(j, points[j]) when the visitor takes the point too — for every
+  // indexed point j with |points[j] - p| <= r (3D), cell by cell. Within a cell, points come in
+  // ascending index. The test reads the grid's own copy of the points, stored in cell order, so a
+  // query streams through contiguous memory.
   template <class Visit>
   void for_each_within(const Vec3& p, double r, Visit&& visit) const {
     const int k = static_cast<int>(std::ceil(r / cell_));
@@ -37,8 +41,14 @@ class PointGrid {
         const auto cell = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
                           static_cast<std::size_t>(x);
         for (std::uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
-          const std::uint32_t j = items_[s];
-          if (norm_squared(points_[j] - p) <= r2) visit(static_cast<int>(j));
+          const Vec3& q = sorted_[s];
+          if (norm_squared(q - p) <= r2) {
+            if constexpr (std::is_invocable_v<Visit, int, const Vec3&>) {
+              visit(static_cast<int>(items_[s]), q);
+            } else {
+              visit(static_cast<int>(items_[s]));
+            }
+          }
         }
       }
     }
@@ -80,6 +90,7 @@ class PointGrid {
   int nx_ = 1, ny_ = 1;
   std::vector<std::uint32_t> start_;    // [cells + 1] first item of each cell
   std::vector<std::uint32_t> items_;    // [points] point indices, grouped by cell, ascending within
+  std::vector<Vec3> sorted_;            // [points] the points in the order of items_
   std::vector<std::uint32_t> cell_of_;  // [points] scratch of the counting sort
 };
 

@@ -1,0 +1,146 @@
+// cohort bench: the generated swarm field (scenarios/scale_swarms.yaml) at growing N. Each
+// (N, threads) runs in a child process of its own, so its peak resident memory is its own.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cohort/io/scenario_loader.hpp"
+#include "cohort/simulation.hpp"
+#include "commands.hpp"
+
+namespace cohort::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+long resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * sysconf(_SC_PAGESIZE);
+}
+
+long peak_resident_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss * 1024L;  // kilobytes on Linux
+}
+
+std::string self_path() {
+  char buffer[4096];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof buffer - 1);
+  return n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : std::string("cohort");
+}
+
+std::string run_child(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  const int status = pclose(pipe);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "";
+  return out;
+}
+
+}  // namespace
+
+int bench_one(const BenchOptions& o, long agents, int threads) {
+  try {
+    const long before = resident_bytes();
+    // N agents = swarms * (1 + leaders + followers) of the generated field.
+    std::vector<Override> overrides;
+    for (const std::string& text : o.overrides) overrides.push_back(parse_override(text));
+    const ScenarioSpec probe = load_scenario(o.scenario, overrides);
+    const long per_swarm = 1 + probe.generate.leaders + probe.generate.followers;
+    const long swarms = std::max(1L, (agents + per_swarm / 2) / per_swarm);
+    overrides.push_back({"generate.swarms", std::to_string(swarms)});
+    const Model model = compile(load_scenario(o.scenario, overrides));
+    Simulation sim(model, {threads, o.brute ? NeighbourSearch::kBrute : NeighbourSearch::kGrid});
+    for (int k = 0; k < o.warmup; ++k) sim.step();
+    const StepProfile before_profile = sim.profile();
+    std::vector<double> step_ns;
+    for (int k = 0; k < o.steps; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.step();
+      step_ns.push_back(
+          std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(step_ns.begin(), step_ns.end());
+    const double n = model.agent_count;
+    const double median = step_ns[step_ns.size() / 2] / n;
+    const StepProfile& p = sim.profile();
+    const double per = 1e9 / (n * o.steps);
+    const long peak = peak_resident_bytes();
+    Json j = {{"agents", model.agent_count},
+              {"threads", sim.threads()},
+              {"steps", o.steps},
+              {"brute", o.brute},
+              {"ns_per_agent_step", median},
+              {"agent_steps_per_s", 1e9 / median},
+              {"peak_rss_bytes", peak},
+              {"bytes_per_agent", static_cast<double>(peak - before) / n},
+              {"phase_ns_per_agent_step",
+               {{"index", (p.index - before_profile.index) * per},
+                {"decide", (p.decide - before_profile.decide) * per},
+                {"act", (p.act - before_profile.act) * per},
+                {"measure", (p.measure - before_profile.measure) * per}}},
+              {"obstacles", model.obstacle_geometry.size()},
+              {"collisions", sim.record().safety.collisions.size()}};
+    std::cout << j.dump() << '\n';
+    return 0;
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  }
+}
+
+int bench(const BenchOptions& o) {
+  Json results = Json::array();
+  const std::string exe = self_path();
+  if (!o.json) {
+    std::cout << std::left << std::setw(10) << "agents" << std::setw(8) << "threads" << std::setw(7)
+              << "brute" << std::setw(14) << "ns/agent-step" << std::setw(18) << "agent-steps/s"
+              << std::setw(12) << "peak RSS"
+              << "bytes/agent\n";
+  }
+  for (long n : o.agents) {
+    for (int t : o.threads) {
+      std::ostringstream cmd;
+      cmd << '\'' << exe << "' bench-one --agents " << n << " --threads " << t << " --steps "
+          << o.steps << " --warmup " << o.warmup << " --scenario '" << o.scenario << '\''
+          << (o.brute ? " --brute" : "");
+      for (const std::string& set : o.overrides) cmd << " --set '" << set << '\'';
+      const std::string out = run_child(cmd.str());
+      if (out.empty()) {
+        std::cerr << "error: the run with " << n << " agents and " << t << " threads failed\n";
+        return 1;
+      }
+      const Json j = Json::parse(out);
+      results.push_back(j);
+      if (!o.json) {
+        std::cout << std::setw(10) << j["agents"].get<long>() << std::setw(8)
+                  << j["threads"].get<int>() << std::setw(7) << (o.brute ? "yes" : "no")
+                  << std::setw(14) << std::setprecision(4) << j["ns_per_agent_step"].get<double>()
+                  << std::setw(18) << std::setprecision(4) << j["agent_steps_per_s"].get<double>()
+                  << std::setw(12) << std::setprecision(4)
+                  << j["peak_rss_bytes"].get<double>() / (1024.0 * 1024.0) << std::setprecision(4)
+                  << j["bytes_per_agent"].get<double>() << '\n';
+        std::cout.flush();
+      }
+    }
+  }
+  if (o.json) std::cout << results.dump(2) << '\n';
+  return 0;
+}
+
+}  // namespace cohort::cli

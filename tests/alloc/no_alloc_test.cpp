@@ -1,0 +1,75 @@
+// No heap allocation inside the simulation step after warm-up: global operator new is replaced
+// by one that counts, and the count must not move over hundreds of steps. A binary of its own,
+// so the replacement touches no other test.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "cohort/io/builtin_scenarios.hpp"
+#include "cohort/io/scenario_loader.hpp"
+#include "cohort/simulation.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace cohort {
+namespace {
+
+long allocations_over(Simulation& sim, int warmup, int steps) {
+  for (int k = 0; k < warmup; ++k) sim.step();
+  const long before = g_allocations.load();
+  for (int k = 0; k < steps && !sim.finished(); ++k) sim.step();
+  return g_allocations.load() - before;
+}
+
+TEST(NoAllocation, CounterSeesAllocations) {
+  const long before = g_allocations.load();
+  auto* p = new std::vector<int>(100);
+  delete p;
+  EXPECT_GE(g_allocations.load() - before, 2);  // the hook is live: the test below can fail
+}
+
+TEST(NoAllocation, BuiltinScenariosStepWithoutTheHeap) {
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    const Model m = compile(load_scenario(b.name));
+    Simulation sim(m, {1});
+    EXPECT_EQ(allocations_over(sim, 20, 300), 0) << b.name;
+  }
+}
+
+TEST(NoAllocation, ParallelStepAtScaleWithoutTheHeap) {
+  const Override more{"generate.swarms", "600"};
+  const Model m = compile(load_scenario("scale_swarms", std::span(&more, 1)));
+  for (int threads : {1, 2}) {
+    Simulation sim(m, {threads});
+    EXPECT_EQ(allocations_over(sim, 10, 60), 0) << threads << " threads";
+  }
+}
+
+}  // namespace
+}  // namespace cohort
