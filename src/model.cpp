@@ -259,7 +259,9 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
   const double target_speed = path_max_speed(sinusoid);
 
   for (int s = 0; s < gen.swarms; ++s) {
-    const Vec3 center{(s % side) * gen.spacing, (s / side) * gen.spacing, 0.0};
+    const int column = s % side;
+    const int row = s / side;  // lattice row: integer division on purpose
+    const Vec3 center{column * gen.spacing, row * gen.spacing, 0.0};
     const std::string prefix = "s" + std::to_string(s) + ".";
     const int base = static_cast<int>(m.agents.size());
 
