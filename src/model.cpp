@@ -257,6 +257,22 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
   sinusoid.amplitude = gen.amplitude;
   sinusoid.frequency = gen.frequency;
   const double target_speed = path_max_speed(sinusoid);
+  // A leader or follower of the generated kind.
+  const auto body = [&](int index, Role role, ControlLaw law) {
+    AgentParams p;
+    p.index = index;
+    p.role = role;
+    p.control = law;
+    p.senses_obstacles = kind.senses_obstacles;
+    p.senses_agents = kind.senses_agents;
+    p.planar = kind.planar;
+    p.radius = kind.radius;
+    p.u_max = kind.u_max;
+    p.sensor_range = kind.sensor_range;
+    p.profile = &m.profiles.front();
+    p.dynamics = dynamics;
+    return p;
+  };
 
   for (int s = 0; s < gen.swarms; ++s) {
     const int column = s % side;
@@ -285,19 +301,8 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     // Leaders on a regular polygon around the target, in a ring fed by the target at 0 and L/2.
     for (int k = 0; k < gen.leaders; ++k) {
       const double a = two_pi * k / gen.leaders;
-      AgentParams l;
-      l.index = base + 1 + k;
-      l.role = Role::kLeader;
-      l.control = ControlLaw::kFormation;
-      l.senses_obstacles = kind.senses_obstacles;
-      l.senses_agents = kind.senses_agents;
-      l.planar = kind.planar;
-      l.radius = kind.radius;
-      l.u_max = kind.u_max;
-      l.sensor_range = kind.sensor_range;
+      AgentParams l = body(base + 1 + k, Role::kLeader, ControlLaw::kFormation);
       l.offset = {gen.formation_radius * std::cos(a), gen.formation_radius * std::sin(a), 0.0};
-      l.profile = &m.profiles.front();
-      l.dynamics = dynamics;
       const Vec3 start = center + l.offset + Vec3{jitter(0.3), jitter(0.3), 0.0};
       l.origin = start;
       m.agents.push_back(l);
@@ -310,18 +315,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     // inside the polygon, away from its edges) and the previous follower.
     for (int k = 0; k < gen.followers; ++k) {
       const double a = two_pi * (k + 0.5) / std::max(1, gen.followers);
-      AgentParams f;
-      f.index = base + 1 + gen.leaders + k;
-      f.role = Role::kFollower;
-      f.control = ControlLaw::kContainment;
-      f.senses_obstacles = kind.senses_obstacles;
-      f.senses_agents = kind.senses_agents;
-      f.planar = kind.planar;
-      f.radius = kind.radius;
-      f.u_max = kind.u_max;
-      f.sensor_range = kind.sensor_range;
-      f.profile = &m.profiles.front();
-      f.dynamics = dynamics;
+      AgentParams f = body(base + 1 + gen.leaders + k, Role::kFollower, ControlLaw::kContainment);
       const double ring = 0.5 * gen.formation_radius;
       const Vec3 start =
           center + Vec3{ring * std::cos(a) + jitter(0.1), ring * std::sin(a) + jitter(0.1), 0.0};

@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include "test_messages.hpp"
+
 namespace cohort {
 namespace {
 
@@ -33,15 +35,7 @@ AgentParams params(ControlLaw law) {
   return p;
 }
 
-Message msg(int sender, Role role, ControlLaw law, Vec3 p, Vec3 h = {}) {
-  Message m;
-  m.sender = sender;
-  m.role = role;
-  m.control = law;
-  m.position = p;
-  m.offset = h;
-  return m;
-}
+using test::msg;
 
 Decision run(const AgentParams& p, const Vec3& at, std::span<const Message> inbox,
              std::span<const SensedObstacle> obstacles = {},

@@ -6,19 +6,12 @@
 #include <cmath>
 
 #include "cohort/control/switching.hpp"
+#include "test_messages.hpp"
 
 namespace cohort {
 namespace {
 
-Message msg(int sender, Role role, ControlLaw law, Vec3 p, Vec3 h = {}) {
-  Message m;
-  m.sender = sender;
-  m.role = role;
-  m.control = law;
-  m.position = p;
-  m.offset = h;
-  return m;
-}
+using test::msg;
 
 TEST(FormationError, MatchesEquation7ByHand) {
   // xi = ((p_i - h_i) - (p_j - h_j)) + ((p_i - h_i) - p_k)
