@@ -202,6 +202,48 @@ struct GenerateSpec {
   std::string kind;               // `kind`: kind of leaders and followers ("" = defaults)
 };
 
+// Formation scaling (10)-(11), measured (SPEC "Resilience"): each reference agent of a formation
+// (its leader) that has an obstacle sensor looks ahead along its heading, measures the free width
+// of the passage and sends the factor that makes the formation fit; followers pass it on; it
+// returns to 1 after the passage. The factor scales the offsets across the heading:
+// h^ = R S R^T h with S = diag(1, s) in the heading frame R. YAML `scaling:`.
+struct ScalingSpec {
+  bool enabled = false;     // `enabled`
+  double look_ahead = 3.0;  // `look_ahead`, m, > 0: how far ahead the leader measures
+  int stations = 7;         // `stations`, >= 1: measuring points along the look-ahead
+  double margin = 0.1;      // `margin`, m, >= 0: clearance kept beyond radius + d_safe
+  double min_factor = 0.2;  // `min_factor`, in (0, 1]: the formation never shrinks below it
+  double rate = 0.5;        // `rate`, 1/s, > 0: the factor changes at most this fast
+};
+
+enum class FaultMode : std::uint8_t {
+  kStop,   // the agent stops sending and stops moving
+  kDrift,  // the agent stops sending and drifts at `drift_velocity`
+};
+
+// A fault the scenario injects; the other agents are not told, they must notice the silence.
+// YAML `faults: [{agent, at, mode, drift_velocity}]`.
+struct FaultSpec {
+  std::string agent;    // `agent`: an agent id
+  double at = 0.0;      // `at`, s, >= 0
+  FaultMode mode = FaultMode::kStop;  // `mode`: stop | drift
+  Vec3 drift_velocity;  // `drift_velocity`, m/s (drift)
+  SourceLocation where;
+};
+
+// Heartbeats, reconfiguration and leader election (Algorithm 1, report §4.2). YAML `resilience:`.
+struct ResilienceSpec {
+  double heartbeat_timeout = 0.5;  // `heartbeat_timeout`, s, > 0: a member not heard of (directly
+                                   // or through others) for this long is taken as failed
+  bool reconfigure = false;        // `reconfigure`: adopt the redundancy formation for the count
+                                   // that remains, slots by minimum total travel
+  bool elect_leader = false;       // `elect_leader`: when a formation's leader fails, its lowest-
+                                   // index live member takes over its motion
+  // `formations`: the redundancy set H_r; entry k holds the k + 1 offsets h_sub(k+1) (m) of the
+  // formation for k + 1 followers.
+  std::vector<std::vector<Vec3>> formations;
+};
+
 struct ScenarioSpec {
   std::string name;         // `name`: [A-Za-z0-9_-]+, names the output folder
   std::string description;  // `description`: one line for `cohort list`
@@ -215,6 +257,9 @@ struct ScenarioSpec {
   std::vector<AgentSpec> agents;
   std::vector<ObstacleSpec> obstacles;
   GenerateSpec generate;
+  ScalingSpec scaling;
+  std::vector<FaultSpec> faults;
+  ResilienceSpec resilience;
   GraphSpec graph;
   MetricsSpec metrics;
   OutputSpec output;
@@ -229,5 +274,6 @@ const char* to_string(Switching switching);
 const char* to_string(DynamicsType type);
 const char* to_string(PathType type);
 const char* to_string(ObstacleShape shape);
+const char* to_string(FaultMode mode);
 
 }  // namespace cohort
