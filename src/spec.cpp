@@ -26,6 +26,8 @@ constexpr EnumName<PathType> kPathTypes[] = {{PathType::kStatic, "static"},
 constexpr EnumName<ObstacleShape> kShapes[] = {{ObstacleShape::kSphere, "sphere"},
                                                {ObstacleShape::kCylinder, "cylinder"},
                                                {ObstacleShape::kBox, "box"}};
+constexpr EnumName<FaultMode> kFaultModes[] = {{FaultMode::kStop, "stop"},
+                                               {FaultMode::kDrift, "drift"}};
 
 template <class E>
 const char* name_of(E value) {
@@ -43,6 +45,7 @@ std::span<const EnumName<Switching>> enum_names(Switching) { return kSwitchings;
 std::span<const EnumName<DynamicsType>> enum_names(DynamicsType) { return kDynamicsTypes; }
 std::span<const EnumName<PathType>> enum_names(PathType) { return kPathTypes; }
 std::span<const EnumName<ObstacleShape>> enum_names(ObstacleShape) { return kShapes; }
+std::span<const EnumName<FaultMode>> enum_names(FaultMode) { return kFaultModes; }
 
 }  // namespace io
 
@@ -52,5 +55,6 @@ const char* to_string(Switching switching) { return io::name_of(switching); }
 const char* to_string(DynamicsType type) { return io::name_of(type); }
 const char* to_string(PathType type) { return io::name_of(type); }
 const char* to_string(ObstacleShape shape) { return io::name_of(shape); }
+const char* to_string(FaultMode mode) { return io::name_of(mode); }
 
 }  // namespace cohort

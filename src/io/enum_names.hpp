@@ -24,6 +24,7 @@ std::span<const EnumName<Switching>> enum_names(Switching);
 std::span<const EnumName<DynamicsType>> enum_names(DynamicsType);
 std::span<const EnumName<PathType>> enum_names(PathType);
 std::span<const EnumName<ObstacleShape>> enum_names(ObstacleShape);
+std::span<const EnumName<FaultMode>> enum_names(FaultMode);
 
 template <class E>
 std::optional<E> enum_from_string(std::string_view text) {

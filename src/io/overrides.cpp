@@ -93,11 +93,13 @@ class Applier {
                                 std::to_string(current.size()), " (0-based index)"));
           }
         } else {
+          // Elements are named by `id`; faults, which have none, by the `agent` they stop.
+          const char* id_key = canonical == "faults" ? "agent" : "id";
           std::string ids;
           for (std::size_t k = 0; k < current.size(); ++k) {
             const YAML::Node element = current[k];
             const YAML::Node& lookup = element;  // const: a lookup must not add the key
-            const YAML::Node id = element.IsMap() ? lookup["id"] : YAML::Node();
+            const YAML::Node id = element.IsMap() ? lookup[id_key] : YAML::Node();
             if (id && id.IsScalar()) {
               if (id.Scalar() == segment) {
                 index = k;
@@ -108,8 +110,9 @@ class Applier {
             }
           }
           if (index == current.size()) {
-            fail(canonical, cat("no element with id '", segment, "' in '", canonical,
-                                "'; use an index or one of the ids: ", ids));
+            fail(canonical,
+                 cat("no element with ", std::string(id_key), " '", segment, "' in '", canonical,
+                     "'; use an index or one of the ", std::string(id_key), "s: ", ids));
           }
         }
         canonical = index_path(canonical, index);

@@ -69,6 +69,10 @@ class Writer {
     out_ << std::string(indent_, ' ') << "- ";
     pending_item_ = true;
   }
+  // `- value`: a list element that is a single value.
+  void entry(const std::string& value) {
+    out_ << std::string(indent_, ' ') << "- " << value << '\n';
+  }
   void raw(const std::string& text) { out_ << text; }
   std::string str() const { return out_.str(); }
 
@@ -196,6 +200,24 @@ void write_obstacle(Writer& w, const ObstacleSpec& o) {
   w.set_indent(base);
 }
 
+// drift_velocity only with mode drift: the loader rejects it with mode stop.
+void write_fault(Writer& w, const FaultSpec& f) {
+  const int base = w.indent();
+  w.item();
+  w.set_indent(base + 2);
+  w.element_line("agent", quote(f.agent));
+  w.line("at", f.at);
+  w.line("mode", to_string(f.mode));
+  if (f.mode == FaultMode::kDrift) w.line("drift_velocity", f.drift_velocity);
+  w.set_indent(base);
+}
+
+std::string point_list(const std::vector<Vec3>& points) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < points.size(); ++i) out += (i ? ", " : "") + format_vec3(points[i]);
+  return out + "]";
+}
+
 }  // namespace
 
 std::string to_resolved_yaml(const ScenarioSpec& spec) {
@@ -273,6 +295,38 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.line("amplitude", g.amplitude);
   w.line("frequency", g.frequency);
   w.line("kind", quote(g.kind));
+  w.close();
+
+  const ScalingSpec& s = spec.scaling;
+  w.open("scaling");
+  w.flag("enabled", s.enabled);
+  w.line("look_ahead", s.look_ahead);
+  w.line("stations", std::to_string(s.stations));
+  w.line("margin", s.margin);
+  w.line("min_factor", s.min_factor);
+  w.line("rate", s.rate);
+  w.close();
+
+  if (spec.faults.empty()) {
+    w.line("faults", "[]");
+  } else {
+    w.open("faults");
+    for (const FaultSpec& fault : spec.faults) write_fault(w, fault);
+    w.close();
+  }
+
+  const ResilienceSpec& r = spec.resilience;
+  w.open("resilience");
+  w.line("heartbeat_timeout", r.heartbeat_timeout);
+  w.flag("reconfigure", r.reconfigure);
+  w.flag("elect_leader", r.elect_leader);
+  if (r.formations.empty()) {
+    w.line("formations", "[]");
+  } else {
+    w.open("formations");
+    for (const std::vector<Vec3>& formation : r.formations) w.entry(point_list(formation));
+    w.close();
+  }
   w.close();
 
   w.open("graph");

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -23,8 +24,9 @@ using io::read_field;
 using io::Value;
 
 constexpr std::string_view kTopKeys[] = {
-    "name",  "description", "seed",      "dt",       "duration", "stop",    "controller", "apf",
-    "kinds", "agents",      "obstacles", "generate", "graph",    "metrics", "output",     "expect"};
+    "name",       "description", "seed",    "dt",        "duration", "stop",    "controller",
+    "apf",        "kinds",       "agents",  "obstacles", "generate", "scaling", "faults",
+    "resilience", "graph",       "metrics", "output",    "expect"};
 constexpr std::string_view kStopKeys[] = {"goals_reached"};
 constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "gamma",
@@ -80,6 +82,12 @@ constexpr std::string_view kBoxKeys[] = {"id", "shape", "center", "half_extents"
 constexpr std::string_view kGenerateKeys[] = {
     "swarms",          "leaders", "followers", "spacing",   "formation_radius",
     "obstacle_radius", "speed",   "amplitude", "frequency", "kind"};
+constexpr std::string_view kScalingKeys[] = {"enabled", "look_ahead", "stations",
+                                             "margin",  "min_factor", "rate"};
+constexpr std::string_view kFaultKeys[] = {"agent", "at", "mode", "drift_velocity"};
+constexpr std::string_view kStopFaultKeys[] = {"agent", "at", "mode"};
+constexpr std::string_view kResilienceKeys[] = {"heartbeat_timeout", "reconfigure", "elect_leader",
+                                                "formations"};
 constexpr std::string_view kGraphKeys[] = {"allow"};
 constexpr std::string_view kAllowNames[] = {"spanning_tree", "leader_reachable", "hull"};
 constexpr std::string_view kMetricsKeys[] = {"settling_tolerance"};
@@ -495,6 +503,95 @@ GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kind
   return g;
 }
 
+// `scaling:`; absent keys keep their defaults.
+void read_scaling(const Value& value, ScalingSpec& s) {
+  const MapReader map(value, "a scaling map");
+  map.check_keys(kScalingKeys);
+  read_field(map, "enabled", s.enabled);
+  read_field(map, "look_ahead", s.look_ahead, io::kPositive);
+  read_field(map, "stations", s.stations, 1);
+  read_field(map, "margin", s.margin, io::kNonNegative);
+  read_field(map, "min_factor", s.min_factor, io::Range{0.0, true, 1.0, false});
+  read_field(map, "rate", s.rate, io::kPositive);
+}
+
+// `faults:`, after the agents: each names an agent of `agents`, at most one fault per agent.
+std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSpec>& agents) {
+  std::vector<std::string> ids;
+  for (const AgentSpec& a : agents) ids.push_back(a.id);
+  std::map<std::string, std::size_t> seen;
+  std::vector<FaultSpec> out;
+  const std::vector<Value> list = io::read_list(value, "faults {agent, at, mode, drift_velocity}");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MapReader map(list[i], "a fault map {agent, at, mode, drift_velocity}");
+    map.check_keys(kFaultKeys);
+    FaultSpec fault;
+    read_enum_field(map, "mode", fault.mode);
+    if (fault.mode != FaultMode::kDrift) {
+      map.check_keys(kStopFaultKeys, kFaultKeys,
+                     "to fault mode " + std::string(to_string(fault.mode)) +
+                         " (a stopped agent does not move; use 'mode: drift' to give it a "
+                         "drift_velocity)");
+    }
+    const Value agent = map.require("agent", "agent: the id of an agent of 'agents'");
+    fault.agent = io::read_string(agent);
+    if (std::find(ids.begin(), ids.end(), fault.agent) == ids.end()) {
+      agent.fail(
+          "unknown agent id '" + fault.agent + "'" + suggestion(fault.agent, ids) +
+          (ids.empty() ? "; no agents are listed under 'agents'" : "; agents: " + list_names(ids)));
+    }
+    const auto [it, inserted] = seen.emplace(fault.agent, i);
+    if (!inserted) {
+      agent.fail("agent '" + fault.agent + "' already has a fault (faults[" +
+                 std::to_string(it->second) + "]); give each agent at most one fault");
+    }
+    fault.at = io::read_number(map.require("at", "at: the time of the fault in s, >= 0"),
+                               io::kNonNegative);
+    read_field(map, "drift_velocity", fault.drift_velocity);
+    fault.where = list[i].where();
+    out.push_back(std::move(fault));
+  }
+  return out;
+}
+
+// `resilience:`. Entry k of `formations` is the formation for k + 1 followers: k + 1 points.
+void read_resilience(const Value& value, ResilienceSpec& r) {
+  const MapReader map(value, "a resilience map");
+  map.check_keys(kResilienceKeys);
+  read_field(map, "heartbeat_timeout", r.heartbeat_timeout, io::kPositive);
+  read_field(map, "reconfigure", r.reconfigure);
+  read_field(map, "elect_leader", r.elect_leader);
+  const auto formations = map.get("formations");
+  if (!formations) return;
+  const std::vector<Value> entries =
+      io::read_list(*formations, "formations (entry k a list of k + 1 points)");
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const Value& entry = entries[k];
+    const auto count = [](std::size_t n) {
+      return std::to_string(n) + (n == 1 ? " point" : " points");
+    };
+    const std::string need = "exactly " + count(k + 1) +
+                             " (entry k is the formation for k + 1 followers, so formations[" +
+                             std::to_string(k) + "] has " + std::to_string(k + 1) + ")";
+    if (!entry.node.IsSequence()) {
+      entry.fail("expected a list of " + need + ", got " + io::describe(entry.node));
+    }
+    const std::vector<Value> points = io::read_list(entry, "points [x, y, z]");
+    if (points.size() != k + 1) {
+      const bool numbers =
+          !points.empty() && std::all_of(points.begin(), points.end(),
+                                         [](const Value& p) { return p.node.IsScalar(); });
+      entry.fail("expected " + need + ", got " +
+                 (numbers ? "a single point (a list of " + std::to_string(points.size()) +
+                                " numbers); write one point as [[x, y, z]]"
+                          : count(points.size())));
+    }
+    std::vector<Vec3> offsets;
+    for (const Value& point : points) offsets.push_back(io::read_vec3(point));
+    r.formations.push_back(std::move(offsets));
+  }
+}
+
 GraphSpec read_graph(const Value& value) {
   const MapReader map(value, "a graph map");
   map.check_keys(kGraphKeys);
@@ -575,6 +672,9 @@ ScenarioSpec interpret(const Value& root) {
       spec.obstacles.push_back(std::move(obstacle));
     }
   }
+  if (auto scaling = top.get("scaling")) read_scaling(*scaling, spec.scaling);
+  if (auto faults = top.get("faults")) spec.faults = read_faults(*faults, spec.agents);
+  if (auto resilience = top.get("resilience")) read_resilience(*resilience, spec.resilience);
   if (auto graph = top.get("graph")) spec.graph = read_graph(*graph);
   if (auto metrics = top.get("metrics")) {
     const MapReader map(*metrics, "a metrics map");

@@ -555,6 +555,18 @@ TEST(ScenarioResolvedYaml, RoundTripsExactly) {
       "  - {shape: sphere, center: [3, 0], radius: 0.5, motion: {type: sinusoid, amplitude: 1}}\n"
       "  - {id: c, shape: cylinder, center: [4, 1], radius: 0.2}\n"
       "  - {id: w, shape: box, center: [5, 0], half_extents: [0.1, 2, 1], yaw: -0.5}\n"
+      "scaling: {enabled: true, look_ahead: 2.5, stations: 3, margin: 0, min_factor: 1,\n"
+      "          rate: 0.30000000000000004}\n"
+      "faults:\n"
+      "  - {agent: L1, at: 2.5, mode: drift, drift_velocity: [0.1, -0.2]}\n"
+      "  - {agent: G, at: 0}\n"
+      "resilience:\n"
+      "  heartbeat_timeout: 0.25\n"
+      "  reconfigure: true\n"
+      "  elect_leader: true\n"
+      "  formations:\n"
+      "    - [[0, 0]]\n"
+      "    - [[-0.5, 0], [0.5, 0, 1e-9]]\n"
       "graph: {allow: [leader_reachable]}\n"
       "expect:\n"
       "  formation.final_error: {min: 0, max: 0.1}\n"
@@ -588,6 +600,28 @@ TEST(ScenarioResolvedYaml, RoundTripsExactly) {
   EXPECT_EQ(second.obstacles[0].id, "obstacle0");
   EXPECT_EQ(second.obstacles[0].motion.amplitude, 1.0);
   EXPECT_EQ(second.obstacles[2].yaw, -0.5);
+  EXPECT_TRUE(second.scaling.enabled);
+  EXPECT_EQ(second.scaling.look_ahead, 2.5);
+  EXPECT_EQ(second.scaling.stations, 3);
+  EXPECT_EQ(second.scaling.margin, 0.0);
+  EXPECT_EQ(second.scaling.min_factor, 1.0);
+  EXPECT_EQ(second.scaling.rate, 0.1 + 0.2);
+  ASSERT_EQ(second.faults.size(), 2u);
+  EXPECT_EQ(second.faults[0].agent, "L1");
+  EXPECT_EQ(second.faults[0].at, 2.5);
+  EXPECT_EQ(second.faults[0].mode, FaultMode::kDrift);
+  EXPECT_EQ(second.faults[0].drift_velocity, (Vec3{0.1, -0.2, 0}));
+  EXPECT_EQ(second.faults[1].agent, "G");
+  EXPECT_EQ(second.faults[1].at, 0.0);
+  EXPECT_EQ(second.faults[1].mode, FaultMode::kStop);
+  EXPECT_EQ(second.faults[1].drift_velocity, (Vec3{}));
+  EXPECT_EQ(second.faults[1].where.key, "faults[1]");
+  EXPECT_EQ(second.resilience.heartbeat_timeout, 0.25);
+  EXPECT_TRUE(second.resilience.reconfigure);
+  EXPECT_TRUE(second.resilience.elect_leader);
+  EXPECT_EQ(second.resilience.formations, first.resilience.formations);
+  ASSERT_EQ(second.resilience.formations.size(), 2u);
+  EXPECT_EQ(second.resilience.formations[1][1], (Vec3{0.5, 0, 1e-9}));
   EXPECT_EQ(second.graph.allow, std::vector<std::string>{"leader_reachable"});
   ASSERT_EQ(second.expect.size(), 2u);
   EXPECT_EQ(second.expect[0].min, 0.0);
@@ -749,6 +783,311 @@ TEST(ScenarioGenerate, RoundTrips) {
   EXPECT_EQ(plain.generate.swarms, 0);
   EXPECT_EQ(plain.generate.kind, "");
   EXPECT_EQ(plain.generate.frequency, 0.05);
+}
+
+TEST(ScenarioResilience, DefaultsWhenAbsent) {
+  const ScenarioSpec spec = load(kMinimal);
+  const ScalingSpec& s = spec.scaling;
+  EXPECT_FALSE(s.enabled);
+  EXPECT_EQ(s.look_ahead, 3.0);
+  EXPECT_EQ(s.stations, 7);
+  EXPECT_EQ(s.margin, 0.1);
+  EXPECT_EQ(s.min_factor, 0.2);
+  EXPECT_EQ(s.rate, 0.5);
+  EXPECT_TRUE(spec.faults.empty());
+  const ResilienceSpec& r = spec.resilience;
+  EXPECT_EQ(r.heartbeat_timeout, 0.5);
+  EXPECT_FALSE(r.reconfigure);
+  EXPECT_FALSE(r.elect_leader);
+  EXPECT_TRUE(r.formations.empty());
+  // Empty sections keep every default too.
+  const ScenarioSpec empty = load(kMinimal + "scaling: {}\nfaults: []\nresilience: {}\n");
+  EXPECT_EQ(empty.scaling.stations, 7);
+  EXPECT_TRUE(empty.faults.empty());
+  EXPECT_EQ(empty.resilience.heartbeat_timeout, 0.5);
+}
+
+TEST(ScenarioResilience, ReadsEveryKey) {
+  const std::string text = with_agent_line(
+      "scaling:\n"
+      "  enabled: true\n"
+      "  look_ahead: 4\n"
+      "  stations: 1\n"
+      "  margin: 0.25\n"
+      "  min_factor: 0.5\n"
+      "  rate: 2\n"
+      "faults:\n"
+      "  - agent: F1\n"
+      "    at: 3\n"
+      "    mode: drift\n"
+      "    drift_velocity: [0.1, 0, -0.1]\n"
+      "  - {agent: L1, at: 0, mode: stop}\n"
+      "resilience:\n"
+      "  heartbeat_timeout: 0.2\n"
+      "  reconfigure: true\n"
+      "  elect_leader: true\n"
+      "  formations:\n"
+      "    - [[0, 0]]\n"
+      "    - [[0, 1], [0, -1, 2]]\n"
+      "    - [[1, 0], [-1, 1], [-1, -1]]");
+  const ScenarioSpec spec = load(text);
+  const ScalingSpec& s = spec.scaling;
+  EXPECT_TRUE(s.enabled);
+  EXPECT_EQ(s.look_ahead, 4.0);
+  EXPECT_EQ(s.stations, 1);
+  EXPECT_EQ(s.margin, 0.25);
+  EXPECT_EQ(s.min_factor, 0.5);
+  EXPECT_EQ(s.rate, 2.0);
+  ASSERT_EQ(spec.faults.size(), 2u);
+  const FaultSpec& f = spec.faults[0];
+  EXPECT_EQ(f.agent, "F1");
+  EXPECT_EQ(f.at, 3.0);
+  EXPECT_EQ(f.mode, FaultMode::kDrift);
+  EXPECT_EQ(f.drift_velocity, (Vec3{0.1, 0, -0.1}));
+  EXPECT_EQ(f.where.file, kSource);
+  EXPECT_EQ(f.where.line, line_of(text, "agent: F1"));
+  EXPECT_EQ(f.where.column, 5);
+  EXPECT_EQ(f.where.key, "faults[0]");
+  EXPECT_EQ(spec.faults[1].agent, "L1");
+  EXPECT_EQ(spec.faults[1].mode, FaultMode::kStop);
+  EXPECT_EQ(spec.faults[1].where.line, line_of(text, "agent: L1"));
+  EXPECT_EQ(spec.faults[1].where.key, "faults[1]");
+  const ResilienceSpec& r = spec.resilience;
+  EXPECT_EQ(r.heartbeat_timeout, 0.2);
+  EXPECT_TRUE(r.reconfigure);
+  EXPECT_TRUE(r.elect_leader);
+  ASSERT_EQ(r.formations.size(), 3u);
+  EXPECT_EQ(r.formations[0], (std::vector<Vec3>{{0, 0, 0}}));
+  EXPECT_EQ(r.formations[1], (std::vector<Vec3>{{0, 1, 0}, {0, -1, 2}}));
+  EXPECT_EQ(r.formations[2].size(), 3u);
+  EXPECT_EQ(r.formations[2][2], (Vec3{-1, -1, 0}));
+  // Mode defaults to stop; the names come from one table.
+  EXPECT_EQ(load(with_agent_line("faults: [{agent: L1, at: 1}]")).faults[0].mode, FaultMode::kStop);
+  EXPECT_STREQ(to_string(FaultMode::kStop), "stop");
+  EXPECT_STREQ(to_string(FaultMode::kDrift), "drift");
+}
+
+TEST(ScenarioResilience, ScalingErrors) {
+  expect_error_at(with_agent_line("scaling: [1]"), "scaling", "scaling", "expected a scaling map");
+  expect_error_at(with_agent_line("scaling:\n  look_ahed: 2"), "look_ahed", "scaling.look_ahed",
+                  "unknown key 'look_ahed'; did you mean 'look_ahead'?");
+  expect_error_at(with_agent_line("scaling:\n  enabled: on"), "enabled", "scaling.enabled",
+                  "expected true or false");
+  expect_error_at(with_agent_line("scaling:\n  look_ahead: 0"), "look_ahead", "scaling.look_ahead",
+                  "expected a number > 0, got 0");
+  expect_error_at(with_agent_line("scaling:\n  look_ahead: .inf"), "look_ahead",
+                  "scaling.look_ahead", "finite");
+  expect_error_at(with_agent_line("scaling:\n  stations: 0"), "stations", "scaling.stations",
+                  "expected an integer >= 1, got 0");
+  expect_error_at(with_agent_line("scaling:\n  stations: 2.5"), "stations", "scaling.stations",
+                  "expected an integer >= 1, got '2.5'");
+  expect_error_at(with_agent_line("scaling:\n  margin: -0.1"), "margin", "scaling.margin",
+                  "expected a number >= 0, got -0.1");
+  expect_error_at(with_agent_line("scaling:\n  min_factor: 0"), "min_factor", "scaling.min_factor",
+                  "expected a number in (0, 1], got 0");
+  expect_error_at(with_agent_line("scaling:\n  min_factor: 1.5"), "min_factor",
+                  "scaling.min_factor", "in (0, 1]");
+  expect_error_at(with_agent_line("scaling:\n  rate: 0"), "rate", "scaling.rate",
+                  "expected a number > 0, got 0");
+  expect_error_at(with_agent_line("scaling:\n  rate: .nan"), "rate", "scaling.rate", "finite");
+  EXPECT_EQ(load(with_agent_line("scaling: {min_factor: 1}")).scaling.min_factor, 1.0);
+}
+
+TEST(ScenarioResilience, FaultErrors) {
+  expect_error_at(with_agent_line("faults: {agent: L1}"), "faults", "faults",
+                  "expected a list of faults");
+  expect_error_at(with_agent_line("faults:\n  - [L1, 2]"), "[L1, 2]", "faults[0]",
+                  "expected a fault map");
+  expect_error_at(with_agent_line("faults:\n  - {agent: L1, at: 1, when: 2}"), "when",
+                  "faults[0].when", "unknown key 'when'");
+  expect_error_at(with_agent_line("faults:\n  - {at: 1}"), "at: 1", "faults[0]",
+                  "missing key 'agent'");
+  expect_error_at(with_agent_line("faults:\n  - {agent: L1}"), "agent: L1", "faults[0]",
+                  "missing key 'at'");
+  expect_error_at(with_agent_line("faults:\n  - {agent: L1, at: -1}"), "at: -1", "faults[0].at",
+                  "expected a number >= 0, got -1");
+  expect_error_at(with_agent_line("faults:\n  - {agent: L1, at: .inf}"), "at: .inf", "faults[0].at",
+                  "finite");
+  expect_error_at(with_agent_line("faults:\n  - {agent: L1, at: 1, mode: crash}"), "crash",
+                  "faults[0].mode", "expected one of stop|drift, got 'crash'");
+  expect_error_at(with_agent_line("faults:\n  - {agent: L1, at: 1, mode: drift,\n"
+                                  "     drift_velocity: [1, .nan]}"),
+                  "drift_velocity", "faults[0].drift_velocity[1]", "finite");
+}
+
+TEST(ScenarioResilience, FaultMustNameAnAgent) {
+  const std::string near = with_agent_line(
+      "faults:\n"
+      "  - agent: F1\n"
+      "    at: 1\n"
+      "  - at: 2\n"
+      "    agent: F2\n");
+  expect_error_at(near, "agent: F2", "faults[1].agent",
+                  "unknown agent id 'F2'; did you mean 'F1'?");
+  const ScenarioError e = load_error(near);
+  EXPECT_TRUE(contains(e.message(), "agents: L1, F1")) << e.what();
+  const ScenarioError far = load_error(with_agent_line("faults: [{agent: zzzzzz, at: 1}]"));
+  EXPECT_FALSE(contains(far.message(), "did you mean")) << far.what();
+  EXPECT_TRUE(contains(far.message(), "agents: L1, F1")) << far.what();
+  // Generated agents have no written id to name.
+  expect_error_at("name: t\ngenerate: {swarms: 1}\nfaults: [{agent: s0.L1, at: 1}]\n", "faults",
+                  "faults[0].agent", "no agents are listed under 'agents'");
+}
+
+TEST(ScenarioResilience, OneFaultPerAgent) {
+  const std::string text = with_agent_line(
+      "faults:\n"
+      "  - {agent: L1, at: 1}\n"
+      "  - {agent: F1, at: 2}\n"
+      "  - {agent: L1, at: 3, mode: drift}\n");
+  expect_error_at(text, "at: 3", "faults[2].agent",
+                  "agent 'L1' already has a fault (faults[0]); give each agent at most one fault");
+}
+
+TEST(ScenarioResilience, DriftVelocityOnlyWithModeDrift) {
+  expect_error_at(with_agent_line("faults:\n"
+                                  "  - agent: L1\n"
+                                  "    at: 1\n"
+                                  "    mode: stop\n"
+                                  "    drift_velocity: [1, 0]"),
+                  "drift_velocity", "faults[0].drift_velocity",
+                  "key 'drift_velocity' does not apply to fault mode stop");
+  // Also when stop is the default.
+  const ScenarioError e =
+      load_error(with_agent_line("faults: [{agent: L1, at: 1, drift_velocity: [1, 0]}]"));
+  EXPECT_EQ(e.where().key, "faults[0].drift_velocity");
+  EXPECT_TRUE(contains(e.message(), "mode: drift")) << e.what();
+  EXPECT_TRUE(contains(e.message(), "valid keys here: agent, at, mode")) << e.what();
+}
+
+TEST(ScenarioResilience, ResilienceErrors) {
+  expect_error_at(with_agent_line("resilience: 1"), "resilience", "resilience",
+                  "expected a resilience map");
+  expect_error_at(with_agent_line("resilience:\n  heartbeat: 1"), "heartbeat",
+                  "resilience.heartbeat", "did you mean 'heartbeat_timeout'?");
+  expect_error_at(with_agent_line("resilience:\n  heartbeat_timeout: 0"), "heartbeat_timeout",
+                  "resilience.heartbeat_timeout", "expected a number > 0, got 0");
+  expect_error_at(with_agent_line("resilience:\n  heartbeat_timeout: -.inf"), "heartbeat_timeout",
+                  "resilience.heartbeat_timeout", "finite");
+  expect_error_at(with_agent_line("resilience:\n  reconfigure: 1"), "reconfigure",
+                  "resilience.reconfigure", "expected true or false");
+  expect_error_at(with_agent_line("resilience:\n  elect_leader: \"true\""), "elect_leader",
+                  "resilience.elect_leader", "expected true or false");
+  expect_error_at(with_agent_line("resilience:\n  formations: {a: 1}"), "formations",
+                  "resilience.formations", "expected a list of formations");
+  expect_error_at(with_agent_line("resilience:\n  formations:\n    - [[0, 0]]\n    - 3"), "- 3",
+                  "resilience.formations[1]", "expected a list of exactly 2 points");
+  expect_error_at(
+      with_agent_line("resilience:\n  formations:\n    - [[0, 0]]\n    - [[0, 1], [0, -1, 0, 1]]"),
+      "[0, -1, 0, 1]", "resilience.formations[1][1]", "[x, y] or [x, y, z], got a list of 4");
+  expect_error_at(with_agent_line("resilience:\n  formations:\n    - [[0, .nan]]"), ".nan",
+                  "resilience.formations[0][0][1]", "finite");
+  expect_error_at(with_agent_line("resilience:\n  formations:\n    - [[0, 0]]\n    - [[0, 1], 2]"),
+                  "[[0, 1], 2]", "resilience.formations[1][1]", "[x, y] or [x, y, z], got '2'");
+}
+
+TEST(ScenarioResilience, FormationEntryNeedsKPlusOnePoints) {
+  const std::string text = with_agent_line(
+      "resilience:\n"
+      "  formations:\n"
+      "    - [[0, 0]]\n"
+      "    - [[0, 1], [0, -1]]\n"
+      "    - [[1, 0], [-1, 1]]\n"
+      "    - [[1, 0], [-1, 1], [-1, -1], [0, 0]]\n");
+  expect_error_at(text, "[[1, 0], [-1, 1]]", "resilience.formations[2]",
+                  "expected exactly 3 points (entry k is the formation for k + 1 followers, so "
+                  "formations[2] has 3), got 2 points");
+  const std::string two = with_agent_line("resilience:\n  formations:\n    - [[0, 0], [1, 0]]");
+  expect_error_at(two, "[[0, 0], [1, 0]]", "resilience.formations[0]",
+                  "expected exactly 1 point (entry k is the formation for k + 1 followers, so "
+                  "formations[0] has 1), got 2 points");
+  expect_error_at(with_agent_line("resilience:\n  formations:\n    - []"), "- []",
+                  "resilience.formations[0]", "got 0 points");
+  // A bare point where a list of one point belongs.
+  expect_error_at(with_agent_line("resilience:\n  formations:\n    - [0, 0]"), "- [0, 0]",
+                  "resilience.formations[0]",
+                  "got a single point (a list of 2 numbers); write one point as [[x, y, z]]");
+  EXPECT_TRUE(load(with_agent_line("resilience: {formations: []}")).resilience.formations.empty());
+}
+
+TEST(ScenarioResilience, Overrides) {
+  const std::string text = with_agent_line("faults: [{agent: F1, at: 1}]");
+  const ScenarioSpec spec =
+      load(text, {parse_override("scaling.enabled=true"),
+                  parse_override("resilience.heartbeat_timeout=0.2"),
+                  parse_override("resilience.formations=[[[0, 0]], [[0, 1], [0, -1]]]"),
+                  parse_override("faults.F1.at=4"), parse_override("faults.0.mode=drift"),
+                  parse_override("faults.F1.drift_velocity=[0, 0.5]")});
+  EXPECT_TRUE(spec.scaling.enabled);  // section created by the override
+  EXPECT_EQ(spec.scaling.look_ahead, 3.0);
+  EXPECT_EQ(spec.resilience.heartbeat_timeout, 0.2);
+  EXPECT_FALSE(spec.resilience.reconfigure);
+  EXPECT_EQ(spec.resilience.formations.size(), 2u);
+  ASSERT_EQ(spec.faults.size(), 1u);
+  EXPECT_EQ(spec.faults[0].at, 4.0);
+  EXPECT_EQ(spec.faults[0].mode, FaultMode::kDrift);
+  EXPECT_EQ(spec.faults[0].drift_velocity, (Vec3{0, 0.5, 0}));
+  // A fault can be added by an override too.
+  const ScenarioSpec added =
+      load(with_agent_line(""), {parse_override("faults=[{agent: L1, at: 2}]")});
+  ASSERT_EQ(added.faults.size(), 1u);
+  EXPECT_EQ(added.faults[0].where.file, "--set faults=[{agent: L1, at: 2}]");
+  EXPECT_EQ(added.faults[0].where.key, "faults[0]");
+  {
+    const ScenarioError e =
+        load_error(with_agent_line(""), {parse_override("resilience.heartbeat_timeout=0")});
+    EXPECT_EQ(e.where().file, "--set resilience.heartbeat_timeout=0");
+    EXPECT_EQ(e.where().key, "resilience.heartbeat_timeout");
+    EXPECT_TRUE(contains(e.message(), "expected a number > 0, got 0")) << e.what();
+  }
+  {
+    const ScenarioError e = load_error(text, {parse_override("faults.L1.at=2")});
+    EXPECT_EQ(e.where().file, "--set faults.L1.at=2");
+    EXPECT_TRUE(contains(e.message(), "no element with agent 'L1'")) << e.what();
+    EXPECT_TRUE(contains(e.message(), "one of the agents: F1")) << e.what();
+  }
+  {
+    const ScenarioError e = load_error(with_agent_line(""), {parse_override("scaling.stations=0")});
+    EXPECT_EQ(e.where().file, "--set scaling.stations=0");
+    EXPECT_EQ(e.where().key, "scaling.stations");
+  }
+}
+
+TEST(ScenarioResilience, RoundTrips) {
+  // Defaults are written out, and read back equal.
+  const std::string plain = to_resolved_yaml(load(kMinimal));
+  EXPECT_TRUE(contains(plain,
+                       "scaling:\n  enabled: false\n  look_ahead: 3\n  stations: 7\n  margin: 0.1\n"
+                       "  min_factor: 0.2\n  rate: 0.5\nfaults: []\nresilience:\n"
+                       "  heartbeat_timeout: 0.5\n  reconfigure: false\n  elect_leader: false\n"
+                       "  formations: []\n"))
+      << plain;
+  const ScenarioSpec back = load_scenario_text(plain, "r.yaml");
+  EXPECT_EQ(to_resolved_yaml(back), plain);
+  EXPECT_EQ(back.scaling.stations, 7);
+  EXPECT_TRUE(back.faults.empty());
+  EXPECT_TRUE(back.resilience.formations.empty());
+
+  const ScenarioSpec first = load(with_agent_line(
+      "faults:\n"
+      "  - {agent: F1, at: 0.1, mode: drift, drift_velocity: [0.30000000000000004, 0, -1]}\n"
+      "  - {agent: L1, at: 7}\n"
+      "resilience:\n"
+      "  formations: [[[0, 0]], [[0, 1], [0, -1]]]\n"));
+  const std::string yaml = to_resolved_yaml(first);
+  // A stop fault is written without drift_velocity, which its mode does not allow.
+  EXPECT_TRUE(contains(yaml, "  - agent: \"L1\"\n    at: 7\n    mode: stop\nresilience:")) << yaml;
+  EXPECT_TRUE(contains(yaml, "  formations:\n    - [[0, 0, 0]]\n    - [[0, 1, 0], [0, -1, 0]]\n"))
+      << yaml;
+  const ScenarioSpec second = load_scenario_text(yaml, "resolved.yaml");
+  EXPECT_EQ(to_resolved_yaml(second), yaml);
+  ASSERT_EQ(second.faults.size(), 2u);
+  EXPECT_EQ(second.faults[0].agent, "F1");
+  EXPECT_EQ(second.faults[0].at, 0.1);
+  EXPECT_EQ(second.faults[0].mode, FaultMode::kDrift);
+  EXPECT_EQ(second.faults[0].drift_velocity, (Vec3{0.1 + 0.2, 0, -1}));
+  EXPECT_EQ(second.faults[1].mode, FaultMode::kStop);
+  EXPECT_EQ(second.resilience.formations, first.resilience.formations);
 }
 
 TEST(ScenarioLoad, FileAndUnknownName) {
