@@ -1,10 +1,12 @@
 #include "cohort/agent.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/consensus.hpp"
 #include "cohort/control/path.hpp"
+#include "cohort/resilience/formation_group.hpp"
 
 namespace cohort {
 namespace {
@@ -30,10 +32,109 @@ const ControlProfile& default_profile() {
 }
 
 AgentMemory initial_memory(const AgentParams& self) {
-  return {self.profile->gains.k_f, self.profile->gains.k_c};
+  AgentMemory m;
+  m.k_f = self.profile->gains.k_f;
+  m.k_c = self.profile->gains.k_c;
+  m.slot = self.offset;
+  m.offset = self.offset;
+  m.acting = self.control;
+  if (self.group != nullptr) {
+    const std::size_t n = self.group->members.size();
+    m.leader = 0;
+    m.alive = n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+    m.assigned = m.alive;
+  }
+  return m;
 }
 
-Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs) {
+namespace {
+
+// Heartbeats, election, slot and scaling for a member of a formation group; returns the offset
+// to hold (the formation vector h_i of (7)/(15) in use) and sets the law in use.
+Vec3 group_step(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                std::span<double> table, AgentMemory& next) {
+  const FormationGroup& group = *self.group;
+  const ResilienceSpec& res = *group.resilience;
+  const auto me = static_cast<std::size_t>(self.member);
+  const bool scaling = group.scaling != nullptr && group.scaling->enabled;
+  // Nothing to work out without heartbeats or scaling: the slot stays as configured.
+  if (!group.heartbeats && !scaling) return self.member == 0 ? Vec3{} : memory.slot;
+
+  // Heartbeats: the newest of what it knew and what each member it heard knew; itself now.
+  std::uint64_t alive = memory.alive;
+  if (group.heartbeats && table.size() == group.members.size()) {
+    for (std::size_t k = 0; k < table.size(); ++k) {
+      table[k] = k < obs.heartbeats.size() ? obs.heartbeats[k] : -1e300;
+    }
+    for (const Message& m : obs.inbox) {
+      if (m.heartbeats.size() != table.size()) continue;
+      for (std::size_t k = 0; k < table.size(); ++k) table[k] = std::max(table[k], m.heartbeats[k]);
+    }
+    table[me] = obs.t;
+    alive = alive_members(table, obs.t, res.heartbeat_timeout);
+  }
+  next.alive = alive;
+  const int leader = acting_leader(alive, res.elect_leader);
+  next.leader = leader;
+
+  // The law: an elected leader takes over its reference's motion; the others hold slots.
+  const bool leads = leader == self.member;
+  if (leads && self.member != 0) next.acting = group.reference->control;
+  if (leads) return Vec3{};
+
+  // The slot, recomputed only when the live set changes.
+  Vec3 slot = memory.slot;
+  if (alive != memory.assigned || memory.leader != leader) {
+    std::vector<Vec3> slots;
+    assign_slots(group, alive, leader, slots);
+    slot = slots[me];
+    next.assigned = alive;
+  }
+  next.slot = slot;
+
+  // Scaling (10)-(11): the newest command heard from the group, applied across its heading.
+  if (scaling) {
+    for (const Message& m : obs.inbox) {
+      if (m.scale_stamp > next.scale_stamp && group.member_of(m.sender) >= 0) {
+        next.scale = m.scale;
+        next.scale_heading = m.scale_heading;
+        next.scale_stamp = m.scale_stamp;
+      }
+    }
+    return scale_across(slot, next.scale, next.scale_heading);
+  }
+  return slot;
+}
+
+// The leader's scaling command from its look-ahead sensor: the factor that fits the formation's
+// half-width across the heading into the free space it measured, changed at most `rate` per s.
+void lead_scaling(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                  AgentMemory& next) {
+  const FormationGroup& group = *self.group;
+  const ScalingSpec& sc = *group.scaling;
+  const double dt = self.profile->dt;
+  const double speed = std::hypot(obs.velocity.x, obs.velocity.y);
+  const double heading =
+      speed > 1e-3 ? std::atan2(obs.velocity.y, obs.velocity.x) : memory.scale_heading;
+  std::vector<Vec3> slots;
+  assign_slots(group, next.alive, next.leader, slots);
+  const double width = half_width_across(slots, heading);
+  double target = 1.0;
+  if (obs.corridor.constrained && width > 0.0) {
+    const double free = std::min(obs.corridor.left, obs.corridor.right) - self.radius -
+                        self.profile->apf.d_safe - sc.margin;
+    target = std::clamp(free / width, sc.min_factor, 1.0);
+  }
+  const double step = sc.rate * dt;
+  next.scale = std::clamp(target, memory.scale - step, memory.scale + step);
+  next.scale_heading = heading;
+  next.scale_stamp = obs.t;
+}
+
+}  // namespace
+
+Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                std::span<double> heartbeats_out) {
   // Locals, assembled into the Decision at the end: zero-filling the 120-byte result first
   // showed up in the profile (docs/performance.md).
   AgentMemory next = memory;
@@ -44,12 +145,35 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
   const double dt = self.profile->dt;
   const Vec3& p = obs.position;
 
-  // Nominal command by control law.
+  // A formation member works out who is alive, who leads, its slot and its scale.
+  Vec3 offset = self.offset;
+  const PathSpec* motion = self.motion;
+  Vec3 origin = self.origin;
+  Vec3 goal = self.goal;
+  bool has_goal = self.has_goal;
+  if (self.group != nullptr) {
+    offset = group_step(self, memory, obs, heartbeats_out, next);
+    if (next.leader == self.member && self.member != 0) {
+      // Elected: follow the failed leader's prescription.
+      const AgentParams& ref = *self.group->reference;
+      motion = ref.motion;
+      origin = ref.origin;
+      goal = ref.goal;
+      has_goal = ref.has_goal;
+    }
+    if (next.leader == self.member && self.group->scaling != nullptr &&
+        self.group->scaling->enabled && self.senses_obstacles) {
+      lead_scaling(self, memory, obs, next);
+    }
+  }
+  next.offset = offset;
+
+  // Nominal command by the law in use.
   Vec3 nominal;
-  switch (self.control) {
+  switch (next.acting) {
     case ControlLaw::kFormation:
       // (7)/(15) then (9)
-      xi = formation_error(p, self.offset, obs.inbox);
+      xi = formation_error(p, offset, obs.inbox);
       nominal = consensus_control(xi, memory.k_f, g.gamma, g.switching, g.boundary_layer);
       next.k_f = adapt(memory.k_f, g.k_f, xi, g, dt);
       break;
@@ -61,12 +185,11 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
       break;
     case ControlLaw::kPath:
       // (18): the velocity that lands on the prescribed path at t + dt.
-      nominal = self.motion == nullptr
-                    ? (self.origin - p) / dt
-                    : (path_position(*self.motion, self.origin, obs.t + dt) - p) / dt;
+      nominal = motion == nullptr ? (origin - p) / dt
+                                  : (path_position(*motion, origin, obs.t + dt) - p) / dt;
       break;
     case ControlLaw::kGoal:
-      nominal = self.has_goal ? (self.goal - p) * g.k_att : Vec3{};
+      nominal = has_goal ? (goal - p) * g.k_att : Vec3{};
       break;
     case ControlLaw::kNone:
       break;
@@ -74,7 +197,7 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
 
   // (26)-(27): repulsion from what the agent's own sensor sees. Path-driven agents follow their
   // prescription exactly and agents told to hold still hold still: neither avoids.
-  if (apf.enabled && self.control != ControlLaw::kPath && self.control != ControlLaw::kNone) {
+  if (apf.enabled && next.acting != ControlLaw::kPath && next.acting != ControlLaw::kNone) {
     Vec3 total;
     for (const SensedObstacle& o : obs.obstacles) {
       // (19) effective distance; grad d is the surface normal.

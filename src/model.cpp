@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -344,6 +345,62 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
   }
 }
 
+// One formation group per reference that formation agents hold slots around.
+void build_groups(Model& m) {
+  std::map<int, std::vector<int>> by_reference;
+  for (int i = 0; i < m.agent_count; ++i) {
+    const int ref = m.reference[static_cast<std::size_t>(i)];
+    if (ref >= 0) by_reference[ref].push_back(i);
+  }
+  const ScenarioSpec& s = m.spec;
+  const bool gossip = !s.faults.empty() || s.resilience.reconfigure || s.resilience.elect_leader;
+  m.groups.reserve(by_reference.size());  // agents point into it: no reallocation after this
+  for (auto& [ref, slot_holders] : by_reference) {
+    FormationGroup g;
+    g.members.push_back(ref);
+    g.members.insert(g.members.end(), slot_holders.begin(), slot_holders.end());
+    for (int k : g.members) {
+      g.original.push_back(k == ref ? Vec3{} : m.agents[static_cast<std::size_t>(k)].offset);
+    }
+    g.reference = &m.agents[static_cast<std::size_t>(ref)];
+    g.resilience = &s.resilience;
+    g.scaling = &s.scaling;
+    g.heartbeats = gossip && g.members.size() <= 64;
+    if (g.heartbeats) {
+      m.heartbeat_width = std::max(m.heartbeat_width, static_cast<int>(g.members.size()));
+    }
+    m.groups.push_back(std::move(g));
+  }
+  for (FormationGroup& g : m.groups) {
+    for (std::size_t k = 0; k < g.members.size(); ++k) {
+      AgentParams& a = m.agents[static_cast<std::size_t>(g.members[k])];
+      // An agent in two groups (a reference that also holds a slot) keeps the one it holds a slot
+      // in.
+      if (a.group == nullptr || k > 0) {
+        a.group = &g;
+        a.member = static_cast<int>(k);
+      }
+    }
+  }
+}
+
+void schedule_faults(Model& m) {
+  const auto n = static_cast<std::size_t>(m.agent_count);
+  m.fault_at.assign(n, std::numeric_limits<double>::infinity());
+  m.fault_mode.assign(n, FaultMode::kStop);
+  m.fault_drift.assign(n, Vec3{});
+  for (const FaultSpec& f : m.spec.faults) {
+    const auto it = std::find(m.ids.begin(), m.ids.end(), f.agent);
+    if (it == m.ids.end()) {
+      throw ScenarioError(f.where, "'" + f.agent + "' is not an agent id");
+    }
+    const auto i = static_cast<std::size_t>(it - m.ids.begin());
+    m.fault_at[i] = f.at;
+    m.fault_mode[i] = f.mode;
+    m.fault_drift[i] = f.drift_velocity;
+  }
+}
+
 }  // namespace
 
 SourceLocation Model::where(int i) const {
@@ -580,6 +637,8 @@ Model compile(ScenarioSpec spec) {
   check_assumptions(m, initial);
   compute_references(m, initial);
   upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);
+  build_groups(m);
+  schedule_faults(m);
 
   m.steps = static_cast<int>(std::llround(s.duration / s.dt));
   return m;

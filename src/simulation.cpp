@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "cohort/avoidance/apf.hpp"
@@ -38,14 +40,24 @@ const DynamicsSpec& single_integrator() {
 void publish(const Model& model, const State& state, int j, Message& m) {
   const auto uj = static_cast<std::size_t>(j);
   const AgentParams& a = model.agents[uj];
+  const AgentMemory& memory = state.memory[uj];
   m.sender = j;
   m.role = a.role;
-  m.control = a.control;
+  m.control = memory.acting;
   m.position = state.position[uj];
   m.velocity = state.velocity[uj];
-  // A reference sends h = 0: (7) and (15) use p_k itself for it.
-  m.offset = a.control == ControlLaw::kFormation ? a.offset : Vec3{};
+  // A reference sends h = 0: (7) and (15) use p_k itself for it. The offset is the one in use
+  // (reconfigured, scaled).
+  m.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
   m.stamp = state.t;
+  m.scale = memory.scale;
+  m.scale_heading = memory.scale_heading;
+  m.scale_stamp = memory.scale_stamp;
+  const auto width = static_cast<std::size_t>(model.heartbeat_width);
+  const bool gossips = a.group != nullptr && a.group->heartbeats;
+  m.heartbeats = gossips ? std::span<const double>(state.heartbeat.data() + uj * width,
+                                                   a.group->members.size())
+                         : std::span<const double>{};
 }
 
 // Insertion sort: a sensor sees a handful of bodies, already nearly in order cell by cell, where
@@ -74,6 +86,7 @@ struct alignas(64) Simulation::Scratch {
 
 struct alignas(64) Simulation::ChunkTotals {
   double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
+  double min_scale = 1.0;
   int followers_inside = 0, apf_clamped = 0;
 };
 
@@ -84,6 +97,8 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   const auto n = static_cast<std::size_t>(model.agent_count);
   decisions_.resize(n);
   bad_state_.assign(n, 0);
+  heartbeat_next_ = state_.heartbeat;
+  memory_next_ = state_.memory;
   scratch_.resize(static_cast<std::size_t>(threads_));
   // Capacities up front, so the step does not grow them later on: what a sensor or an inbox can
   // hold, capped for large scenarios (a crowd denser than the cap grows its buffer once).
@@ -213,13 +228,43 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
   // is written, so no element needs initialising first.
   const std::span<const int> senders = links().in_neighbours(i);
   if (inbox.size() < senders.size()) inbox.resize(senders.size());
-  for (std::size_t k = 0; k < senders.size(); ++k) publish(m, state_, senders[k], inbox[k]);
+  std::size_t received = 0;
+  for (int j : senders) {
+    if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
+    publish(m, state_, j, inbox[received++]);
+  }
+
+  // The look-ahead sensor of a formation's acting leader when scaling is on (10)-(11).
+  CorridorReading corridor;
+  const AgentMemory& memory = state_.memory[ui];
+  if (a.group != nullptr && a.group->scaling->enabled && a.senses_obstacles &&
+      memory.leader == a.member) {
+    const double speed = std::hypot(state_.velocity[ui].x, state_.velocity[ui].y);
+    const double heading = speed > 1e-3 ? std::atan2(state_.velocity[ui].y, state_.velocity[ui].x)
+                                        : memory.scale_heading;
+    std::array<ObstacleView, 64> views;
+    std::size_t count = 0;
+    for (const SensedObstacle& o : obstacles) {
+      if (count == views.size()) break;
+      const auto uq = static_cast<std::size_t>(o.obstacle);
+      views[count++] = {&m.obstacle_geometry[uq], state_.obstacle_center[uq]};
+    }
+    const ScalingSpec& sc = *a.group->scaling;
+    corridor = measure_corridor(p, {std::cos(heading), std::sin(heading), 0.0}, sc.look_ahead,
+                                range, sc.stations, std::span(views.data(), count));
+  }
 
   Observation obs;
   obs.t = state_.t;
   obs.position = p;
   obs.velocity = state_.velocity[ui];
-  obs.inbox = std::span<const Message>(inbox.data(), senders.size());
+  obs.inbox = std::span<const Message>(inbox.data(), received);
+  obs.corridor = corridor;
+  if (a.group != nullptr && a.group->heartbeats) {
+    obs.heartbeats = std::span<const double>(
+        state_.heartbeat.data() + ui * static_cast<std::size_t>(m.heartbeat_width),
+        a.group->members.size());
+  }
   obs.obstacles = obstacles;
   obs.agents = agents;
   return obs;
@@ -249,10 +294,24 @@ void Simulation::observe() {
 #pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_)
   for (int i = 0; i < n; ++i) {
     Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
     const auto ui = static_cast<std::size_t>(i);
-    const Decision d = decide(m.agents[ui], state_.memory[ui], obs);
-    decisions_[ui] = {d.u, d.memory, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped};
+    if (state_.failed[ui] != 0) {
+      // A failed agent decides nothing; what it does is its fault's (act).
+      decisions_[ui] = {Vec3{}, 0.0, 0.0, 0};
+      memory_next_[ui] = state_.memory[ui];
+      continue;
+    }
+    const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
+    const AgentParams& a = m.agents[ui];
+    std::span<double> table;
+    if (a.group != nullptr && a.group->heartbeats) {
+      table = std::span<double>(
+          heartbeat_next_.data() + ui * static_cast<std::size_t>(m.heartbeat_width),
+          a.group->members.size());
+    }
+    const Decision d = decide(a, state_.memory[ui], obs, table);
+    decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped};
+    memory_next_[ui] = d.memory;
   }
   profile_.decide += seconds_since(t0);
 
@@ -273,6 +332,7 @@ void Simulation::measure() {
     ChunkTotals& t = chunks_[static_cast<std::size_t>(c)];
     Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
+    t.min_scale = 1.0;
     t.followers_inside = t.apf_clamped = 0;
     const int end = std::min(n, (c + 1) * kChunk);
     for (int i = c * kChunk; i < end; ++i) {
@@ -284,12 +344,20 @@ void Simulation::measure() {
       t.zeta_sq += d.zeta_sq;
       t.apf_clamped += d.apf_clamped;
 
-      // (2): formation error against the reference each slot is defined from.
-      const int ref = m.reference[ui];
-      if (ref >= 0) {
-        t.formation_sq +=
-            norm_squared(p - state_.position[static_cast<std::size_t>(ref)] - a.offset);
+      // (2): formation error against the reference each slot is defined from: the acting
+      // leader in this agent's view and the offset it holds now (reconfigured, scaled). Failed
+      // agents and elected leaders hold no slot.
+      int ref = m.reference[ui];
+      if (a.group != nullptr && ref >= 0) {
+        const int leader = memory_next_[ui].leader;
+        ref = leader == a.member ? -1 : a.group->members[static_cast<std::size_t>(leader)];
       }
+      if (ref >= 0 && state_.failed[ui] == 0) {
+        t.formation_sq += norm_squared(p - state_.position[static_cast<std::size_t>(ref)] -
+                                       memory_next_[ui].offset);
+      }
+      if (a.group != nullptr && state_.failed[ui] == 0)
+        t.min_scale = std::min(t.min_scale, memory_next_[ui].scale);
 
       // (4)/(12): distance to the hull of the leaders that reach the follower.
       if (a.control == ControlLaw::kContainment) {
@@ -324,6 +392,7 @@ void Simulation::measure() {
     zeta_sq += t.zeta_sq;
     containment_sq += t.containment_sq;
     row.followers_inside += t.followers_inside;
+    row.scale = std::min(row.scale, t.min_scale);
     row.apf_clamped += t.apf_clamped;
   }
   // The safety tallies of the decide pass: a minimum and sets, so thread order cannot matter.
@@ -365,10 +434,55 @@ void Simulation::measure() {
       safety.min_agent_margin = row.min_agent_margin;
   }
 
+  // Scaling events: a formation starting to shrink.
+  const bool scaled = row.scale < 1.0 - 1e-9;
+  if (scaled && !record_.scaled) ++record_.scale_events;
+  record_.scaled = scaled;
+  record_.min_scale = std::min(record_.min_scale, row.scale);
   metrics_ = row;
+  if (m.heartbeat_width > 0) measure_resilience();
   record_.max_formation_error = std::max(record_.max_formation_error, row.formation_error);
   if (row.formation_error > m.spec.metrics.settling_tolerance) record_.last_unsettled_t = state_.t;
   record_.apf_clamped += row.apf_clamped;
+}
+
+void Simulation::measure_resilience() {
+  // What the members' views say about the faults: first detection of each failed agent, live
+  // agents taken for failed, alive sets formations were rebuilt for, agents acting as leader.
+  const Model& m = model_;
+  if (record_.detected_at.empty())
+    record_.detected_at.assign(static_cast<std::size_t>(m.agent_count), -1.0);
+  double last_fault = 0.0;
+  for (double at : m.fault_at) {
+    if (std::isfinite(at)) last_fault = std::max(last_fault, at);
+  }
+  const bool settled = state_.t >= last_fault + 3.0 * m.spec.resilience.heartbeat_timeout + 1.0;
+  for (std::size_t g = 0; g < m.groups.size(); ++g) {
+    const FormationGroup& group = m.groups[g];
+    if (!group.heartbeats) continue;
+    const std::size_t size = group.members.size();
+    const std::uint64_t everyone = size >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << size) - 1;
+    int leaders = 0;
+    for (std::size_t k = 0; k < size; ++k) {
+      const auto i = static_cast<std::size_t>(group.members[k]);
+      if (state_.failed[i] != 0) continue;
+      const AgentMemory& view = memory_next_[i];
+      if (view.leader == static_cast<int>(k)) ++leaders;
+      if (view.assigned != everyone)
+        record_.reconfigurations.emplace(static_cast<int>(g), view.assigned);
+      for (std::size_t j = 0; j < size; ++j) {
+        const auto other = static_cast<std::size_t>(group.members[j]);
+        if ((view.alive >> j & 1u) != 0) continue;
+        if (state_.failed[other] != 0) {
+          if (record_.detected_at[other] < 0.0) record_.detected_at[other] = state_.t;
+        } else {
+          ++record_.false_alarms;
+        }
+      }
+    }
+    if (settled)
+      record_.max_leaders_after_settle = std::max(record_.max_leaders_after_settle, leaders);
+  }
 }
 
 double Simulation::exact_min_agent_margin(double at_most) const {
@@ -457,6 +571,15 @@ void Simulation::step() {
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const AgentParams& a = m.agents[ui];
+    if (state_.failed[ui] == 0 && state_.t >= m.fault_at[ui]) state_.failed[ui] = 1;
+    if (state_.failed[ui] != 0) {
+      // The scheduled fault: silent from now on, and stopped or drifting.
+      const Vec3 v = m.fault_mode[ui] == FaultMode::kDrift ? m.fault_drift[ui] : Vec3{};
+      state_.position[ui] += v * dt;
+      state_.velocity[ui] = v;
+      bad_state_[ui] = 0;
+      continue;
+    }
     const DynamicsSpec& dynamics = a.dynamics != nullptr ? *a.dynamics : single_integrator();
     const BodyState next = integrate(dynamics, a.u_max, a.planar,
                                      {state_.position[ui], state_.velocity[ui], state_.heading[ui]},
@@ -468,7 +591,6 @@ void Simulation::step() {
     state_.position[ui] = next.position;
     state_.velocity[ui] = next.velocity;
     state_.heading[ui] = next.heading;
-    state_.memory[ui] = decisions_[ui].memory;
   }
   if (any_bad) {
     const auto first = std::find(bad_state_.begin(), bad_state_.end(), 1) - bad_state_.begin();

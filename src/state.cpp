@@ -17,6 +17,9 @@ State initial_state(const Model& model) {
   s.memory.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.memory[i] = initial_memory(model.agents[i]);
   s.obstacle_center = model.obstacle_start;
+  // Every member starts having heard of every other at t = 0.
+  s.heartbeat.assign(n * static_cast<std::size_t>(model.heartbeat_width), 0.0);
+  s.failed.assign(n, 0);
   return s;
 }
 

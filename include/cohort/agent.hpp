@@ -6,7 +6,9 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
+#include "cohort/resilience/corridor.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
 
@@ -22,6 +24,22 @@ struct ControlProfile {
 
 // The profile a default-constructed AgentParams points at (the scenario defaults).
 const ControlProfile& default_profile();
+
+struct AgentParams;
+
+// A formation: its reference agent (leader or virtual target) and the agents holding slots
+// around it. The group's make-up is configuration every member knows; which members are alive
+// each one learns from the heartbeats it hears (Algorithm 1, SPEC "Reconfiguration").
+struct FormationGroup {
+  std::vector<int> members;    // agent indices: [0] the reference, then the slot holders ascending
+  std::vector<Vec3> original;  // [members] their offsets h as configured (reference: 0), m
+  const AgentParams* reference = nullptr;  // the reference's own record (its motion, for election)
+  const ResilienceSpec* resilience = nullptr;
+  const ScalingSpec* scaling = nullptr;
+  bool heartbeats = false;  // members gossip heartbeat tables
+  // The member index of agent `index`, or -1.
+  int member_of(int index) const;
+};
 
 // What agent i knows about itself; fixed for a run (built by compile() from the scenario).
 // Hot data of the step: 136 bytes; shared parts live behind the pointers.
@@ -43,6 +61,8 @@ struct AgentParams {
   Vec3 goal;                                           // control goal, m
   const ControlProfile* profile = &default_profile();  // never null
   const PathSpec* motion = nullptr;                    // control path (18); null otherwise
+  const FormationGroup* group = nullptr;               // the formation it belongs to, if any
+  std::int32_t member = -1;                            // its index in group->members
 };
 
 // What agent j sends each step (and what agent i receives from it).
@@ -54,6 +74,14 @@ struct Message {
   Vec3 velocity;       // m/s
   Vec3 offset;         // h_j as the sender currently uses it; 0 for references, m
   double stamp = 0.0;  // time the state was measured, s
+  // The scaling command it holds (10)-(11), relayed: factor, heading it applies across, and when
+  // the leader issued it (newest wins; < 0 = none yet).
+  double scale = 1.0;
+  double scale_heading = 0.0;
+  double scale_stamp = -1.0;
+  // Its heartbeat table: for each member of its formation, the latest time it knows that member
+  // was alive, s. Empty when the formation does not gossip heartbeats.
+  std::span<const double> heartbeats;
 };
 
 // One obstacle as agent i's sensor reports it.
@@ -79,12 +107,24 @@ struct Observation {
   std::span<const Message> inbox;             // from in-neighbours, ascending sender
   std::span<const SensedObstacle> obstacles;  // inside own sensor range
   std::span<const SensedAgent> agents;        // inside own sensor range, targets excluded
+  CorridorReading corridor;                   // look-ahead sensor (scaling leaders only)
+  std::span<const double> heartbeats;         // own heartbeat table at t (see Message)
 };
 
 // What an agent carries from one step to the next (its controller's own state).
 struct AgentMemory {
   double k_f = 1.0;  // current formation gain (changes only with adaptive gains)
   double k_c = 1.0;  // current containment gain
+  // Scaling (10)-(11): the factor across the heading and where it came from.
+  double scale = 1.0;
+  double scale_heading = 0.0;             // rad
+  double scale_stamp = -1.0;              // s; < 0 = no command yet
+  Vec3 slot;                              // h_i after reconfiguration, before scaling, m
+  Vec3 offset;                            // h_i in use (after reconfiguration and scaling), m
+  ControlLaw acting = ControlLaw::kNone;  // the law in use (an elected leader takes its leader's)
+  std::int32_t leader = -1;    // group member acting as reference in this agent's view; -1 = none
+  std::uint64_t alive = 0;     // group members alive in this agent's view, one bit each
+  std::uint64_t assigned = 0;  // the alive set the current slot was chosen for
 };
 
 struct Decision {
@@ -99,8 +139,11 @@ struct Decision {
 // The initial memory of an agent (gains from the scenario).
 AgentMemory initial_memory(const AgentParams& self);
 
-// (28): nominal law by self.control, plus the APF forces of what it senses, saturated to u_max.
+// (28): nominal law by the law in use, plus the APF forces of what it senses, saturated to u_max.
+// With a formation group it also merges the heartbeat tables it heard into `heartbeats_out` (its
+// table for the next step, [group size]), and from them reconfigures, elects and scales.
 // Pure: the same inputs give the same bits.
-Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs);
+Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                std::span<double> heartbeats_out = {});
 
 }  // namespace cohort

@@ -84,6 +84,13 @@ struct Model {
 
   std::vector<AssumptionCheck> assumptions;
 
+  // Formations (a reference and the agents with slots around it), heartbeats and faults.
+  std::vector<FormationGroup> groups;  // agents point into it
+  int heartbeat_width = 0;             // table width per agent (largest gossiping group), 0 = off
+  std::vector<double> fault_at;        // [agent_count] s; +inf = never fails
+  std::vector<FaultMode> fault_mode;   // [agent_count]
+  std::vector<Vec3> fault_drift;       // [agent_count] m/s
+
   int steps = 0;  // duration / dt, rounded to nearest
 
   // Where agent i was declared (its list entry, or the generate section).

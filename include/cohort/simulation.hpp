@@ -4,6 +4,7 @@
 // the result cannot depend on the order agents are visited in, nor on the number of threads.
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,17 @@ struct RunRecord {
   double last_unsettled_t = -1.0;  // last time formation_error exceeded the settling tolerance
   std::int64_t apf_clamped = 0;    // singular APF terms, summed over steps
   SafetyRecord safety;
+  // Scaling (10)-(11): the smallest factor in use, and how often a formation began to shrink.
+  double min_scale = 1.0;
+  int scale_events = 0;
+  bool scaled = false;
+  // Faults: when a live member first saw each failed agent as failed (-1 = not yet), live members
+  // seen as failed (false alarms, agent-steps), the alive sets formations were rebuilt for, and
+  // the most agents acting as one formation's leader at once after the elections settled.
+  std::vector<double> detected_at;  // [agents]
+  std::int64_t false_alarms = 0;
+  std::set<std::pair<int, std::uint64_t>> reconfigurations;  // (group, alive set)
+  int max_leaders_after_settle = 0;
 };
 
 class Simulation {
@@ -66,16 +78,18 @@ class Simulation {
 
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
-  // What the step keeps of agent i's decision at state().t: the command, the next memory and
-  // the squared error norms for the metrics (one cache line; the full Decision is decide()'s).
+  // What the step keeps of agent i's decision at state().t: the command and the squared error
+  // norms for the metrics (one cache line; the full Decision is decide()'s). The next memory
+  // goes to a buffer of its own that act swaps in.
   struct Commitment {
-    Vec3 u;  // m/s
-    AgentMemory memory;
+    Vec3 u;                // m/s
     double xi_sq = 0.0;    // |xi_i|^2, m^2
     double zeta_sq = 0.0;  // |zeta_i|^2, m^2
     std::int32_t apf_clamped = 0;
   };
   const std::vector<Commitment>& commitments() const { return decisions_; }
+  // Each agent's memory as decided at state().t (what it carries into the next step).
+  const std::vector<AgentMemory>& next_memory() const { return memory_next_; }
   const StepMetrics& metrics() const { return metrics_; }  // measured at state().t
   const RunRecord& record() const { return record_; }
   const StepProfile& profile() const { return profile_; }
@@ -131,9 +145,12 @@ class Simulation {
   ObstacleGrid obstacle_grid_;  // rebuilt each step only when obstacles move
   double cell_ = 1.0;           // m, the agent grid's minimum cell size
 
-  std::vector<Scratch> scratch_;         // [threads]
-  std::vector<ChunkTotals> chunks_;      // [ceil(agents / kChunk)] partial sums of measure()
-  std::vector<std::uint8_t> bad_state_;  // [agents] act(): 1 where the state turned non-finite
+  std::vector<Scratch> scratch_;          // [threads]
+  std::vector<ChunkTotals> chunks_;       // [ceil(agents / kChunk)] partial sums of measure()
+  std::vector<std::uint8_t> bad_state_;   // [agents] act(): 1 where the state turned non-finite
+  std::vector<double> heartbeat_next_;    // [agents * heartbeat_width] tables decided at t
+  std::vector<AgentMemory> memory_next_;  // [agents] memories decided at t
+  void measure_resilience();
 };
 
 }  // namespace cohort

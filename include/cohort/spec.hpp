@@ -224,10 +224,10 @@ enum class FaultMode : std::uint8_t {
 // A fault the scenario injects; the other agents are not told, they must notice the silence.
 // YAML `faults: [{agent, at, mode, drift_velocity}]`.
 struct FaultSpec {
-  std::string agent;    // `agent`: an agent id
-  double at = 0.0;      // `at`, s, >= 0
+  std::string agent;                  // `agent`: an agent id
+  double at = 0.0;                    // `at`, s, >= 0
   FaultMode mode = FaultMode::kStop;  // `mode`: stop | drift
-  Vec3 drift_velocity;  // `drift_velocity`, m/s (drift)
+  Vec3 drift_velocity;                // `drift_velocity`, m/s (drift)
   SourceLocation where;
 };
 

@@ -20,6 +20,8 @@ struct State {
   std::vector<double> heading;        // [agents] rad
   std::vector<AgentMemory> memory;    // [agents] each controller's own state
   std::vector<Vec3> obstacle_center;  // [obstacles] m
+  std::vector<double> heartbeat;      // [agents * model.heartbeat_width] each member's table
+  std::vector<std::uint8_t> failed;   // [agents] 1 once its scheduled fault has struck
   std::mt19937_64 rng;                // seeded from the scenario; the only randomness in a run
 };
 

@@ -40,7 +40,7 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model)
   metrics_ = open_file(staging_ / "metrics.csv");
   trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
   metrics_ << "t,formation_error,containment_error,min_obstacle_margin,min_agent_margin,xi_norm,"
-              "zeta_norm,followers_inside,apf_clamped\n";
+              "zeta_norm,followers_inside,apf_clamped,scale\n";
 }
 
 RunWriter::~RunWriter() {
@@ -88,7 +88,9 @@ void RunWriter::record(const Simulation& sim) {
   append_number(line_, m.xi_norm);
   line_ += ',';
   append_number(line_, m.zeta_norm);
-  line_ += ',' + std::to_string(m.followers_inside) + ',' + std::to_string(m.apf_clamped) + '\n';
+  line_ += ',' + std::to_string(m.followers_inside) + ',' + std::to_string(m.apf_clamped) + ',';
+  append_number(line_, m.scale);
+  line_ += '\n';
   metrics_ << line_;
 }
 

@@ -121,6 +121,35 @@ Json summarize(const Simulation& sim, double wall_time_s) {
                      {"reached", reached},
                      {"max_final_distance", optional_number(worst)}};
 
+  // Scaling (10)-(11).
+  j["scaling"] = m.spec.scaling.enabled
+                     ? Json{{"min_factor", rec.min_scale}, {"events", rec.scale_events}}
+                     : Json(nullptr);
+
+  // Faults and what the members made of them.
+  if (!m.spec.faults.empty() || m.heartbeat_width > 0) {
+    int injected = 0, detected = 0;
+    std::optional<double> worst_delay;
+    for (int i = 0; i < m.agent_count; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      if (s.failed[ui] == 0) continue;
+      ++injected;
+      const double seen = rec.detected_at.empty() ? -1.0 : rec.detected_at[ui];
+      if (seen < 0.0) continue;
+      ++detected;
+      const double delay = seen - m.fault_at[ui];
+      if (!worst_delay || delay > *worst_delay) worst_delay = delay;
+    }
+    j["faults"] = {{"injected", injected},
+                   {"detected", detected},
+                   {"detection_delay_max", optional_number(worst_delay)},
+                   {"reconfigurations", rec.reconfigurations.size()},
+                   {"false_alarms", rec.false_alarms},
+                   {"max_leaders_after_settle", rec.max_leaders_after_settle}};
+  } else {
+    j["faults"] = nullptr;
+  }
+
   Json assumptions = Json::array();
   for (const AssumptionCheck& c : m.assumptions) {
     assumptions.push_back({{"name", c.name},

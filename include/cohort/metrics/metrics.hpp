@@ -29,6 +29,7 @@ struct StepMetrics {
   double zeta_norm = 0.0;  // sqrt(sum |zeta_i|^2), (13)/(16), m
   int followers_inside = 0;
   int apf_clamped = 0;  // APF terms at d <= d_min this step (singular cases, SPEC)
+  double scale = 1.0;   // smallest scaling factor (10)-(11) in use by a formation member
 };
 
 // Containment of one follower at one moment.

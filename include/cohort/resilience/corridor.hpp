@@ -16,8 +16,8 @@ struct ObstacleView {
 };
 
 struct CorridorReading {
-  double left = 0.0;   // m: least free distance to the left of the heading over the stations
-  double right = 0.0;  // m: the same to the right
+  double left = 0.0;         // m: least free distance to the left of the heading over the stations
+  double right = 0.0;        // m: the same to the right
   bool constrained = false;  // some ray hit an obstacle within `range`
 };
 
