@@ -116,9 +116,18 @@ void lead_scaling(const AgentParams& self, const AgentMemory& memory, const Obse
   const double speed = std::hypot(obs.velocity.x, obs.velocity.y);
   const double heading =
       speed > 1e-3 ? std::atan2(obs.velocity.y, obs.velocity.x) : memory.scale_heading;
-  std::vector<Vec3> slots;
-  assign_slots(group, next.alive, next.leader, slots);
-  const double width = half_width_across(slots, heading);
+  // Half-width of the slots in use: the configured ones while nobody is lost (no allocation in
+  // the step), the reconfigured ones otherwise.
+  const std::size_t n = group.members.size();
+  const std::uint64_t everyone = n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+  double width = 0.0;
+  if (next.alive == everyone && next.leader == 0) {
+    width = half_width_across(group.original, heading);
+  } else {
+    std::vector<Vec3> slots;
+    assign_slots(group, next.alive, next.leader, slots);
+    width = half_width_across(slots, heading);
+  }
   double target = 1.0;
   if (obs.corridor.constrained && width > 0.0) {
     const double free = std::min(obs.corridor.left, obs.corridor.right) - self.radius -

@@ -362,6 +362,7 @@ void build_groups(Model& m) {
     for (int k : g.members) {
       g.original.push_back(k == ref ? Vec3{} : m.agents[static_cast<std::size_t>(k)].offset);
     }
+    for (const Vec3& h : g.original) g.radius = std::max(g.radius, norm(h));
     g.reference = &m.agents[static_cast<std::size_t>(ref)];
     g.resilience = &s.resilience;
     g.scaling = &s.scaling;

@@ -250,8 +250,12 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
       views[count++] = {&m.obstacle_geometry[uq], state_.obstacle_center[uq]};
     }
     const ScalingSpec& sc = *a.group->scaling;
-    corridor = measure_corridor(p, {std::cos(heading), std::sin(heading), 0.0}, sc.look_ahead,
-                                range, sc.stations, std::span(views.data(), count));
+    // From behind the formation's last slot to `look_ahead` in front: the factor holds until the
+    // whole formation is through, not only its leader.
+    const Vec3 along{std::cos(heading), std::sin(heading), 0.0};
+    const double behind = a.group->radius;
+    corridor = measure_corridor(p - along * behind, along, sc.look_ahead + behind, range, sc.stations,
+                                std::span(views.data(), count));
   }
 
   Observation obs;
@@ -602,6 +606,10 @@ void Simulation::step() {
     state_.obstacle_center[q] =
         path_position(m.obstacle_motion[q], m.obstacle_start[q], state_.t + dt);
   }
+  // The memories and heartbeat tables decided at t become the state (a failed agent's memory was
+  // carried over; its table is never read again).
+  state_.memory.swap(memory_next_);
+  state_.heartbeat.swap(heartbeat_next_);
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
   profile_.act += seconds_since(t0);

@@ -37,6 +37,7 @@ struct FormationGroup {
   const ResilienceSpec* resilience = nullptr;
   const ScalingSpec* scaling = nullptr;
   bool heartbeats = false;  // members gossip heartbeat tables
+  double radius = 0.0;      // m: the largest |h| of its slots (how far it reaches behind)
   // The member index of agent `index`, or -1.
   int member_of(int index) const;
 };
