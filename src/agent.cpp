@@ -160,14 +160,17 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
   Vec3 origin = self.origin;
   Vec3 goal = self.goal;
   bool has_goal = self.has_goal;
+  Vec3 shift;  // an elected leader's track: its old leader's, moved by its own slot
   if (self.group != nullptr) {
     offset = group_step(self, memory, obs, heartbeats_out, next);
     if (next.leader == self.member && self.member != 0) {
-      // Elected: follow the failed leader's prescription.
+      // Elected: follow the failed leader's prescription, on a track shifted by this agent's own
+      // slot (it does not drive onto the spot where the failed leader stopped).
       const AgentParams& ref = *self.group->reference;
+      shift = self.group->original[static_cast<std::size_t>(self.member)];
       motion = ref.motion;
       origin = ref.origin;
-      goal = ref.goal;
+      goal = ref.goal + shift;
       has_goal = ref.has_goal;
     }
     if (next.leader == self.member && self.group->scaling != nullptr &&
@@ -194,8 +197,8 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
       break;
     case ControlLaw::kPath:
       // (18): the velocity that lands on the prescribed path at t + dt.
-      nominal = motion == nullptr ? (origin - p) / dt
-                                  : (path_position(*motion, origin, obs.t + dt) - p) / dt;
+      nominal = motion == nullptr ? (origin + shift - p) / dt
+                                  : (path_position(*motion, origin, obs.t + dt) + shift - p) / dt;
       break;
     case ControlLaw::kGoal:
       nominal = has_goal ? (goal - p) * g.k_att : Vec3{};
