@@ -254,8 +254,8 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
     // whole formation is through, not only its leader.
     const Vec3 along{std::cos(heading), std::sin(heading), 0.0};
     const double behind = a.group->radius;
-    corridor = measure_corridor(p - along * behind, along, sc.look_ahead + behind, range, sc.stations,
-                                std::span(views.data(), count));
+    corridor = measure_corridor(p - along * behind, along, sc.look_ahead + behind, range,
+                                sc.stations, std::span(views.data(), count));
   }
 
   Observation obs;
