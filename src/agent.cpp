@@ -142,11 +142,12 @@ void lead_scaling(const AgentParams& self, const AgentMemory& memory, const Obse
 
 }  // namespace
 
-Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
-                std::span<double> heartbeats_out) {
-  // Locals, assembled into the Decision at the end: zero-filling the 120-byte result first
-  // showed up in the profile (docs/performance.md).
-  AgentMemory next = memory;
+Command decide_into(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                    AgentMemory& next, std::span<double> heartbeats_out) {
+  // Locals, assembled into the Command at the end (zero-filling the result first showed up in
+  // the profile); the memory is written where the caller keeps it, not copied there afterwards
+  // (a store-forwarding stall, docs/performance.md).
+  next = memory;
   Vec3 xi, zeta, avoidance;
   std::int32_t clamped = 0;
   const ControllerSpec& g = self.profile->gains;
@@ -236,7 +237,19 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
 
   // (28) then the bound of (1).
   if (self.planar) nominal.z = 0.0;
-  return {clamp_norm(nominal, self.u_max), next, xi, zeta, avoidance, clamped};
+  return {clamp_norm(nominal, self.u_max), xi, zeta, avoidance, clamped};
+}
+
+Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                std::span<double> heartbeats_out) {
+  Decision d;
+  const Command c = decide_into(self, memory, obs, d.memory, heartbeats_out);
+  d.u = c.u;
+  d.xi = c.xi;
+  d.zeta = c.zeta;
+  d.avoidance = c.avoidance;
+  d.apf_clamped = c.apf_clamped;
+  return d;
 }
 
 }  // namespace cohort

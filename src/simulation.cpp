@@ -313,9 +313,8 @@ void Simulation::observe() {
           heartbeat_next_.data() + ui * static_cast<std::size_t>(m.heartbeat_width),
           a.group->members.size());
     }
-    const Decision d = decide(a, state_.memory[ui], obs, table);
+    const Command d = decide_into(a, state_.memory[ui], obs, memory_next_[ui], table);
     decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped};
-    memory_next_[ui] = d.memory;
   }
   profile_.decide += seconds_since(t0);
 

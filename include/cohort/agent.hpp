@@ -128,6 +128,15 @@ struct AgentMemory {
   std::uint64_t assigned = 0;  // the alive set the current slot was chosen for
 };
 
+// What decide_into returns; the memory it writes in place.
+struct Command {
+  Vec3 u;                        // saturated velocity command (28), m/s
+  Vec3 xi;                       // (7)/(15) formation error (0 unless control formation)
+  Vec3 zeta;                     // (13)/(16) containment error (0 unless control containment)
+  Vec3 avoidance;                // (26)-(27) total repulsive term before saturation
+  std::int32_t apf_clamped = 0;  // APF terms that hit d <= d_min this step
+};
+
 struct Decision {
   Vec3 u;                        // saturated velocity command (28), m/s
   AgentMemory memory;            // memory for the next step
@@ -146,5 +155,10 @@ AgentMemory initial_memory(const AgentParams& self);
 // Pure: the same inputs give the same bits.
 Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
                 std::span<double> heartbeats_out = {});
+
+// The same decision with the next memory written into `next` (the step's own buffer; must not
+// alias `memory`).
+Command decide_into(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                    AgentMemory& next, std::span<double> heartbeats_out = {});
 
 }  // namespace cohort
