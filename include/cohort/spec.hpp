@@ -24,6 +24,7 @@ enum class ControlLaw : std::uint8_t {
   kPath,         // (18): follows a prescribed motion (sinusoid, waypoints, static)
   kGoal,         // attracted to a goal point, avoiding with APF (report Fig 11, rescue target)
   kNone,         // holds still
+  kMission,      // a rescue explorer's projection: allocation, search, rescue, return (mission:)
 };
 
 // The discontinuous term of (9)/(14): the report's sgn, or a boundary-layer replacement.
@@ -113,6 +114,10 @@ struct AgentSpec {
   double goal_tolerance = 0.1;     // `goal_tolerance`, m, > 0: "reached" radius for navigation
   PathSpec motion;                 // `motion`: for control path
   std::vector<std::string> hears;  // `hears`: fixed in-neighbours j with a_ij = 1
+  // `hears_only_listed`: with comm_range > 0, hear only the agents of `hears`, and each only while
+  // it is within comm_range (a lost robot whose radio pairs with three rescuers). Default false:
+  // `hears` always, plus anyone within comm_range.
+  bool hears_only_listed = false;
   SourceLocation where;            // where the agent was declared (for compile errors)
 };
 
@@ -244,6 +249,29 @@ struct ResilienceSpec {
   std::vector<std::vector<Vec3>> formations;
 };
 
+// The rescue mission (report §4): explorers (virtual targets, the ground projections of UAVs)
+// lead swarms of rescuers; lost robots are found by the explorers' own sensors and brought into
+// the rescuers' hull and back to the safe zone. YAML `mission:`.
+struct MissionSpec {
+  std::vector<std::string> explorers;  // `explorers`: ids of agents with control mission
+  std::vector<std::string> rescuers;   // `rescuers`: ids of the rescuer leaders (any order)
+  std::vector<std::string> lost;       // `lost`: ids of the lost robots (containment followers)
+  // `allocation`: auto = rescuers to explorers by minimum total distance (Hungarian), equal
+  // swarms; fixed = in the order listed, the first rescuers.size()/explorers.size() to the first.
+  bool automatic_allocation = true;
+  double formation_radius = 2.5;  // `formation_radius`, m, > 0: rescuers' polygon around each explorer
+  // `search`: sweep = each explorer sweeps its share of `area` in lanes until its sensor sees a
+  // lost robot; known = the lost robots' positions are given (the report's run).
+  bool sweep = true;
+  RegionSpec area;              // `area` {min, max}, m: the field to search (x-y)
+  double lane_spacing = 8.0;    // `lane_spacing`, m, > 0: between sweep lanes (about 2 x footprint)
+  Vec3 safe_zone;               // `safe_zone`, m: where everyone returns
+  double safe_radius = 4.0;     // `safe_radius`, m, > 0
+  double settle_error = 0.5;    // `settle_error`, m, > 0: rescuers' mean slot error before searching
+  double rescued_hold = 2.0;    // `rescued_hold`, s, >= 0: inside the hull this long = rescued
+  SourceLocation where;
+};
+
 struct ScenarioSpec {
   std::string name;         // `name`: [A-Za-z0-9_-]+, names the output folder
   std::string description;  // `description`: one line for `cohort list`
@@ -260,6 +288,7 @@ struct ScenarioSpec {
   ScalingSpec scaling;
   std::vector<FaultSpec> faults;
   ResilienceSpec resilience;
+  std::optional<MissionSpec> mission;
   GraphSpec graph;
   MetricsSpec metrics;
   OutputSpec output;
