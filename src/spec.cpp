@@ -8,11 +8,10 @@ namespace {
 
 constexpr EnumName<Role> kRoles[] = {
     {Role::kTarget, "target"}, {Role::kLeader, "leader"}, {Role::kFollower, "follower"}};
-constexpr EnumName<ControlLaw> kControlLaws[] = {{ControlLaw::kFormation, "formation"},
-                                                 {ControlLaw::kContainment, "containment"},
-                                                 {ControlLaw::kPath, "path"},
-                                                 {ControlLaw::kGoal, "goal"},
-                                                 {ControlLaw::kNone, "none"}};
+constexpr EnumName<ControlLaw> kControlLaws[] = {
+    {ControlLaw::kFormation, "formation"}, {ControlLaw::kContainment, "containment"},
+    {ControlLaw::kPath, "path"},           {ControlLaw::kGoal, "goal"},
+    {ControlLaw::kNone, "none"},           {ControlLaw::kMission, "mission"}};
 constexpr EnumName<Switching> kSwitchings[] = {
     {Switching::kSign, "sign"}, {Switching::kSaturation, "saturation"}, {Switching::kTanh, "tanh"}};
 constexpr EnumName<DynamicsType> kDynamicsTypes[] = {

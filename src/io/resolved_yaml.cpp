@@ -173,6 +173,7 @@ void write_agent(Writer& w, const AgentSpec& a) {
   w.line("goal_tolerance", a.goal_tolerance);
   write_motion(w, a.motion);
   w.line("hears", id_list(a.hears));
+  w.flag("hears_only_listed", a.hears_only_listed);
   w.set_indent(base);
 }
 
@@ -216,6 +217,27 @@ std::string point_list(const std::vector<Vec3>& points) {
   std::string out = "[";
   for (std::size_t i = 0; i < points.size(); ++i) out += (i ? ", " : "") + format_vec3(points[i]);
   return out + "]";
+}
+
+// Every key; `area` is left out only when it was not given (search known, degenerate default),
+// since the loader rejects an empty area.
+void write_mission(Writer& w, const MissionSpec& m) {
+  w.open("mission");
+  w.line("explorers", id_list(m.explorers));
+  w.line("rescuers", id_list(m.rescuers));
+  w.line("lost", id_list(m.lost));
+  w.line("allocation", m.automatic_allocation ? "auto" : "fixed");
+  w.line("formation_radius", m.formation_radius);
+  w.line("search", m.sweep ? "sweep" : "known");
+  if (m.sweep || (m.area.min.x < m.area.max.x && m.area.min.y < m.area.max.y)) {
+    w.line("area", "{min: " + format_vec3(m.area.min) + ", max: " + format_vec3(m.area.max) + "}");
+  }
+  w.line("lane_spacing", m.lane_spacing);
+  w.line("safe_zone", m.safe_zone);
+  w.line("safe_radius", m.safe_radius);
+  w.line("settle_error", m.settle_error);
+  w.line("rescued_hold", m.rescued_hold);
+  w.close();
 }
 
 }  // namespace
@@ -328,6 +350,7 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
     w.close();
   }
   w.close();
+  if (spec.mission) write_mission(w, *spec.mission);
 
   w.open("graph");
   w.line("allow", id_list(spec.graph.allow));

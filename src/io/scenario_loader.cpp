@@ -24,9 +24,9 @@ using io::read_field;
 using io::Value;
 
 constexpr std::string_view kTopKeys[] = {
-    "name",       "description", "seed",    "dt",        "duration", "stop",    "controller",
-    "apf",        "kinds",       "agents",  "obstacles", "generate", "scaling", "faults",
-    "resilience", "graph",       "metrics", "output",    "expect"};
+    "name",       "description", "seed",   "dt",        "duration", "stop",    "controller",
+    "apf",        "kinds",       "agents", "obstacles", "generate", "scaling", "faults",
+    "resilience", "mission",     "graph",  "metrics",   "output",   "expect"};
 constexpr std::string_view kStopKeys[] = {"goals_reached"};
 constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "gamma",
@@ -65,7 +65,8 @@ constexpr std::string_view kAgentKeys[] = {"id",
                                            "goal",
                                            "goal_tolerance",
                                            "motion",
-                                           "hears"};
+                                           "hears",
+                                           "hears_only_listed"};
 constexpr std::string_view kRegionKeys[] = {"min", "max"};
 constexpr std::string_view kMotionKeys[] = {"type",  "speed",     "amplitude", "frequency",
                                             "phase", "waypoints", "loop",      "velocity"};
@@ -88,6 +89,11 @@ constexpr std::string_view kFaultKeys[] = {"agent", "at", "mode", "drift_velocit
 constexpr std::string_view kStopFaultKeys[] = {"agent", "at", "mode"};
 constexpr std::string_view kResilienceKeys[] = {"heartbeat_timeout", "reconfigure", "elect_leader",
                                                 "formations"};
+constexpr std::string_view kMissionKeys[] = {
+    "explorers", "rescuers",     "lost",      "allocation",  "formation_radius", "search",
+    "area",      "lane_spacing", "safe_zone", "safe_radius", "settle_error",     "rescued_hold"};
+constexpr std::string_view kAllocationNames[] = {"auto", "fixed"};  // index 0 = automatic
+constexpr std::string_view kSearchNames[] = {"sweep", "known"};     // index 0 = sweep
 constexpr std::string_view kGraphKeys[] = {"allow"};
 constexpr std::string_view kAllowNames[] = {"spanning_tree", "leader_reachable", "hull"};
 constexpr std::string_view kMetricsKeys[] = {"settling_tolerance"};
@@ -234,6 +240,7 @@ const KindSpec& find_kind(const Value& node, const std::string& name,
 // The nodes of an agent that name other agents, kept for the checks after all are read.
 struct AgentRefs {
   Value id;
+  std::optional<Value> control;
   std::optional<Value> reference;
   std::vector<Value> hears;
 };
@@ -272,6 +279,7 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
   }
   const auto control = map.get("control");
   if (control) agent.control = io::read_enum<ControlLaw>(*control);
+  refs.control = control;
   read_body(map, agent);
 
   const auto start = map.get("start");
@@ -300,6 +308,20 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
     for (const Value& heard : io::read_list(*hears, "agent ids")) {
       agent.hears.push_back(io::read_string(heard));
       refs.hears.push_back(heard);
+    }
+  }
+  if (auto only = map.get("hears_only_listed")) {
+    agent.hears_only_listed = io::read_bool(*only);
+    if (agent.hears_only_listed && !(agent.comm_range > 0.0)) {
+      only->fail(
+          "hears_only_listed needs comm_range > 0 (the listed agents are heard only within it), "
+          "got comm_range " +
+          io::format_number(agent.comm_range) + "; give 'comm_range' here or in the kind");
+    }
+    if (agent.hears_only_listed && agent.hears.empty()) {
+      only->fail(
+          "hears_only_listed needs a non-empty 'hears: [ids]' naming the agents this one may "
+          "hear");
     }
   }
   if (agent.control == ControlLaw::kGoal && !agent.goal) {
@@ -592,6 +614,121 @@ void read_resilience(const Value& value, ResilienceSpec& r) {
   }
 }
 
+// `mission.area`: the field to search, a non-empty rectangle in x-y (z is not used).
+RegionSpec read_area(const Value& value) {
+  const MapReader map(value, "an area {min: [x, y], max: [x, y]}");
+  map.check_keys(kRegionKeys);
+  RegionSpec area;
+  area.min = io::read_vec3(map.require("min", "min: [x, y]"));
+  const Value max = map.require("max", "max: [x, y]");
+  area.max = io::read_vec3(max);
+  if (!(area.min.x < area.max.x) || !(area.min.y < area.max.y)) {
+    max.fail("expected max > min in x and in y (a rectangle to search), got min " +
+             io::format_vec3(area.min) + " and max " + io::format_vec3(area.max));
+  }
+  return area;
+}
+
+// `mission:`, after the agents: the three lists name agents of `agents`, each id in at most one
+// list and once; every explorer has control mission; the rescuers split evenly, >= 2 each.
+MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agents) {
+  const MapReader map(value, "a mission map");
+  map.check_keys(kMissionKeys);
+  MissionSpec m;
+  std::vector<std::string> ids;
+  for (const AgentSpec& a : agents) ids.push_back(a.id);
+  // Each id listed so far: the element that listed it and the list's role.
+  std::map<std::string, std::pair<std::string, const char*>> listed;
+  const auto read_ids = [&](const Value& list, const char* role, bool explorer) {
+    std::vector<std::string> out;
+    for (const Value& item : io::read_list(list, "agent ids")) {
+      std::string id = io::read_string(item);
+      const auto agent = std::find_if(agents.begin(), agents.end(),
+                                      [&](const AgentSpec& a) { return a.id == id; });
+      if (agent == agents.end()) {
+        item.fail("unknown agent id '" + id + "'" + suggestion(id, ids) +
+                  (ids.empty() ? "; no agents are listed under 'agents'"
+                               : "; agents: " + list_names(ids)));
+      }
+      const auto [it, inserted] = listed.emplace(id, std::pair{item.path, role});
+      if (!inserted) {
+        if (std::string_view(it->second.second) == role) {
+          item.fail("'" + id + "' is listed twice (also " + it->second.first +
+                    "); list each id once");
+        }
+        item.fail("'" + id + "' is already " + it->second.second + " (" + it->second.first +
+                  "); an agent takes one mission role: explorer, rescuer or lost");
+      }
+      if (explorer && agent->control != ControlLaw::kMission) {
+        item.fail("explorer '" + id + "' has control " + to_string(agent->control) +
+                  "; an explorer needs 'control: mission' in its agent entry");
+      }
+      out.push_back(std::move(id));
+    }
+    return out;
+  };
+
+  const Value explorers = map.require(
+      "explorers", "explorers: a non-empty list of the ids of the agents with control mission");
+  m.explorers = read_ids(explorers, "an explorer", true);
+  if (m.explorers.empty()) {
+    explorers.fail(
+        "expected a non-empty list of explorer ids (agents with control: mission), got an empty "
+        "list");
+  }
+  const Value rescuers =
+      map.require("rescuers", "rescuers: a list of agent ids, at least 2 per explorer");
+  m.rescuers = read_ids(rescuers, "a rescuer", false);
+  const std::size_t n = m.explorers.size();
+  if (m.rescuers.size() < 2 * n || m.rescuers.size() % n != 0) {
+    rescuers.fail("expected the same number of rescuers for each of the " + std::to_string(n) +
+                  (n == 1 ? " explorer" : " explorers") + ", at least 2 each: a multiple of " +
+                  std::to_string(n) + " that is >= " + std::to_string(2 * n) + ", got " +
+                  std::to_string(m.rescuers.size()));
+  }
+  if (auto lost = map.get("lost")) m.lost = read_ids(*lost, "lost", false);
+
+  if (auto allocation = map.get("allocation")) {
+    m.automatic_allocation = io::read_choice(*allocation, kAllocationNames) == 0;
+  }
+  read_field(map, "formation_radius", m.formation_radius, io::kPositive);
+  if (auto search = map.get("search")) m.sweep = io::read_choice(*search, kSearchNames) == 0;
+  if (m.sweep) {
+    m.area = read_area(map.require(
+        "area",
+        "area: {min: [x, y], max: [x, y]}, the field to sweep (needed with search: sweep)"));
+  } else if (auto area = map.get("area")) {
+    m.area = read_area(*area);
+  }
+  read_field(map, "lane_spacing", m.lane_spacing, io::kPositive);
+  m.safe_zone =
+      io::read_vec3(map.require("safe_zone", "safe_zone: [x, y], where everyone returns"));
+  read_field(map, "safe_radius", m.safe_radius, io::kPositive);
+  read_field(map, "settle_error", m.settle_error, io::kPositive);
+  read_field(map, "rescued_hold", m.rescued_hold, io::kNonNegative);
+  m.where = value.where();
+  return m;
+}
+
+// An agent with control mission is one of the mission's explorers (reported at its `control`).
+void check_mission_control(const ScenarioSpec& spec, const std::vector<AgentRefs>& refs) {
+  for (std::size_t i = 0; i < spec.agents.size(); ++i) {
+    const AgentSpec& agent = spec.agents[i];
+    if (agent.control != ControlLaw::kMission) continue;
+    const Value& control = *refs[i].control;  // never a role's default
+    if (!spec.mission) {
+      control.fail("control mission needs a 'mission:' section that lists '" + agent.id +
+                   "' under 'explorers'");
+    }
+    const std::vector<std::string>& explorers = spec.mission->explorers;
+    if (std::find(explorers.begin(), explorers.end(), agent.id) == explorers.end()) {
+      control.fail("agent '" + agent.id +
+                   "' has control mission but is not one of mission.explorers (" +
+                   list_names(explorers) + "); add it to 'explorers' or give it another control");
+    }
+  }
+}
+
 GraphSpec read_graph(const Value& value) {
   const MapReader map(value, "a graph map");
   map.check_keys(kGraphKeys);
@@ -675,6 +812,8 @@ ScenarioSpec interpret(const Value& root) {
   if (auto scaling = top.get("scaling")) read_scaling(*scaling, spec.scaling);
   if (auto faults = top.get("faults")) spec.faults = read_faults(*faults, spec.agents);
   if (auto resilience = top.get("resilience")) read_resilience(*resilience, spec.resilience);
+  if (auto mission = top.get("mission")) spec.mission = read_mission(*mission, spec.agents);
+  check_mission_control(spec, refs);
   if (auto graph = top.get("graph")) spec.graph = read_graph(*graph);
   if (auto metrics = top.get("metrics")) {
     const MapReader map(*metrics, "a metrics map");

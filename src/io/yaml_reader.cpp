@@ -280,6 +280,21 @@ std::string read_string(const Value& value) {
   return value.node.Scalar();
 }
 
+std::size_t read_choice(const Value& value, std::span<const std::string_view> choices) {
+  if (value.node.IsScalar()) {
+    const std::string& word = value.node.Scalar();
+    for (std::size_t i = 0; i < choices.size(); ++i) {
+      if (word == choices[i]) return i;
+    }
+  }
+  std::string message = "expected one of " + join(choices, "|") + ", got " + describe(value.node);
+  if (value.node.IsScalar()) {
+    const std::string guess = nearest(value.node.Scalar(), choices);
+    if (!guess.empty()) message += "; did you mean '" + guess + "'?";
+  }
+  value.fail(message);
+}
+
 Vec3 read_vec3(const Value& value, const Range& range) {
   const YAML::Node& node = value.node;
   if (!node.IsSequence() || node.size() < 2 || node.size() > 3) {

@@ -135,6 +135,10 @@ E read_enum(const Value& value) {
   value.fail(message);
 }
 
+// A word of a fixed set that is not an enum of the spec (`allocation: auto|fixed`): its index in
+// `choices`; fails with the choices and the nearest one when it is none of them.
+std::size_t read_choice(const Value& value, std::span<const std::string_view> choices);
+
 // Optional fields: leave `out` alone when `key` is absent.
 inline void read_field(const MapReader& map, std::string_view key, double& out,
                        const Range& range = kAnyNumber) {

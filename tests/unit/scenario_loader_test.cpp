@@ -551,6 +551,8 @@ TEST(ScenarioResolvedYaml, RoundTripsExactly) {
       "    goal: [9, 9]\n"
       "    start: [0, 0]\n"
       "    heading: 1.25\n"
+      "    hears: [L1]\n"
+      "    hears_only_listed: true\n"
       "obstacles:\n"
       "  - {shape: sphere, center: [3, 0], radius: 0.5, motion: {type: sinusoid, amplitude: 1}}\n"
       "  - {id: c, shape: cylinder, center: [4, 1], radius: 0.2}\n"
@@ -597,6 +599,9 @@ TEST(ScenarioResolvedYaml, RoundTripsExactly) {
   EXPECT_EQ(second.agents[2].comm_range, 3.0);
   EXPECT_EQ(second.agents[2].control, ControlLaw::kGoal);
   EXPECT_EQ(second.agents[2].heading, 1.25);
+  EXPECT_TRUE(second.agents[2].hears_only_listed);
+  EXPECT_FALSE(second.agents[1].hears_only_listed);
+  EXPECT_FALSE(second.mission.has_value());
   EXPECT_EQ(second.obstacles[0].id, "obstacle0");
   EXPECT_EQ(second.obstacles[0].motion.amplitude, 1.0);
   EXPECT_EQ(second.obstacles[2].yaw, -0.5);
@@ -1088,6 +1093,364 @@ TEST(ScenarioResilience, RoundTrips) {
   EXPECT_EQ(second.faults[0].drift_velocity, (Vec3{0.1 + 0.2, 0, -1}));
   EXPECT_EQ(second.faults[1].mode, FaultMode::kStop);
   EXPECT_EQ(second.resilience.formations, first.resilience.formations);
+}
+
+// Two explorers, four rescuers and a lost robot that hears two of them only; `mission` are the
+// lines of the `mission:` section (kMissionLines when not given).
+const std::string kMissionLines =
+    "  explorers: [E1, E2]\n"
+    "  rescuers: [R1, R2, R3, R4]\n"
+    "  lost: [P1]\n"
+    "  area: {min: [0, 0], max: [40, 30]}\n"
+    "  safe_zone: [-5, 0]\n";
+
+const std::string kMissionAgents =
+    "name: rescue\n"
+    "agents:\n"
+    "  - {id: E1, role: target, control: mission, start: [0, 0]}\n"
+    "  - {id: E2, role: target, control: mission, start: [10, 0]}\n"
+    "  - {id: R1, role: leader, start: [1, 0]}\n"
+    "  - {id: R2, role: leader, start: [2, 0]}\n"
+    "  - {id: R3, role: leader, start: [3, 0]}\n"
+    "  - {id: R4, role: leader, start: [4, 0]}\n"
+    "  - id: P1\n"
+    "    role: follower\n"
+    "    start: [20, 20]\n"
+    "    comm_range: 3\n"
+    "    hears: [R1, R2]\n"
+    "    hears_only_listed: true\n";
+
+std::string with_mission(const std::string& mission = kMissionLines) {
+  return kMissionAgents + "mission:\n" + mission;
+}
+
+TEST(ScenarioMission, AbsentByDefault) {
+  const ScenarioSpec spec = load(kMinimal);
+  EXPECT_FALSE(spec.mission.has_value());
+  EXPECT_FALSE(spec.agents[0].hears_only_listed);
+  EXPECT_NE(to_resolved_yaml(spec).find("hears_only_listed: false"), std::string::npos);
+  EXPECT_EQ(to_resolved_yaml(spec).find("mission"), std::string::npos);
+}
+
+TEST(ScenarioMission, ValidMissionLoadsWithDefaults) {
+  const std::string text = with_mission();
+  const ScenarioSpec spec = load(text);
+  ASSERT_TRUE(spec.mission.has_value());
+  const MissionSpec& m = *spec.mission;
+  EXPECT_EQ(m.explorers, (std::vector<std::string>{"E1", "E2"}));
+  EXPECT_EQ(m.rescuers, (std::vector<std::string>{"R1", "R2", "R3", "R4"}));
+  EXPECT_EQ(m.lost, std::vector<std::string>{"P1"});
+  EXPECT_TRUE(m.automatic_allocation);
+  EXPECT_EQ(m.formation_radius, 2.5);
+  EXPECT_TRUE(m.sweep);
+  EXPECT_EQ(m.area.min, (Vec3{0, 0, 0}));
+  EXPECT_EQ(m.area.max, (Vec3{40, 30, 0}));
+  EXPECT_EQ(m.lane_spacing, 8.0);
+  EXPECT_EQ(m.safe_zone, (Vec3{-5, 0, 0}));
+  EXPECT_EQ(m.safe_radius, 4.0);
+  EXPECT_EQ(m.settle_error, 0.5);
+  EXPECT_EQ(m.rescued_hold, 2.0);
+  EXPECT_EQ(m.where.file, kSource);
+  EXPECT_EQ(m.where.line, line_of(text, "mission:"));
+  EXPECT_EQ(m.where.column, 1);
+  EXPECT_EQ(m.where.key, "mission");
+  EXPECT_EQ(spec.agents[0].control, ControlLaw::kMission);
+  EXPECT_EQ(spec.agents[1].control, ControlLaw::kMission);
+  EXPECT_STREQ(to_string(ControlLaw::kMission), "mission");
+  EXPECT_TRUE(spec.agents[6].hears_only_listed);
+  EXPECT_FALSE(spec.agents[5].hears_only_listed);
+  // `lost` may be left out; `hears_only_listed: false` needs nothing.
+  const ScenarioSpec none =
+      load(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4]\n"
+                        "  area: {min: [0, 0], max: [1, 1]}\n  safe_zone: [0, 0]\n") +
+           "graph: {}\n");
+  EXPECT_TRUE(none.mission->lost.empty());
+  EXPECT_FALSE(load(with_agent_line("    hears_only_listed: false")).agents[1].hears_only_listed);
+  // comm_range may come from the kind.
+  const ScenarioSpec kind = load(
+      "name: k\nkinds:\n  radio: {comm_range: 2}\nagents:\n"
+      "  - {id: A, role: leader, start: [0, 0]}\n"
+      "  - {id: B, role: follower, kind: radio, start: [0, 0], hears: [A], "
+      "hears_only_listed: true}\n");
+  EXPECT_TRUE(kind.agents[1].hears_only_listed);
+}
+
+TEST(ScenarioMission, ReadsEveryKey) {
+  const ScenarioSpec spec =
+      load(with_mission("  explorers: [E2, E1]\n"
+                        "  rescuers: [R4, R3, R2, R1]\n"
+                        "  lost: [P1]\n"
+                        "  allocation: fixed\n"
+                        "  formation_radius: 1.5\n"
+                        "  search: known\n"
+                        "  area: {min: [-1, -2, 0], max: [3, 4, 1]}\n"
+                        "  lane_spacing: 2\n"
+                        "  safe_zone: [1, 2, 3]\n"
+                        "  safe_radius: 0.5\n"
+                        "  settle_error: 0.25\n"
+                        "  rescued_hold: 0\n"));
+  const MissionSpec& m = *spec.mission;
+  EXPECT_EQ(m.explorers, (std::vector<std::string>{"E2", "E1"}));
+  EXPECT_EQ(m.rescuers, (std::vector<std::string>{"R4", "R3", "R2", "R1"}));
+  EXPECT_FALSE(m.automatic_allocation);
+  EXPECT_EQ(m.formation_radius, 1.5);
+  EXPECT_FALSE(m.sweep);
+  EXPECT_EQ(m.area.min, (Vec3{-1, -2, 0}));
+  EXPECT_EQ(m.area.max, (Vec3{3, 4, 1}));
+  EXPECT_EQ(m.lane_spacing, 2.0);
+  EXPECT_EQ(m.safe_zone, (Vec3{1, 2, 3}));
+  EXPECT_EQ(m.safe_radius, 0.5);
+  EXPECT_EQ(m.settle_error, 0.25);
+  EXPECT_EQ(m.rescued_hold, 0.0);
+  // With search known the area may be left out; explicit defaults read as the defaults.
+  const ScenarioSpec known =
+      load(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4]\n  search: known\n"
+                        "  allocation: auto\n  safe_zone: [0, 0]\n"));
+  EXPECT_FALSE(known.mission->sweep);
+  EXPECT_TRUE(known.mission->automatic_allocation);
+  // Six rescuers for two explorers, three each.
+  const ScenarioSpec six =
+      load(kMissionAgents +
+           "  - {id: R5, role: leader, start: [5, 0]}\n  - {id: R6, role: leader, start: [6, 0]}\n"
+           "mission:\n  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4, R5, R6]\n"
+           "  area: {min: [0, 0], max: [1, 1]}\n  safe_zone: [0, 0]\n");
+  EXPECT_EQ(six.mission->rescuers.size(), 6u);
+}
+
+TEST(ScenarioMission, SectionAndValueErrors) {
+  expect_error_at(kMissionAgents + "mission: [E1]\n", "mission: [E1]", "mission",
+                  "expected a mission map");
+  expect_error_at(with_mission(kMissionLines + "  lane_spacng: 4\n"), "lane_spacng",
+                  "mission.lane_spacng", "unknown key 'lane_spacng'; did you mean 'lane_spacing'?");
+  expect_error_at(with_mission(kMissionLines + "  allocation: greedy\n"), "allocation",
+                  "mission.allocation", "expected one of auto|fixed, got 'greedy'");
+  expect_error_at(with_mission(kMissionLines + "  allocation: fix\n"), "allocation",
+                  "mission.allocation", "did you mean 'fixed'?");
+  expect_error_at(with_mission(kMissionLines + "  search: sweeps\n"), "search", "mission.search",
+                  "expected one of sweep|known, got 'sweeps'; did you mean 'sweep'?");
+  expect_error_at(with_mission(kMissionLines + "  search: [sweep]\n"), "search", "mission.search",
+                  "expected one of sweep|known, got a list");
+  expect_error_at(with_mission(kMissionLines + "  formation_radius: 0\n"), "formation_radius",
+                  "mission.formation_radius", "expected a number > 0, got 0");
+  expect_error_at(with_mission(kMissionLines + "  lane_spacing: -1\n"), "lane_spacing",
+                  "mission.lane_spacing", "expected a number > 0, got -1");
+  expect_error_at(with_mission(kMissionLines + "  safe_radius: 0\n"), "safe_radius",
+                  "mission.safe_radius", "> 0");
+  expect_error_at(with_mission(kMissionLines + "  settle_error: .nan\n"), "settle_error",
+                  "mission.settle_error", "finite");
+  expect_error_at(with_mission(kMissionLines + "  rescued_hold: -0.5\n"), "rescued_hold",
+                  "mission.rescued_hold", "expected a number >= 0, got -0.5");
+  expect_error_at(with_mission(kMissionLines + "  formation_radius: \"2\"\n"), "formation_radius",
+                  "mission.formation_radius", "expected a number > 0, got the string '2'");
+}
+
+TEST(ScenarioMission, AreaAndSafeZone) {
+  const std::string lists = "  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4]\n";
+  expect_error_at(with_mission(lists + "  safe_zone: [0, 0]\n"), "mission:", "mission",
+                  "missing key 'area'; expected area: {min: [x, y], max: [x, y]}");
+  expect_error_at(with_mission(lists + "  search: sweep\n  safe_zone: [0, 0]\n"),
+                  "mission:", "mission", "needed with search: sweep");
+  expect_error_at(
+      with_mission(lists + "  area: {min: [0, 5], max: [40, 5]}\n  safe_zone: [0, 0]\n"), "area",
+      "mission.area.max", "expected max > min in x and in y");
+  expect_error_at(with_mission(lists + "  area: {min: [9, 0], max: [1, 5]}\n  safe_zone: [0, 0]\n"),
+                  "area", "mission.area.max", "got min [9, 0, 0] and max [1, 5, 0]");
+  expect_error_at(with_mission(lists + "  area: {max: [1, 5]}\n  safe_zone: [0, 0]\n"), "area",
+                  "mission.area", "missing key 'min'");
+  expect_error_at(with_mission(lists + "  area: {min: [0, 0], max: [1, 1], z: 1}\n"), "area",
+                  "mission.area.z", "unknown key 'z'");
+  // With search known an area, when given, is checked too.
+  expect_error_at(with_mission(lists + "  search: known\n  area: {min: [0, 0], max: [0, 1]}\n"
+                                       "  safe_zone: [0, 0]\n"),
+                  "area", "mission.area.max", "max > min");
+  expect_error_at(with_mission(lists + "  area: {min: [0, 0], max: [1, 1]}\n"),
+                  "mission:", "mission", "missing key 'safe_zone'");
+  expect_error_at(with_mission(lists + "  area: {min: [0, 0], max: [1, 1]}\n  safe_zone: [1]\n"),
+                  "safe_zone", "mission.safe_zone", "[x, y] or [x, y, z], got a list of 1");
+}
+
+TEST(ScenarioMission, ListErrors) {
+  const std::string tail = "  area: {min: [0, 0], max: [1, 1]}\n  safe_zone: [0, 0]\n";
+  expect_error_at(with_mission("  rescuers: [R1, R2, R3, R4]\n" + tail), "mission:", "mission",
+                  "missing key 'explorers'");
+  expect_error_at(with_mission("  explorers: [E1, E2]\n" + tail), "mission:", "mission",
+                  "missing key 'rescuers'");
+  expect_error_at(with_mission("  explorers: []\n  rescuers: [R1, R2]\n" + tail), "explorers",
+                  "mission.explorers", "expected a non-empty list of explorer ids");
+  expect_error_at(with_mission("  explorers: E1\n  rescuers: [R1, R2]\n" + tail), "explorers",
+                  "mission.explorers", "expected a list of agent ids, got 'E1'");
+  // An unknown id is reported at its element, with the nearest id.
+  const std::string unknown = with_mission(
+      "  explorers: [E1, E2]\n"
+      "  rescuers:\n"
+      "    - R1\n"
+      "    - R2\n"
+      "    - R3\n"
+      "    - R5\n" +
+      tail);
+  expect_error_at(unknown, "- R5", "mission.rescuers[3]",
+                  "unknown agent id 'R5'; did you mean 'R1'?");
+  EXPECT_TRUE(contains(load_error(unknown).message(), "agents: E1, E2, R1, R2, R3, R4, P1"));
+  expect_error_at(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4]\n"
+                               "  lost:\n    - P11\n" +
+                               tail),
+                  "- P11", "mission.lost[0]", "unknown agent id 'P11'; did you mean 'P1'?");
+  const ScenarioError far = load_error(with_mission(
+      "  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4]\n  lost: [zzzzzz]\n" + tail));
+  EXPECT_FALSE(contains(far.message(), "did you mean")) << far.what();
+  EXPECT_EQ(far.where().key, "mission.lost[0]");
+  // Each id once, in one list.
+  expect_error_at(with_mission("  explorers: [E1, E2, E1]\n  rescuers: [R1, R2, R3, R4]\n" + tail),
+                  "explorers", "mission.explorers[2]",
+                  "'E1' is listed twice (also mission.explorers[0]); list each id once");
+  expect_error_at(with_mission("  explorers: [E1, E2]\n"
+                               "  rescuers: [R1, R2, R3, R4]\n"
+                               "  lost:\n"
+                               "    - P1\n"
+                               "    - R2\n" +
+                               tail),
+                  "- R2", "mission.lost[1]",
+                  "'R2' is already a rescuer (mission.rescuers[1]); an agent takes one mission "
+                  "role");
+  expect_error_at(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, E2]\n" + tail),
+                  "rescuers", "mission.rescuers[3]", "'E2' is already an explorer");
+  // Explorers have control mission.
+  expect_error_at(with_mission("  explorers: [E1, E2, R1]\n  rescuers: [R2, R3, R4]\n" + tail),
+                  "explorers", "mission.explorers[2]",
+                  "explorer 'R1' has control formation; an explorer needs 'control: mission'");
+}
+
+TEST(ScenarioMission, RescuersSplitEvenlyAtLeastTwoEach) {
+  const std::string tail = "  area: {min: [0, 0], max: [1, 1]}\n  safe_zone: [0, 0]\n";
+  expect_error_at(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2, R3]\n" + tail),
+                  "rescuers", "mission.rescuers",
+                  "expected the same number of rescuers for each of the 2 explorers, at least 2 "
+                  "each: a multiple of 2 that is >= 4, got 3");
+  expect_error_at(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2]\n" + tail), "rescuers",
+                  "mission.rescuers", "got 2");
+  expect_error_at(with_mission("  explorers: [E1, E2]\n  rescuers: []\n" + tail), "rescuers",
+                  "mission.rescuers", "got 0");
+  expect_error_at(with_mission("  explorers: [E1, E2]\n  rescuers:\n    - R1\n    - R2\n"
+                               "    - R3\n    - R4\n    - P1\n" +
+                               tail),
+                  "rescuers", "mission.rescuers", "got 5");
+}
+
+TEST(ScenarioMission, ControlMissionOnlyForExplorers) {
+  // E2 has control mission but is not an explorer: reported at its control key.
+  const std::string tail = "  area: {min: [0, 0], max: [1, 1]}\n  safe_zone: [0, 0]\n";
+  expect_error_at(with_mission("  explorers: [E1]\n  rescuers: [R1, R2, R3, R4]\n" + tail),
+                  "id: E2", "agents[1].control",
+                  "agent 'E2' has control mission but is not one of mission.explorers (E1)");
+  // No mission section at all.
+  expect_error_at(kMissionAgents, "id: E1", "agents[0].control",
+                  "control mission needs a 'mission:' section that lists 'E1' under 'explorers'");
+  expect_error_at(
+      "name: t\nagents:\n  - id: X\n    role: target\n    start: [0, 0]\n"
+      "    control: mission\n",
+      "control", "agents[0].control", "needs a 'mission:' section");
+  expect_error_at(with_agent_line("    control: misison"), "control", "agents[1].control",
+                  "did you mean 'mission'?");
+}
+
+TEST(ScenarioMission, HearsOnlyListedErrors) {
+  expect_error_at(with_agent_line("    hears: [L1]\n    hears_only_listed: true"),
+                  "hears_only_listed", "agents[1].hears_only_listed",
+                  "hears_only_listed needs comm_range > 0");
+  expect_error_at(
+      with_agent_line("    comm_range: 0\n    hears: [L1]\n    hears_only_listed: true"),
+      "hears_only_listed", "agents[1].hears_only_listed", "got comm_range 0");
+  expect_error_at(with_agent_line("    comm_range: 2\n    hears_only_listed: true"),
+                  "hears_only_listed", "agents[1].hears_only_listed",
+                  "needs a non-empty 'hears: [ids]'");
+  expect_error_at(with_agent_line("    comm_range: 2\n    hears: []\n    hears_only_listed: true"),
+                  "hears_only_listed", "agents[1].hears_only_listed", "non-empty 'hears");
+  expect_error_at(with_agent_line("    hears_only_listed: yes"), "hears_only_listed",
+                  "agents[1].hears_only_listed", "expected true or false");
+  expect_error_at(with_agent_line("    hears_only_list: true"), "hears_only_list",
+                  "agents[1].hears_only_list", "did you mean 'hears_only_listed'?");
+}
+
+TEST(ScenarioMission, Overrides) {
+  const ScenarioSpec spec =
+      load(with_mission(),
+           {parse_override("mission.allocation=fixed"), parse_override("mission.area.max=[50, 50]"),
+            parse_override("mission.rescued_hold=1"),
+            parse_override("agents.P1.hears_only_listed=false")});
+  EXPECT_FALSE(spec.mission->automatic_allocation);
+  EXPECT_EQ(spec.mission->area.max, (Vec3{50, 50, 0}));
+  EXPECT_EQ(spec.mission->rescued_hold, 1.0);
+  EXPECT_FALSE(spec.agents[6].hears_only_listed);
+  const ScenarioError e = load_error(with_mission(), {parse_override("mission.lost=[R1]")});
+  EXPECT_EQ(e.where().file, "--set mission.lost=[R1]");
+  EXPECT_EQ(e.where().key, "mission.lost[0]");
+  EXPECT_TRUE(contains(e.message(), "'R1' is already a rescuer")) << e.what();
+}
+
+TEST(ScenarioMission, RoundTrips) {
+  const ScenarioSpec first =
+      load(with_mission("  explorers: [E2, E1]\n"
+                        "  rescuers: [R4, R3, R2, R1]\n"
+                        "  lost: [P1]\n"
+                        "  allocation: fixed\n"
+                        "  formation_radius: 0.30000000000000004\n"
+                        "  area: {min: [-1, -2], max: [3, 4, 1]}\n"
+                        "  lane_spacing: 2\n"
+                        "  safe_zone: [1, 2, 3]\n"
+                        "  rescued_hold: 0\n"));
+  const std::string yaml = to_resolved_yaml(first);
+  EXPECT_TRUE(contains(yaml,
+                       "mission:\n"
+                       "  explorers: [\"E2\", \"E1\"]\n"
+                       "  rescuers: [\"R4\", \"R3\", \"R2\", \"R1\"]\n"
+                       "  lost: [\"P1\"]\n"
+                       "  allocation: fixed\n"
+                       "  formation_radius: 0.30000000000000004\n"
+                       "  search: sweep\n"
+                       "  area: {min: [-1, -2, 0], max: [3, 4, 1]}\n"
+                       "  lane_spacing: 2\n"
+                       "  safe_zone: [1, 2, 3]\n"
+                       "  safe_radius: 4\n"
+                       "  settle_error: 0.5\n"
+                       "  rescued_hold: 0\n"
+                       "graph:\n"))
+      << yaml;
+  EXPECT_TRUE(contains(yaml, "    hears: [\"R1\", \"R2\"]\n    hears_only_listed: true\n")) << yaml;
+  EXPECT_TRUE(contains(yaml, "    control: mission\n")) << yaml;
+  const ScenarioSpec second = load_scenario_text(yaml, "resolved.yaml");
+  EXPECT_EQ(to_resolved_yaml(second), yaml);
+  ASSERT_TRUE(second.mission.has_value());
+  const MissionSpec& a = *first.mission;
+  const MissionSpec& b = *second.mission;
+  EXPECT_EQ(b.explorers, a.explorers);
+  EXPECT_EQ(b.rescuers, a.rescuers);
+  EXPECT_EQ(b.lost, a.lost);
+  EXPECT_FALSE(b.automatic_allocation);
+  EXPECT_EQ(b.formation_radius, 0.1 + 0.2);
+  EXPECT_TRUE(b.sweep);
+  EXPECT_EQ(b.area.min, a.area.min);
+  EXPECT_EQ(b.area.max, a.area.max);
+  EXPECT_EQ(b.lane_spacing, a.lane_spacing);
+  EXPECT_EQ(b.safe_zone, a.safe_zone);
+  EXPECT_EQ(b.safe_radius, a.safe_radius);
+  EXPECT_EQ(b.settle_error, a.settle_error);
+  EXPECT_EQ(b.rescued_hold, 0.0);
+  EXPECT_EQ(b.where.key, "mission");
+  EXPECT_EQ(second.agents[0].control, ControlLaw::kMission);
+  EXPECT_TRUE(second.agents[6].hears_only_listed);
+  EXPECT_FALSE(second.agents[5].hears_only_listed);
+
+  // search known without an area: no area is written, and it reads back the same.
+  const ScenarioSpec known =
+      load(with_mission("  explorers: [E1, E2]\n  rescuers: [R1, R2, R3, R4]\n  search: known\n"
+                        "  safe_zone: [0, 0]\n"));
+  const std::string known_yaml = to_resolved_yaml(known);
+  EXPECT_TRUE(contains(known_yaml, "  search: known\n  lane_spacing: 8\n")) << known_yaml;
+  const ScenarioSpec known_back = load_scenario_text(known_yaml, "resolved.yaml");
+  EXPECT_EQ(to_resolved_yaml(known_back), known_yaml);
+  EXPECT_FALSE(known_back.mission->sweep);
+  EXPECT_TRUE(known_back.mission->lost.empty());
+  EXPECT_TRUE(contains(known_yaml, "  lost: []\n")) << known_yaml;
 }
 
 TEST(ScenarioLoad, FileAndUnknownName) {
