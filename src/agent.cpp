@@ -6,6 +6,7 @@
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/consensus.hpp"
 #include "cohort/control/path.hpp"
+#include "cohort/mission/explorer.hpp"
 #include "cohort/resilience/formation_group.hpp"
 
 namespace cohort {
@@ -206,6 +207,12 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
       break;
     case ControlLaw::kNone:
       break;
+    case ControlLaw::kMission: {
+      // The explorer's plan picks the point; the goal law takes it there (APF below).
+      const Vec3 to = self.mission != nullptr ? explorer_goal(self, memory, obs, next) : p;
+      nominal = Vec3{to.x - p.x, to.y - p.y, 0.0} * g.k_att;
+      break;
+    }
   }
 
   // (26)-(27): repulsion from what the agent's own sensor sees. Path-driven agents follow their
@@ -219,7 +226,10 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
       total += f.force;
       clamped += f.clamped ? 1 : 0;
     }
-    for (const SensedAgent& a : obs.agents) {
+    // A virtual target has no body: it steers clear of obstacles for its group, not of agents.
+    const std::span<const SensedAgent> bodies =
+        self.role == Role::kTarget ? std::span<const SensedAgent>{} : obs.agents;
+    for (const SensedAgent& a : bodies) {
       // (23) effective distance; grad d points from j to i. Bodies beyond d_max exert nothing:
       // skip them before the division.
       const Vec3 diff = p - a.position;

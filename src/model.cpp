@@ -10,12 +10,14 @@
 #include "cohort/control/path.hpp"
 #include "cohort/spatial/point_grid.hpp"
 #include "cohort/state.hpp"
+#include "mission/plan.hpp"
 
 namespace cohort {
 namespace {
 
 bool is_reference_law(ControlLaw law) {
-  return law == ControlLaw::kPath || law == ControlLaw::kGoal || law == ControlLaw::kNone;
+  return law == ControlLaw::kPath || law == ControlLaw::kGoal || law == ControlLaw::kNone ||
+         law == ControlLaw::kMission;
 }
 
 std::string join_ids(const std::vector<std::string>& ids, const std::vector<int>& which) {
@@ -475,9 +477,24 @@ void communication_graph(const Model& model, std::span<const Vec3> positions, co
     const std::size_t first = out.sources.size();
     for (int j : model.fixed_graph.in_neighbours(i)) out.sources.push_back(j);
     const double range = model.comm_range[ui];
-    if (range > 0.0) {
+    const std::span<const int> gated = model.gated_graph.in_neighbours(i);
+    if (range > 0.0 && !gated.empty()) {
+      // Only the listed agents, each while it is within range.
+      for (int j : gated) {
+        if (norm_squared(positions[static_cast<std::size_t>(j)] - positions[ui]) <= range * range) {
+          out.sources.push_back(j);
+        }
+      }
+      std::sort(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end());
+      out.sources.erase(
+          std::unique(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end()),
+          out.sources.end());
+    } else if (range > 0.0) {
+      const int nearest = model.nearest_leaders[ui];
       const auto add = [&](int j) {
-        if (j != i) out.sources.push_back(j);
+        if (j == i) return;
+        if (nearest > 0 && model.agents[static_cast<std::size_t>(j)].role != Role::kLeader) return;
+        out.sources.push_back(j);
       };
       if (grid != nullptr) {
         grid->for_each_within(positions[ui], range, add);
@@ -489,6 +506,17 @@ void communication_graph(const Model& model, std::span<const Vec3> positions, co
             add(j);
           }
         }
+      }
+      if (nearest > 0 && out.sources.size() - first > static_cast<std::size_t>(nearest)) {
+        // A radio that pairs with k peers: keep the k nearest leaders (ties by index).
+        const auto begin = out.sources.begin() + static_cast<std::ptrdiff_t>(first);
+        const auto closer = [&](int a, int b) {
+          const double da = norm_squared(positions[static_cast<std::size_t>(a)] - positions[ui]);
+          const double db = norm_squared(positions[static_cast<std::size_t>(b)] - positions[ui]);
+          return da < db || (da == db && a < b);
+        };
+        std::sort(begin, out.sources.end(), closer);
+        out.sources.resize(first + static_cast<std::size_t>(nearest));
       }
       std::sort(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end());
       out.sources.erase(
@@ -582,10 +610,12 @@ Model compile(ScenarioSpec spec) {
       if (s.kinds[k].name == a.kind) kind = static_cast<std::uint16_t>(k + 1);
     }
     add_cold(m, a.id, kind, listed_starts[i], a.heading, a.goal_tolerance, a.comm_range);
+    m.nearest_leaders.push_back(a.comm_nearest_leaders);
   }
 
   // Fixed links from `hears`, then the generated swarms with theirs.
   std::vector<std::pair<int, int>> edges;
+  std::vector<std::pair<int, int>> gated;  // hears_only_listed: listed, heard only within range
   for (std::size_t i = 0; i < listed; ++i) {
     const AgentSpec& a = s.agents[i];
     for (const std::string& j : a.hears) {
@@ -595,7 +625,8 @@ Model compile(ScenarioSpec spec) {
         where.key += ".hears";
         throw ScenarioError(where, "'" + j + "' is not another agent's id");
       }
-      edges.emplace_back(static_cast<int>(i), it->second);
+      // A radio that pairs only with the listed agents: those links are gated by range.
+      (a.hears_only_listed ? gated : edges).emplace_back(static_cast<int>(i), it->second);
     }
   }
   for (const ObstacleSpec& o : s.obstacles) {
@@ -606,12 +637,15 @@ Model compile(ScenarioSpec spec) {
     m.obstacles_move = m.obstacles_move || o.motion.type != PathType::kStatic;
   }
   generate_swarms(m, edges);
+  if (s.mission) plan_mission(m, index, edges);
   for (const ObstacleGeometry& g : m.obstacle_geometry) {
     m.obstacle_xy_extent.push_back(
         g.shape == ObstacleShape::kBox ? std::hypot(g.half_extents.x, g.half_extents.y) : g.radius);
   }
   m.agent_count = static_cast<int>(m.agents.size());
+  m.nearest_leaders.resize(static_cast<std::size_t>(m.agent_count), 0);  // generated: no limit
   m.fixed_graph = make_digraph(m.agent_count, edges);
+  m.gated_graph = make_digraph(m.agent_count, gated);
 
   for (const AgentParams& a : m.agents) {
     switch (a.role) {

@@ -444,6 +444,7 @@ void Simulation::measure() {
   record_.min_scale = std::min(record_.min_scale, row.scale);
   metrics_ = row;
   if (m.heartbeat_width > 0) measure_resilience();
+  if (!m.missions.empty()) measure_mission();
   record_.max_formation_error = std::max(record_.max_formation_error, row.formation_error);
   if (row.formation_error > m.spec.metrics.settling_tolerance) record_.last_unsettled_t = state_.t;
   record_.apf_clamped += row.apf_clamped;
@@ -486,6 +487,19 @@ void Simulation::measure_resilience() {
     if (settled)
       record_.max_leaders_after_settle = std::max(record_.max_leaders_after_settle, leaders);
   }
+}
+
+void Simulation::measure_mission() {
+  // The phases as the explorers' own memories have them.
+  bool all_done = true;
+  for (const AgentParams& a : model_.agents) {
+    if (a.mission == nullptr) continue;
+    const MissionPhase phase = memory_next_[static_cast<std::size_t>(a.index)].phase;
+    double& first = record_.phase_at[static_cast<std::size_t>(phase)];
+    if (first < 0.0) first = state_.t;
+    all_done = all_done && phase == MissionPhase::kDone;
+  }
+  if (all_done && record_.done_at < 0.0) record_.done_at = state_.t;
 }
 
 double Simulation::exact_min_agent_margin(double at_most) const {

@@ -7,7 +7,7 @@
 
 namespace cohort::cli {
 
-inline constexpr const char* kDefaultScenario = "formation_containment_sine";
+inline constexpr const char* kDefaultScenario = "rescue_mission";
 
 struct RunOptions {
   std::string scenario = kDefaultScenario;

@@ -27,6 +27,24 @@ const ControlProfile& default_profile();
 
 struct AgentParams;
 
+// One explorer's part of the rescue mission (report §4), fixed at t = 0 by the allocation: its
+// rescuers, the lanes it sweeps, the lost robots it may meet, where to bring them.
+struct MissionPlan {
+  std::vector<int> rescuers;     // agent indices allocated to this explorer
+  std::vector<Vec3> lanes;       // sweep waypoints in order (empty with search known)
+  std::vector<int> lost;         // every lost robot's agent index (what its sensor looks for)
+  std::vector<Vec3> lost_known;  // [lost] their positions, with search known
+  bool sweep = true;
+  Vec3 safe_zone;
+  double safe_radius = 4.0;
+  double settle_error = 0.5;  // m
+  double rescued_hold = 2.0;  // s
+};
+
+// The mission phases an explorer goes through (its memory's `phase`).
+enum class MissionPhase : std::uint8_t { kFormation, kSearch, kRescue, kReturn, kDone };
+const char* to_string(MissionPhase phase);
+
 // A formation: its reference agent (leader or virtual target) and the agents holding slots
 // around it. The group's make-up is configuration every member knows; which members are alive
 // each one learns from the heartbeats it hears (Algorithm 1, SPEC "Reconfiguration").
@@ -63,6 +81,7 @@ struct AgentParams {
   const ControlProfile* profile = &default_profile();  // never null
   const PathSpec* motion = nullptr;                    // control path (18); null otherwise
   const FormationGroup* group = nullptr;               // the formation it belongs to, if any
+  const MissionPlan* mission = nullptr;                // control mission: its plan
   std::int32_t member = -1;                            // its index in group->members
 };
 
@@ -126,6 +145,15 @@ struct AgentMemory {
   std::int32_t leader = -1;    // group member acting as reference in this agent's view; -1 = none
   std::uint64_t alive = 0;     // group members alive in this agent's view, one bit each
   std::uint64_t assigned = 0;  // the alive set the current slot was chosen for
+  // Control mission: the explorer's phase, next lane waypoint, the lost robot it is bringing in
+  // (index into its plan's `lost`, -1 none), those it has brought in (bit each), how long the
+  // current one has been inside the hull, and where it last saw it.
+  MissionPhase phase = MissionPhase::kFormation;
+  std::int16_t lane = 0;
+  std::int32_t chasing = -1;
+  std::uint64_t rescued = 0;
+  double hold = 0.0;  // s
+  Vec3 target;        // m
 };
 
 // What decide_into returns; the memory it writes in place.

@@ -60,6 +60,9 @@ struct Model {
   std::vector<double> comm_range;       // [agent_count] m; 0 = fixed links only
   bool has_range_links = false;         // some agent hears by range
   Digraph fixed_graph;                  // the `hears` edges: a_ij = 1
+  Digraph gated_graph;                  // hears_only_listed edges: a_ij = 1 only within comm range
+  std::vector<int> nearest_leaders;     // [agent_count] comm_nearest_leaders (0 = all in range)
+  std::vector<MissionPlan> missions;    // [explorers] the rescue mission's plans
 
   // For agents with control formation: the index of p_k in (2) (their leader or target), else -1.
   std::vector<int> reference;  // [agent_count]

@@ -3,6 +3,7 @@
 // snapshot at t (its observation built from the state at t), then all commands are applied, so
 // the result cannot depend on the order agents are visited in, nor on the number of threads.
 
+#include <array>
 #include <cstdint>
 #include <set>
 #include <string>
@@ -54,6 +55,9 @@ struct RunRecord {
   std::int64_t false_alarms = 0;
   std::set<std::pair<int, std::uint64_t>> reconfigurations;  // (group, alive set)
   int max_leaders_after_settle = 0;
+  // The rescue mission: when the first explorer entered each phase (-1 = never), by MissionPhase.
+  std::array<double, 5> phase_at{-1.0, -1.0, -1.0, -1.0, -1.0};
+  double done_at = -1.0;  // when every explorer was done
 };
 
 class Simulation {
@@ -151,6 +155,7 @@ class Simulation {
   std::vector<double> heartbeat_next_;    // [agents * heartbeat_width] tables decided at t
   std::vector<AgentMemory> memory_next_;  // [agents] memories decided at t
   void measure_resilience();
+  void measure_mission();
 };
 
 }  // namespace cohort

@@ -118,7 +118,10 @@ struct AgentSpec {
   // it is within comm_range (a lost robot whose radio pairs with three rescuers). Default false:
   // `hears` always, plus anyone within comm_range.
   bool hears_only_listed = false;
-  SourceLocation where;            // where the agent was declared (for compile errors)
+  // `comm_nearest_leaders`, >= 0: with comm_range > 0, range links only to the k nearest leaders
+  // within range (a radio that pairs with k peers); 0 = every agent within range.
+  int comm_nearest_leaders = 0;
+  SourceLocation where;  // where the agent was declared (for compile errors)
 };
 
 // Gains of (9), (14) and the options SPEC adds. YAML `controller:`.
@@ -259,16 +262,17 @@ struct MissionSpec {
   // `allocation`: auto = rescuers to explorers by minimum total distance (Hungarian), equal
   // swarms; fixed = in the order listed, the first rescuers.size()/explorers.size() to the first.
   bool automatic_allocation = true;
-  double formation_radius = 2.5;  // `formation_radius`, m, > 0: rescuers' polygon around each explorer
+  double formation_radius =
+      2.5;  // `formation_radius`, m, > 0: rescuers' polygon around each explorer
   // `search`: sweep = each explorer sweeps its share of `area` in lanes until its sensor sees a
   // lost robot; known = the lost robots' positions are given (the report's run).
   bool sweep = true;
-  RegionSpec area;              // `area` {min, max}, m: the field to search (x-y)
-  double lane_spacing = 8.0;    // `lane_spacing`, m, > 0: between sweep lanes (about 2 x footprint)
-  Vec3 safe_zone;               // `safe_zone`, m: where everyone returns
-  double safe_radius = 4.0;     // `safe_radius`, m, > 0
-  double settle_error = 0.5;    // `settle_error`, m, > 0: rescuers' mean slot error before searching
-  double rescued_hold = 2.0;    // `rescued_hold`, s, >= 0: inside the hull this long = rescued
+  RegionSpec area;            // `area` {min, max}, m: the field to search (x-y)
+  double lane_spacing = 8.0;  // `lane_spacing`, m, > 0: between sweep lanes (about 2 x footprint)
+  Vec3 safe_zone;             // `safe_zone`, m: where everyone returns
+  double safe_radius = 4.0;   // `safe_radius`, m, > 0
+  double settle_error = 0.5;  // `settle_error`, m, > 0: rescuers' mean slot error before searching
+  double rescued_hold = 2.0;  // `rescued_hold`, s, >= 0: inside the hull this long = rescued
   SourceLocation where;
 };
 

@@ -174,6 +174,7 @@ void write_agent(Writer& w, const AgentSpec& a) {
   write_motion(w, a.motion);
   w.line("hears", id_list(a.hears));
   w.flag("hears_only_listed", a.hears_only_listed);
+  w.line("comm_nearest_leaders", std::to_string(a.comm_nearest_leaders));
   w.set_indent(base);
 }
 

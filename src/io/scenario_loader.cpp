@@ -66,7 +66,8 @@ constexpr std::string_view kAgentKeys[] = {"id",
                                            "goal_tolerance",
                                            "motion",
                                            "hears",
-                                           "hears_only_listed"};
+                                           "hears_only_listed",
+                                           "comm_nearest_leaders"};
 constexpr std::string_view kRegionKeys[] = {"min", "max"};
 constexpr std::string_view kMotionKeys[] = {"type",  "speed",     "amplitude", "frequency",
                                             "phase", "waypoints", "loop",      "velocity"};
@@ -322,6 +323,14 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
       only->fail(
           "hears_only_listed needs a non-empty 'hears: [ids]' naming the agents this one may "
           "hear");
+    }
+  }
+  if (auto nearest = map.get("comm_nearest_leaders")) {
+    read_field(map, "comm_nearest_leaders", agent.comm_nearest_leaders, 0);
+    if (agent.comm_nearest_leaders > 0 && !(agent.comm_range > 0.0)) {
+      nearest->fail(
+          "comm_nearest_leaders limits the links within comm_range, so it needs "
+          "comm_range > 0; give 'comm_range' here or in the kind");
     }
   }
   if (agent.control == ControlLaw::kGoal && !agent.goal) {

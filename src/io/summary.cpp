@@ -30,6 +30,18 @@ const Json* find_path(const Json& root, const std::string& path) {
   return node;
 }
 
+// Who collided with what: [agent id, agent or obstacle id] (the first 50).
+Json collision_pairs(const Model& m, const SafetyRecord& safety) {
+  Json out = Json::array();
+  for (const auto& [i, j] : safety.collisions) {
+    if (out.size() == 50) break;
+    const std::string& other = j >= 0 ? m.ids[static_cast<std::size_t>(j)]
+                                      : m.obstacle_ids[static_cast<std::size_t>(-1 - j)];
+    out.push_back({m.ids[static_cast<std::size_t>(i)], other});
+  }
+  return out;
+}
+
 std::string number_text(double v) {
   std::ostringstream s;
   s << v;
@@ -104,6 +116,7 @@ Json summarize(const Simulation& sim, double wall_time_s) {
                  {"obstacle_violations", safety.obstacle_violations.size()},
                  {"agent_violations", safety.agent_violations.size()},
                  {"collisions", safety.collisions.size()},
+                 {"collision_pairs", collision_pairs(m, safety)},
                  {"apf_clamped", rec.apf_clamped}};
 
   // Navigation: agents that steer to a goal.
@@ -148,6 +161,34 @@ Json summarize(const Simulation& sim, double wall_time_s) {
                    {"max_leaders_after_settle", rec.max_leaders_after_settle}};
   } else {
     j["faults"] = nullptr;
+  }
+
+  // The rescue mission (report §4): phases as the explorers went through them, and the outcome:
+  // a lost robot is rescued when it ends inside its rescuers' hull and inside the safe zone.
+  if (!m.missions.empty()) {
+    Json phases = Json::array();
+    phases.push_back({{"name", "allocation"}, {"t", 0.0}});
+    const char* names[] = {"formation", "search", "rescue", "return", "done"};
+    for (std::size_t k = 0; k < 5; ++k) {
+      const double at = k == 4 ? rec.done_at : rec.phase_at[k];
+      if (at >= 0.0) phases.push_back({{"name", names[k]}, {"t", at}});
+    }
+    const MissionPlan& plan = m.missions.front();
+    int rescued = 0;
+    for (const FollowerContainment& c : contained) {
+      if (std::find(plan.lost.begin(), plan.lost.end(), c.index) == plan.lost.end()) continue;
+      const Vec3& p = s.position[static_cast<std::size_t>(c.index)];
+      const MissionSpec& ms = *m.spec.mission;
+      const bool safe = std::hypot(p.x - ms.safe_zone.x, p.y - ms.safe_zone.y) <= ms.safe_radius;
+      rescued += c.inside && safe ? 1 : 0;
+    }
+    const int lost = static_cast<int>(plan.lost.size());
+    j["mission"] = {{"success", rescued == lost && safety.collisions.empty() && rec.done_at >= 0.0},
+                    {"phases", phases},
+                    {"rescued", rescued},
+                    {"lost", lost}};
+  } else {
+    j["mission"] = nullptr;
   }
 
   Json assumptions = Json::array();

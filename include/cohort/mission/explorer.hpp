@@ -1,0 +1,20 @@
+#pragma once
+// The rescue explorer's decision (report §4, SPEC "Scenarios" 5): where its ground projection
+// heads next, from its own memory, its rescuers' messages and what its own sensor sees. The
+// projection then moves there with the goal law and its own APF, and the rescuers follow it in
+// formation (15)+(9).
+
+#include "cohort/agent.hpp"
+
+namespace cohort {
+
+// Advances the explorer's phase in `next` and returns the point its projection heads for.
+// Formation: hold still until the rescuers' mean slot error is below settle_error. Search: the
+// next sweep waypoint; a lost robot its sensor sees (not yet brought in) starts a rescue.
+// Rescue: the lost robot; once it has been inside the hull of the rescuers the sensor sees for
+// rescued_hold, it is brought in and the sweep resumes (with search known: the nearest lost robot
+// left). Return: the safe zone; within half its radius the mission is done.
+Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                   AgentMemory& next);
+
+}  // namespace cohort

@@ -1,0 +1,143 @@
+#include "cohort/mission/explorer.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "cohort/geometry/hull.hpp"
+
+namespace cohort {
+namespace {
+
+bool listed(const std::vector<int>& ids, int index) {
+  return std::find(ids.begin(), ids.end(), index) != ids.end();
+}
+
+// The lost robot (index into plan.lost) to go for with known positions: the nearest left.
+int nearest_known(const MissionPlan& plan, const Vec3& p, std::uint64_t rescued) {
+  int best = -1;
+  double best_d = 0.0;
+  for (std::size_t k = 0; k < plan.lost.size(); ++k) {
+    if ((rescued >> k & 1u) != 0) continue;
+    const double d = norm(plan.lost_known[k] - p);
+    if (best < 0 || d < best_d) {
+      best = static_cast<int>(k);
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+const char* to_string(MissionPhase phase) {
+  switch (phase) {
+    case MissionPhase::kFormation:
+      return "formation";
+    case MissionPhase::kSearch:
+      return "search";
+    case MissionPhase::kRescue:
+      return "rescue";
+    case MissionPhase::kReturn:
+      return "return";
+    case MissionPhase::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                   AgentMemory& next) {
+  const MissionPlan& plan = *self.mission;
+  const Vec3& p = obs.position;
+  const double dt = self.profile->dt;
+  constexpr double kWaypointReached = 0.5;  // m
+
+  switch (memory.phase) {
+    case MissionPhase::kFormation: {
+      // Wait for the pentagon: the mean slot error its rescuers report.
+      double sum = 0.0;
+      int count = 0;
+      for (const Message& m : obs.inbox) {
+        if (!listed(plan.rescuers, m.sender)) continue;
+        sum += norm(m.position - m.offset - p);
+        ++count;
+      }
+      if (count > 0 && sum / count < plan.settle_error) {
+        if (plan.sweep) {
+          next.phase = MissionPhase::kSearch;
+        } else {
+          next.chasing = nearest_known(plan, p, memory.rescued);
+          next.phase = next.chasing >= 0 ? MissionPhase::kRescue : MissionPhase::kReturn;
+          if (next.chasing >= 0)
+            next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
+        }
+      }
+      return p;
+    }
+    case MissionPhase::kSearch: {
+      // A lost robot in the sensor's footprint that is not in yet: go and get it.
+      for (const SensedAgent& a : obs.agents) {
+        const auto it = std::find(plan.lost.begin(), plan.lost.end(), a.index);
+        if (it == plan.lost.end()) continue;
+        const auto k = static_cast<int>(it - plan.lost.begin());
+        if ((memory.rescued >> k & 1u) != 0) continue;
+        next.phase = MissionPhase::kRescue;
+        next.chasing = k;
+        next.target = a.position;
+        next.hold = 0.0;
+        return a.position;
+      }
+      if (memory.lane >= static_cast<int>(plan.lanes.size())) {
+        next.phase = MissionPhase::kReturn;
+        return plan.safe_zone;
+      }
+      const Vec3& w = plan.lanes[static_cast<std::size_t>(memory.lane)];
+      if (norm(Vec3{w.x - p.x, w.y - p.y, 0.0}) < kWaypointReached)
+        next.lane = static_cast<std::int16_t>(memory.lane + 1);
+      return w;
+    }
+    case MissionPhase::kRescue: {
+      const int lost_index = plan.lost[static_cast<std::size_t>(memory.chasing)];
+      // Where the lost robot is, if the sensor sees it; the hull of the rescuers it sees.
+      std::array<Vec3, 32> hull;
+      std::size_t corners = 0;
+      bool seen = false;
+      for (const SensedAgent& a : obs.agents) {
+        if (a.index == lost_index) {
+          next.target = a.position;
+          seen = true;
+        } else if (corners < hull.size() && listed(plan.rescuers, a.index)) {
+          hull[corners++] = a.position;
+        }
+      }
+      const bool inside = seen && corners >= 2 &&
+                          distance_to_hull(next.target, std::span(hull.data(), corners)) <= 1e-6;
+      next.hold = inside ? memory.hold + dt : 0.0;
+      if (next.hold >= plan.rescued_hold) {
+        next.rescued = memory.rescued | (std::uint64_t{1} << memory.chasing);
+        next.chasing = -1;
+        next.hold = 0.0;
+        if (plan.sweep) {
+          next.phase = MissionPhase::kSearch;
+        } else {
+          next.chasing = nearest_known(plan, p, next.rescued);
+          next.phase = next.chasing >= 0 ? MissionPhase::kRescue : MissionPhase::kReturn;
+          if (next.chasing >= 0)
+            next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
+        }
+      }
+      return next.target;
+    }
+    case MissionPhase::kReturn:
+      if (norm(Vec3{plan.safe_zone.x - p.x, plan.safe_zone.y - p.y, 0.0}) <
+          0.5 * plan.safe_radius) {
+        next.phase = MissionPhase::kDone;
+      }
+      return plan.safe_zone;
+    case MissionPhase::kDone:
+      return plan.safe_zone;
+  }
+  return p;
+}
+
+}  // namespace cohort
