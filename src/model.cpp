@@ -507,16 +507,24 @@ void communication_graph(const Model& model, std::span<const Vec3> positions, co
           }
         }
       }
-      if (nearest > 0 && out.sources.size() - first > static_cast<std::size_t>(nearest)) {
-        // A radio that pairs with k peers: keep the k nearest leaders (ties by index).
-        const auto begin = out.sources.begin() + static_cast<std::ptrdiff_t>(first);
+      if (nearest > 0) {
+        // A radio that pairs with k peers: the k nearest leaders in range (ties by index), on
+        // top of the fixed links, which it always hears.
+        const std::size_t fixed = model.fixed_graph.in_neighbours(i).size();
+        const auto begin = out.sources.begin() + static_cast<std::ptrdiff_t>(first + fixed);
+        const auto is_fixed = [&](int j) {
+          const auto f = model.fixed_graph.in_neighbours(i);
+          return std::find(f.begin(), f.end(), j) != f.end();
+        };
+        out.sources.erase(std::remove_if(begin, out.sources.end(), is_fixed), out.sources.end());
         const auto closer = [&](int a, int b) {
           const double da = norm_squared(positions[static_cast<std::size_t>(a)] - positions[ui]);
           const double db = norm_squared(positions[static_cast<std::size_t>(b)] - positions[ui]);
           return da < db || (da == db && a < b);
         };
         std::sort(begin, out.sources.end(), closer);
-        out.sources.resize(first + static_cast<std::size_t>(nearest));
+        out.sources.resize(
+            std::min(out.sources.size(), first + fixed + static_cast<std::size_t>(nearest)));
       }
       std::sort(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end());
       out.sources.erase(

@@ -34,6 +34,7 @@ struct MissionPlan {
   std::vector<Vec3> lanes;       // sweep waypoints in order (empty with search known)
   std::vector<int> lost;         // every lost robot's agent index (what its sensor looks for)
   std::vector<Vec3> lost_known;  // [lost] their positions, with search known
+  std::uint64_t assigned = 0;    // with search known: the lost robots this explorer goes for
   bool sweep = true;
   Vec3 safe_zone;
   double safe_radius = 4.0;

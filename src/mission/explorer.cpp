@@ -17,7 +17,7 @@ int nearest_known(const MissionPlan& plan, const Vec3& p, std::uint64_t rescued)
   int best = -1;
   double best_d = 0.0;
   for (std::size_t k = 0; k < plan.lost.size(); ++k) {
-    if ((rescued >> k & 1u) != 0) continue;
+    if ((rescued >> k & 1u) != 0 || (plan.assigned >> k & 1u) == 0) continue;
     const double d = norm(plan.lost_known[k] - p);
     if (best < 0 || d < best_d) {
       best = static_cast<int>(k);

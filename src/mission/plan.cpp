@@ -1,5 +1,6 @@
 #include "mission/plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -100,6 +101,26 @@ void plan_mission(Model& m, const std::map<std::string, int>& index,
     for (std::size_t e = 0; e < e_count; ++e) strip[e] = static_cast<int>(e);
   }
 
+  // With known positions the lost robots are shared out too: each to the explorer whose strip
+  // holds it (or, without an area, the nearest explorer), so no two swarms chase the same one.
+  std::vector<std::uint64_t> assigned(e_count, 0);
+  for (std::size_t k = 0; k < lost.size() && k < 64; ++k) {
+    const Vec3 at = start(lost[k]);
+    std::size_t owner = 0;
+    if (width > 0.0) {
+      const auto s = static_cast<std::size_t>(std::clamp(
+          std::floor((at.x - ms.area.min.x) / width), 0.0, static_cast<double>(e_count - 1)));
+      for (std::size_t e = 0; e < e_count; ++e) {
+        if (static_cast<std::size_t>(strip[e]) == s) owner = e;
+      }
+    } else {
+      for (std::size_t e = 1; e < e_count; ++e) {
+        if (norm(start(explorers[e]) - at) < norm(start(explorers[owner]) - at)) owner = e;
+      }
+    }
+    assigned[owner] |= std::uint64_t{1} << k;
+  }
+
   m.missions.assign(e_count, MissionPlan{});  // agents point into it: sized once, here
   for (std::size_t e = 0; e < e_count; ++e) {
     MissionPlan& plan = m.missions[e];
@@ -107,6 +128,7 @@ void plan_mission(Model& m, const std::map<std::string, int>& index,
     plan.lost = lost;
     for (int l : lost) plan.lost_known.push_back(start(l));
     plan.sweep = ms.sweep;
+    plan.assigned = assigned[e];
     if (ms.sweep) {
       const double x0 = ms.area.min.x + static_cast<double>(strip[e]) * width;
       plan.lanes = lanes_of(x0, x0 + width, ms.area.min.y, ms.area.max.y, ms.lane_spacing,
