@@ -42,7 +42,7 @@ kinds:
   projection: {radius: 2.0, u_max: 0.4, sensor_range: 6.0}
   uav: {radius: 0.3, u_max: 3.0, planar: false, senses_obstacles: false}
   ugv: {radius: 0.25, u_max: 1.2, sensor_range: 3.0}
-  lost: {radius: 0.2, u_max: 0.8, sensor_range: 2.0, senses_obstacles: false, comm_range: 3.5}
+  lost: {radius: 0.2, u_max: 0.8, sensor_range: 2.0, senses_obstacles: false, comm_range: 4.5}
 agents:
   - {id: E1, role: target, kind: projection, control: mission, start: [-6, 3]}
   - {id: E2, role: target, kind: projection, control: mission, start: [-6, -3]}
