@@ -549,6 +549,7 @@ void read_scaling(const Value& value, ScalingSpec& s) {
 // `faults:`, after the agents: each names an agent of `agents`, at most one fault per agent.
 std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSpec>& agents) {
   std::vector<std::string> ids;
+  ids.reserve(agents.size());
   for (const AgentSpec& a : agents) ids.push_back(a.id);
   std::map<std::string, std::size_t> seen;
   std::vector<FaultSpec> out;
@@ -618,6 +619,7 @@ void read_resilience(const Value& value, ResilienceSpec& r) {
                           : count(points.size())));
     }
     std::vector<Vec3> offsets;
+    offsets.reserve(points.size());
     for (const Value& point : points) offsets.push_back(io::read_vec3(point));
     r.formations.push_back(std::move(offsets));
   }
@@ -645,6 +647,7 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
   map.check_keys(kMissionKeys);
   MissionSpec m;
   std::vector<std::string> ids;
+  ids.reserve(agents.size());
   for (const AgentSpec& a : agents) ids.push_back(a.id);
   // Each id listed so far: the element that listed it and the list's role.
   std::map<std::string, std::pair<std::string, const char*>> listed;

@@ -12,6 +12,7 @@ namespace {
 std::vector<int> indices(const std::vector<std::string>& ids,
                          const std::map<std::string, int>& index) {
   std::vector<int> out;
+  out.reserve(ids.size());
   for (const std::string& id : ids) out.push_back(index.at(id));
   return out;
 }
@@ -108,8 +109,8 @@ void plan_mission(Model& m, const std::map<std::string, int>& index,
     const Vec3 at = start(lost[k]);
     std::size_t owner = 0;
     if (width > 0.0) {
-      const auto s = static_cast<std::size_t>(std::clamp(
-          std::floor((at.x - ms.area.min.x) / width), 0.0, static_cast<double>(e_count - 1)));
+      const auto s = static_cast<std::size_t>(std::clamp(std::floor((at.x - ms.area.min.x) / width),
+                                                         0.0, static_cast<double>(e_count - 1)));
       for (std::size_t e = 0; e < e_count; ++e) {
         if (static_cast<std::size_t>(strip[e]) == s) owner = e;
       }
