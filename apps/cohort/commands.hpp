@@ -2,6 +2,7 @@
 // The CLI's subcommands; each is a thin layer over the library and returns the process exit code:
 // 0 done, 1 an expectation failed (run --check) or the run failed, 2 bad input or usage.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,17 @@ struct BenchOptions {
   std::vector<std::string> overrides;  // --set KEY=VALUE on the scenario
 };
 
+struct SweepOptions {
+  std::string scenario;
+  int seeds = 10;
+  std::uint64_t first_seed = 1;
+  int jobs = 0;         // 0 = every core
+  std::string out_dir;  // "" = out/<scenario>-sweep
+  std::vector<std::string> overrides;
+};
+
 int list_scenarios();
+int sweep(const SweepOptions& options);
 int bench(const BenchOptions& options);
 int bench_one(const BenchOptions& options, long agents, int threads);
 int validate_scenario(const std::string& scenario, const std::vector<std::string>& overrides);

@@ -41,6 +41,20 @@ int main(int argc, char** argv) {
   bench->add_option("--set", bench_options.overrides, "Override a scenario value: KEY=VALUE");
   bench->add_flag("--json", bench_options.json, "Print one JSON array and nothing else");
 
+  auto* sweep =
+      app.add_subcommand("sweep", "Run a scenario over many seeds and total the outcomes");
+  cohort::cli::SweepOptions sweep_options;
+  sweep->add_option("scenario", sweep_options.scenario, "YAML file or built-in scenario name")
+      ->required();
+  sweep->add_option("--seeds", sweep_options.seeds, "How many seeds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--first-seed", sweep_options.first_seed, "The first seed")
+      ->capture_default_str();
+  sweep->add_option("--jobs", sweep_options.jobs, "Runs at once (0 = every core)");
+  sweep->add_option("--out", sweep_options.out_dir, "Folder for sweep.csv and totals.json");
+  sweep->add_option("--set", sweep_options.overrides, "Override a value: KEY=VALUE");
+
   // One configuration in this process (what `bench` runs in each child).
   auto* bench_one = app.add_subcommand("bench-one", "")->group("");
   long one_agents = 10000;
@@ -66,6 +80,7 @@ int main(int argc, char** argv) {
 
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
+  if (app.got_subcommand("sweep")) return cohort::cli::sweep(sweep_options);
   if (app.got_subcommand("bench-one")) {
     return cohort::cli::bench_one(bench_options, one_agents, one_threads);
   }
