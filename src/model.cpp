@@ -682,6 +682,9 @@ Model compile(ScenarioSpec spec) {
   upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);
   build_groups(m);
   schedule_faults(m);
+  for (const OutageSpec& o : m.spec.network.outages) {
+    m.outages.push_back({index.at(o.from), index.at(o.to), o.start, o.end});
+  }
 
   m.steps = static_cast<int>(std::llround(s.duration / s.dt));
   return m;

@@ -37,7 +37,10 @@ const DynamicsSpec& single_integrator() {
 
 // Writes agent j's message in place (building it on the stack and copying it in stalled on
 // store forwarding: measured, docs/performance.md).
-void publish(const Model& model, const State& state, int j, Message& m) {
+// `Snapshot` is the State or a delayed copy of what agents published (anything with t, position,
+// velocity, memory and heartbeat).
+template <class Snapshot>
+void publish(const Model& model, const Snapshot& state, int j, Message& m) {
   const auto uj = static_cast<std::size_t>(j);
   const AgentParams& a = model.agents[uj];
   const AgentMemory& memory = state.memory[uj];
@@ -99,6 +102,14 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   bad_state_.assign(n, 0);
   heartbeat_next_ = state_.heartbeat;
   memory_next_ = state_.memory;
+  const NetworkSpec& net = model.spec.network;
+  network_ = net.delay > 0.0 || net.drop > 0.0 || !net.outages.empty();
+  if (network_) {
+    delay_steps_ = std::llround(net.delay / model.spec.dt);
+    history_.resize(static_cast<std::size_t>(delay_steps_) + 1);
+    last_heard_.resize(n);
+    record_published();
+  }
   scratch_.resize(static_cast<std::size_t>(threads_));
   // Capacities up front, so the step does not grow them later on: what a sensor or an inbox can
   // hold, capped for large scenarios (a crowd denser than the cap grows its buffer once).
@@ -129,6 +140,74 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
 }
 
 Simulation::~Simulation() = default;
+
+namespace {
+
+// A uniform draw in [0, 1) that depends only on (seed, step, receiver, sender): message loss is
+// the same whatever the thread count or visiting order.
+double link_draw(std::uint64_t seed, std::int64_t step, int receiver, int sender) {
+  std::uint64_t x = seed ^ (static_cast<std::uint64_t>(step) * 0x9E3779B97F4A7C15ULL) ^
+                    (static_cast<std::uint64_t>(receiver) << 32) ^
+                    static_cast<std::uint64_t>(sender);
+  x ^= x >> 30;
+  x *= 0xBF58476D1CE4E5B9ULL;
+  x ^= x >> 27;
+  x *= 0x94D049BB133111EBULL;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
+
+std::size_t Simulation::receive_over_network(int i, std::span<const int> senders,
+                                             std::vector<Message>& inbox) const {
+  // What arrives now was published `delay` steps ago; a message lost (or on a link in an outage)
+  // leaves the receiver with the last one it had from that sender.
+  const Model& m = model_;
+  const NetworkSpec& net = m.spec.network;
+  const std::int64_t sent_step = state_.step - delay_steps_;
+  const Published* sent = sent_step < 0
+                              ? nullptr
+                              : &history_[static_cast<std::size_t>(
+                                    sent_step % static_cast<std::int64_t>(history_.size()))];
+  auto& last = last_heard_[static_cast<std::size_t>(i)];
+  std::size_t received = 0;
+  for (int j : senders) {
+    if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
+    bool lost =
+        sent == nullptr || (net.drop > 0.0 && link_draw(m.spec.seed, state_.step, i, j) < net.drop);
+    for (const Model::Outage& o : m.outages) {
+      lost = lost || (o.to == i && o.from == j && state_.t >= o.start && state_.t < o.end);
+    }
+    const auto cached =
+        std::find_if(last.begin(), last.end(), [j](const auto& e) { return e.first == j; });
+    if (!lost) {
+      publish(m, *sent, j, inbox[received]);
+      Message copy = inbox[received];
+      copy.heartbeats = {};  // a stale table would read as fresh: keep none
+      if (cached == last.end()) {
+        last.emplace_back(j, copy);
+      } else {
+        cached->second = copy;
+      }
+      ++received;
+    } else if (cached != last.end()) {
+      inbox[received++] = cached->second;
+    }
+  }
+  return received;
+}
+
+void Simulation::record_published() {
+  // The ring of what agents published, for delayed delivery.
+  Published& slot =
+      history_[static_cast<std::size_t>(state_.step % static_cast<std::int64_t>(history_.size()))];
+  slot.t = state_.t;
+  slot.position = state_.position;
+  slot.velocity = state_.velocity;
+  slot.memory = state_.memory;
+  slot.heartbeat = state_.heartbeat;
+}
 
 const Digraph& Simulation::links() const {
   return model_.has_range_links ? range_links_ : model_.fixed_graph;
@@ -229,9 +308,13 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
   const std::span<const int> senders = links().in_neighbours(i);
   if (inbox.size() < senders.size()) inbox.resize(senders.size());
   std::size_t received = 0;
-  for (int j : senders) {
-    if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
-    publish(m, state_, j, inbox[received++]);
+  if (!network_) {
+    for (int j : senders) {
+      if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
+      publish(m, state_, j, inbox[received++]);
+    }
+  } else {
+    received = receive_over_network(i, senders, inbox);
   }
 
   // The look-ahead sensor of a formation's acting leader when scaling is on (10)-(11).
@@ -625,6 +708,7 @@ void Simulation::step() {
   state_.heartbeat.swap(heartbeat_next_);
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
+  if (network_) record_published();
   profile_.act += seconds_since(t0);
   ++profile_.steps;
 

@@ -63,6 +63,11 @@ struct Model {
   Digraph gated_graph;                  // hears_only_listed edges: a_ij = 1 only within comm range
   std::vector<int> nearest_leaders;     // [agent_count] comm_nearest_leaders (0 = all in range)
   std::vector<MissionPlan> missions;    // [explorers] the rescue mission's plans
+  struct Outage {
+    int from = 0, to = 0;
+    double start = 0.0, end = 0.0;
+  };
+  std::vector<Outage> outages;  // network.outages by agent index
 
   // For agents with control formation: the index of p_k in (2) (their leader or target), else -1.
   std::vector<int> reference;  // [agent_count]

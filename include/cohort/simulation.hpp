@@ -155,6 +155,22 @@ class Simulation {
   std::vector<double> heartbeat_next_;    // [agents * heartbeat_width] tables decided at t
   std::vector<AgentMemory> memory_next_;  // [agents] memories decided at t
   void measure_resilience();
+  // Network faults (network:): delayed, lost and cut messages.
+  struct Published {
+    double t = 0.0;
+    std::vector<Vec3> position, velocity;
+    std::vector<AgentMemory> memory;
+    std::vector<double> heartbeat;
+  };
+  std::size_t receive_over_network(int i, std::span<const int> senders,
+                                   std::vector<Message>& inbox) const;
+  void record_published();
+  bool network_ = false;  // the scenario delays, drops or cuts messages
+  std::int64_t delay_steps_ = 0;
+  std::vector<Published> history_;  // [delay_steps + 1] ring of what agents published
+  mutable std::vector<std::vector<std::pair<int, Message>>>
+      last_heard_;  // [agents] per receiver:
+                    // the last message from each sender (only i writes [i])
   void measure_mission();
 };
 

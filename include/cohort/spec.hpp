@@ -276,6 +276,25 @@ struct MissionSpec {
   SourceLocation where;
 };
 
+// One link cut for a while: `to` hears nothing from `from` in [start, end). YAML `network.outages`.
+struct OutageSpec {
+  std::string from;    // `from`: the sender's id
+  std::string to;      // `to`: the receiver's id
+  double start = 0.0;  // `start`, s, >= 0
+  double end = 0.0;    // `end`, s, > start
+  SourceLocation where;
+};
+
+// What the network does to messages (SPEC "Beyond the report"; report §4.2 item 1). A message a
+// sender publishes at t arrives at t + delay; each one is lost with probability `drop`, and every
+// link in an outage is silent; a receiver that gets nothing from a neighbour keeps steering on the
+// last message it had from it. YAML `network:`.
+struct NetworkSpec {
+  double delay = 0.0;               // `delay`, s, >= 0: rounded to whole steps
+  double drop = 0.0;                // `drop`, in [0, 1): independent loss per message
+  std::vector<OutageSpec> outages;  // `outages`
+};
+
 struct ScenarioSpec {
   std::string name;         // `name`: [A-Za-z0-9_-]+, names the output folder
   std::string description;  // `description`: one line for `cohort list`
@@ -293,6 +312,7 @@ struct ScenarioSpec {
   std::vector<FaultSpec> faults;
   ResilienceSpec resilience;
   std::optional<MissionSpec> mission;
+  NetworkSpec network;
   GraphSpec graph;
   MetricsSpec metrics;
   OutputSpec output;

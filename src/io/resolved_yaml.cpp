@@ -320,6 +320,23 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.line("kind", quote(g.kind));
   w.close();
 
+  const NetworkSpec& net = spec.network;
+  w.open("network");
+  w.line("delay", net.delay);
+  w.line("drop", net.drop);
+  if (net.outages.empty()) {
+    w.line("outages", "[]");
+  } else {
+    std::string list = "[";
+    for (const OutageSpec& o : net.outages) {
+      if (list.size() > 1) list += ", ";
+      list += "{from: " + quote(o.from) + ", to: " + quote(o.to) +
+              ", start: " + io::format_number(o.start) + ", end: " + io::format_number(o.end) + "}";
+    }
+    w.line("outages", list + "]");
+  }
+  w.close();
+
   const ScalingSpec& s = spec.scaling;
   w.open("scaling");
   w.flag("enabled", s.enabled);

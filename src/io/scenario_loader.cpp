@@ -26,7 +26,9 @@ using io::Value;
 constexpr std::string_view kTopKeys[] = {
     "name",       "description", "seed",   "dt",        "duration", "stop",    "controller",
     "apf",        "kinds",       "agents", "obstacles", "generate", "scaling", "faults",
-    "resilience", "mission",     "graph",  "metrics",   "output",   "expect"};
+    "resilience", "mission",     "graph",  "metrics",   "output",   "expect",  "network"};
+constexpr std::string_view kNetworkKeys[] = {"delay", "drop", "outages"};
+constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
 constexpr std::string_view kStopKeys[] = {"goals_reached"};
 constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "gamma",
@@ -586,6 +588,46 @@ std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSp
   return out;
 }
 
+// `network:`: delay, loss and outages of the links; outages name agents of `agents`.
+NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agents) {
+  const MapReader map(value, "a network map {delay, drop, outages}");
+  map.check_keys(kNetworkKeys);
+  NetworkSpec n;
+  read_field(map, "delay", n.delay, io::kNonNegative);
+  read_field(map, "drop", n.drop, io::Range{0.0, false, 1.0, true});
+  const auto outages = map.get("outages");
+  if (!outages) return n;
+  std::vector<std::string> ids;
+  ids.reserve(agents.size());
+  for (const AgentSpec& a : agents) ids.push_back(a.id);
+  const std::vector<Value> list = io::read_list(*outages, "outages {from, to, start, end}");
+  for (const Value& item : list) {
+    const MapReader o(item, "an outage map {from, to, start, end}");
+    o.check_keys(kOutageKeys);
+    OutageSpec out;
+    for (const char* key : {"from", "to"}) {
+      const Value id = o.require(key, std::string(key) + ": an agent id");
+      std::string& field = std::string(key) == "from" ? out.from : out.to;
+      field = io::read_string(id);
+      if (std::find(ids.begin(), ids.end(), field) == ids.end()) {
+        id.fail("unknown agent id '" + field + "'" + suggestion(field, ids) +
+                "; agents: " + list_names(ids));
+      }
+    }
+    out.start =
+        io::read_number(o.require("start", "start: when the outage begins, s"), io::kNonNegative);
+    const Value end = o.require("end", "end: when it ends, s");
+    out.end = io::read_number(end, io::kNonNegative);
+    if (!(out.end > out.start)) {
+      end.fail("expected end > start (" + io::format_number(out.start) + "), got " +
+               io::format_number(out.end));
+    }
+    out.where = item.where();
+    n.outages.push_back(std::move(out));
+  }
+  return n;
+}
+
 // `resilience:`. Entry k of `formations` is the formation for k + 1 followers: k + 1 points.
 void read_resilience(const Value& value, ResilienceSpec& r) {
   const MapReader map(value, "a resilience map");
@@ -825,6 +867,7 @@ ScenarioSpec interpret(const Value& root) {
   if (auto faults = top.get("faults")) spec.faults = read_faults(*faults, spec.agents);
   if (auto resilience = top.get("resilience")) read_resilience(*resilience, spec.resilience);
   if (auto mission = top.get("mission")) spec.mission = read_mission(*mission, spec.agents);
+  if (auto network = top.get("network")) spec.network = read_network(*network, spec.agents);
   check_mission_control(spec, refs);
   if (auto graph = top.get("graph")) spec.graph = read_graph(*graph);
   if (auto metrics = top.get("metrics")) {
