@@ -56,11 +56,12 @@ void publish(const Model& model, const Snapshot& state, int j, Message& m) {
   m.scale = memory.scale;
   m.scale_heading = memory.scale_heading;
   m.scale_stamp = memory.scale_stamp;
-  const auto width = static_cast<std::size_t>(model.heartbeat_width);
-  const bool gossips = a.group != nullptr && a.group->heartbeats;
-  m.heartbeats = gossips ? std::span<const double>(state.heartbeat.data() + uj * width,
-                                                   a.group->members.size())
-                         : std::span<const double>{};
+  m.heartbeats = {};
+  if (model.heartbeat_width > 0 && a.group != nullptr && a.group->heartbeats) {
+    const auto width = static_cast<std::size_t>(model.heartbeat_width);
+    m.heartbeats =
+        std::span<const double>(state.heartbeat.data() + uj * width, a.group->members.size());
+  }
 }
 
 // Insertion sort: a sensor sees a handful of bodies, already nearly in order cell by cell, where

@@ -134,23 +134,25 @@ struct Observation {
 
 // What an agent carries from one step to the next (its controller's own state).
 struct AgentMemory {
-  double k_f = 1.0;  // current formation gain (changes only with adaptive gains)
-  double k_c = 1.0;  // current containment gain
+  // What its messages carry first (one cache line for the publisher to read).
+  Vec3 offset;  // h_i in use (after reconfiguration and scaling), m
   // Scaling (10)-(11): the factor across the heading and where it came from.
   double scale = 1.0;
   double scale_heading = 0.0;             // rad
   double scale_stamp = -1.0;              // s; < 0 = no command yet
-  Vec3 slot;                              // h_i after reconfiguration, before scaling, m
-  Vec3 offset;                            // h_i in use (after reconfiguration and scaling), m
   ControlLaw acting = ControlLaw::kNone;  // the law in use (an elected leader takes its leader's)
-  std::int32_t leader = -1;    // group member acting as reference in this agent's view; -1 = none
-  std::uint64_t alive = 0;     // group members alive in this agent's view, one bit each
-  std::uint64_t assigned = 0;  // the alive set the current slot was chosen for
-  // Control mission: the explorer's phase, next lane waypoint, the lost robot it is bringing in
-  // (index into its plan's `lost`, -1 none), those it has brought in (bit each), how long the
-  // current one has been inside the hull, and where it last saw it.
+  // Control mission: the explorer's phase and next lane waypoint (see below).
   MissionPhase phase = MissionPhase::kFormation;
   std::int16_t lane = 0;
+  std::int32_t leader = -1;    // group member acting as reference in this agent's view; -1 = none
+  double k_f = 1.0;            // current formation gain (changes only with adaptive gains)
+  double k_c = 1.0;            // current containment gain
+  Vec3 slot;                   // h_i after reconfiguration, before scaling, m
+  std::uint64_t alive = 0;     // group members alive in this agent's view, one bit each
+  std::uint64_t assigned = 0;  // the alive set the current slot was chosen for
+  // Control mission: the lost robot it is bringing in (index into its plan's `lost`, -1 none),
+  // those it has brought in (bit each), how long the current one has been inside the hull, and
+  // where it last saw it.
   std::int32_t chasing = -1;
   std::uint64_t rescued = 0;
   double hold = 0.0;  // s

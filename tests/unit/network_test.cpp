@@ -131,7 +131,8 @@ TEST(Network, BadValuesAreLocatedErrors) {
     }
     return std::string();
   };
-  EXPECT_NE(error_of("  drop: 1\n").find("n.yaml:5:3: network.drop: expected a number in [0, 1)"), std::string::npos)
+  EXPECT_NE(error_of("  drop: 1\n").find("n.yaml:5:3: network.drop: expected a number in [0, 1)"),
+            std::string::npos)
       << error_of("  drop: 1\n");
   EXPECT_NE(error_of("  delay: -0.1\n").find("network.delay"), std::string::npos);
   EXPECT_NE(
