@@ -27,6 +27,18 @@ int nearest_known(const MissionPlan& plan, const Vec3& p, std::uint64_t rescued)
   return best;
 }
 
+// What comes after the formation has settled or a robot is in: the sweep, or with known positions
+// the nearest lost robot left, or home.
+void go_on(const MissionPlan& plan, const Vec3& p, std::uint64_t rescued, AgentMemory& next) {
+  if (plan.sweep) {
+    next.phase = MissionPhase::kSearch;
+    return;
+  }
+  next.chasing = nearest_known(plan, p, rescued);
+  next.phase = next.chasing >= 0 ? MissionPhase::kRescue : MissionPhase::kReturn;
+  if (next.chasing >= 0) next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
+}
+
 }  // namespace
 
 const char* to_string(MissionPhase phase) {
@@ -62,16 +74,7 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         sum += norm(m.position - m.offset - p);
         ++count;
       }
-      if (count > 0 && sum / count < plan.settle_error) {
-        if (plan.sweep) {
-          next.phase = MissionPhase::kSearch;
-        } else {
-          next.chasing = nearest_known(plan, p, memory.rescued);
-          next.phase = next.chasing >= 0 ? MissionPhase::kRescue : MissionPhase::kReturn;
-          if (next.chasing >= 0)
-            next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
-        }
-      }
+      if (count > 0 && sum / count < plan.settle_error) go_on(plan, p, memory.rescued, next);
       return p;
     }
     case MissionPhase::kSearch: {
@@ -117,14 +120,7 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         next.rescued = memory.rescued | (std::uint64_t{1} << memory.chasing);
         next.chasing = -1;
         next.hold = 0.0;
-        if (plan.sweep) {
-          next.phase = MissionPhase::kSearch;
-        } else {
-          next.chasing = nearest_known(plan, p, next.rescued);
-          next.phase = next.chasing >= 0 ? MissionPhase::kRescue : MissionPhase::kReturn;
-          if (next.chasing >= 0)
-            next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
-        }
+        go_on(plan, p, next.rescued, next);
       }
       return next.target;
     }
