@@ -8,7 +8,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev
 )
-if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy); fi
+if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy git); fi
 
 missing=()
 for p in "${packages[@]}"; do
