@@ -72,6 +72,7 @@ int sweep(const SweepOptions& o) {
     const int jobs =
         std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(jobs));
     for (int w = 0; w < jobs; ++w) {
       pool.emplace_back([&] {
         for (int k = next++; k < o.seeds; k = next++) {
