@@ -24,6 +24,20 @@ void print_summary(const Json& j) {
             << " m, agent " << text(j["safety"]["min_agent_margin"]) << " m; violations "
             << j["safety"]["obstacle_violations"] << "+" << j["safety"]["agent_violations"]
             << ", collisions " << j["safety"]["collisions"] << '\n';
+  if (!j["mission"].is_null()) {
+    std::cout << "  mission     " << (j["mission"]["success"].get<bool>() ? "success" : "failed")
+              << ": " << j["mission"]["rescued"] << "/" << j["mission"]["lost"]
+              << " lost robots home, phases";
+    for (const auto& phase : j["mission"]["phases"]) {
+      std::cout << ' ' << phase["name"].get<std::string>() << '@' << phase["t"].get<double>();
+    }
+    std::cout << '\n';
+  }
+  if (!j["faults"].is_null()) {
+    std::cout << "  faults      " << j["faults"]["injected"] << " injected, "
+              << j["faults"]["detected"] << " detected, " << j["faults"]["reconfigurations"]
+              << " reconfigurations\n";
+  }
   if (j["navigation"]["agents_with_goal"].get<int>() > 0) {
     std::cout << "  navigation  " << j["navigation"]["reached"] << "/"
               << j["navigation"]["agents_with_goal"] << " reached their goal\n";
