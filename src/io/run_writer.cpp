@@ -74,22 +74,22 @@ void RunWriter::record(const Simulation& sim) {
     }
   }
   const StepMetrics& m = sim.metrics();
+  // In the order of the header: a value per column, empty where it does not apply.
+  const std::optional<double> row[] = {m.t,
+                                       m.formation_error,
+                                       m.containment_error,
+                                       m.min_obstacle_margin,
+                                       m.min_agent_margin,
+                                       m.xi_norm,
+                                       m.zeta_norm,
+                                       static_cast<double>(m.followers_inside),
+                                       static_cast<double>(m.apf_clamped),
+                                       m.scale};
   line_.clear();
-  append_number(line_, m.t);
-  line_ += ',';
-  append_number(line_, m.formation_error);
-  line_ += ',';
-  append_number(line_, m.containment_error);
-  line_ += ',';
-  append_optional(line_, m.min_obstacle_margin);
-  line_ += ',';
-  append_optional(line_, m.min_agent_margin);
-  line_ += ',';
-  append_number(line_, m.xi_norm);
-  line_ += ',';
-  append_number(line_, m.zeta_norm);
-  line_ += ',' + std::to_string(m.followers_inside) + ',' + std::to_string(m.apf_clamped) + ',';
-  append_number(line_, m.scale);
+  for (const std::optional<double>& v : row) {
+    if (&v != row) line_ += ',';
+    append_optional(line_, v);
+  }
   line_ += '\n';
   metrics_ << line_;
 }
