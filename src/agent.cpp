@@ -1,9 +1,11 @@
 #include "cohort/agent.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "cohort/avoidance/apf.hpp"
+#include "cohort/safety/barrier.hpp"
 #include "cohort/control/consensus.hpp"
 #include "cohort/control/path.hpp"
 #include "cohort/mission/explorer.hpp"
@@ -247,7 +249,24 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
 
   // (28) then the bound of (1).
   if (self.planar) nominal.z = 0.0;
-  return {clamp_norm(nominal, self.u_max), xi, zeta, avoidance, clamped};
+  Vec3 u = clamp_norm(nominal, self.u_max);
+
+  // The safety filter: the closest command that keeps (5)-(6) at t + dt (safety/barrier.hpp).
+  FilterOutcome filter = FilterOutcome::kUnchanged;
+  if (self.barrier && next.acting != ControlLaw::kNone) {
+    std::array<HalfSpace, kMaxHalfSpaces> conditions;
+    const BarrierConditions bc = barrier_conditions(self, obs, conditions);
+    const Projection safe =
+        bc.overflow ? Projection{u, false, true}
+                    : project_command(u, std::span(conditions.data(), bc.count), self.u_max);
+    if (!safe.feasible) {
+      filter = FilterOutcome::kInfeasible;
+    } else if (safe.changed) {
+      filter = FilterOutcome::kProjected;
+      u = safe.u;
+    }
+  }
+  return {u, xi, zeta, avoidance, clamped, filter};
 }
 
 Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
@@ -259,6 +278,7 @@ Decision decide(const AgentParams& self, const AgentMemory& memory, const Observ
   d.zeta = c.zeta;
   d.avoidance = c.avoidance;
   d.apf_clamped = c.apf_clamped;
+  d.filter = c.filter;
   return d;
 }
 

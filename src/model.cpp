@@ -8,6 +8,7 @@
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
+#include "cohort/safety/barrier.hpp"
 #include "cohort/spatial/point_grid.hpp"
 #include "cohort/state.hpp"
 #include "mission/plan.hpp"
@@ -404,6 +405,42 @@ void schedule_faults(Model& m) {
   }
 }
 
+// The safety filter: who runs it, what a body's sensor reading tells the others' filters, and
+// whether every filtering agent sees far enough. A condition can bind only while its margin is
+// below 2 v dt / gamma (v the fastest speed involved); both agents of a pair must see each other
+// by then, or the half each one takes would not add up.
+void prepare_safety_filter(Model& m) {
+  const auto n = static_cast<std::size_t>(m.agent_count);
+  m.max_speed.assign(n, 0.0);
+  m.barrier_shares.assign(n, 0);
+  const SafetySpec& safety = m.spec.safety;
+  const bool on = safety.filter == SafetyFilter::kCbf;
+  double fastest = 0.0;
+  for (const double s : m.obstacle_speed) fastest = std::max(fastest, s);
+  for (std::size_t i = 0; i < n; ++i) {
+    AgentParams& a = m.agents[i];
+    const bool moves = a.control != ControlLaw::kNone;
+    const double drift = m.fault_mode[i] == FaultMode::kDrift ? norm(m.fault_drift[i]) : 0.0;
+    m.max_speed[i] = std::max(moves ? a.u_max : 0.0, drift);
+    a.barrier = on && a.role != Role::kTarget && moves;
+    m.barrier_shares[i] = a.barrier && a.senses_agents ? 1 : 0;
+    if (a.role != Role::kTarget) fastest = std::max(fastest, m.max_speed[i]);
+  }
+  if (!on) return;
+  const double needed = 2.0 * m.max_radius + 2.0 * m.spec.apf.d_safe +
+                        2.0 * fastest * m.spec.dt / safety.gamma + 2.0 * kBarrierMargin;
+  for (std::size_t i = 0; i < n; ++i) {
+    const AgentParams& a = m.agents[i];
+    if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range >= needed) continue;
+    SourceLocation where = m.where(static_cast<int>(i));
+    where.key += ".sensor_range";
+    throw ScenarioError(where, "the safety filter needs a sensor range of at least " +
+                                   std::to_string(needed) + " m (2 max radius + 2 d_safe + " +
+                                   "2 fastest speed dt / gamma), got " +
+                                   std::to_string(a.sensor_range));
+  }
+}
+
 }  // namespace
 
 SourceLocation Model::where(int i) const {
@@ -561,7 +598,7 @@ Model compile(ScenarioSpec spec) {
   m.listed_count = static_cast<int>(listed);
 
   // Shared tables first, sized once: the agents point into them.
-  m.profiles.push_back({s.controller, s.apf, s.dt});
+  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety});
   m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
   m.dynamics.reserve(listed + 1);
   for (const AgentSpec& a : s.agents) m.dynamics.push_back(a.dynamics);
@@ -646,6 +683,9 @@ Model compile(ScenarioSpec spec) {
   }
   generate_swarms(m, edges);
   if (s.mission) plan_mission(m, index, edges);
+  for (const PathSpec& motion : m.obstacle_motion) {
+    m.obstacle_speed.push_back(path_max_speed(motion));
+  }
   for (const ObstacleGeometry& g : m.obstacle_geometry) {
     m.obstacle_xy_extent.push_back(
         g.shape == ObstacleShape::kBox ? std::hypot(g.half_extents.x, g.half_extents.y) : g.radius);
@@ -682,6 +722,7 @@ Model compile(ScenarioSpec spec) {
   upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);
   build_groups(m);
   schedule_faults(m);
+  prepare_safety_filter(m);
   for (const OutageSpec& o : m.spec.network.outages) {
     m.outages.push_back({index.at(o.from), index.at(o.to), o.start, o.end});
   }

@@ -92,6 +92,8 @@ struct alignas(64) Simulation::ChunkTotals {
   double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
   double min_scale = 1.0;
   int followers_inside = 0, apf_clamped = 0;
+  int filter_active = 0;
+  int infeasible = -1;  // the lowest agent the safety filter found no command for
 };
 
 Simulation::Simulation(const Model& model, SimulationOptions options)
@@ -251,7 +253,7 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
       const double dx = p.x - c.x, dy = p.y - c.y, bound = reach + m.obstacle_xy_extent[uq];
       if (dx * dx + dy * dy > bound * bound) return;
       const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
-      if (a.senses_obstacles && s.distance <= range) obstacles.push_back({q, s.distance, s.normal});
+      if (a.senses_obstacles && s.distance <= range) obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
       if (safety != nullptr) {
         const double margin = obstacle_effective_distance(s.distance, a.radius, d_safe);  // (5)
         safety->min_obstacle = std::min(safety->min_obstacle, margin);
@@ -283,7 +285,7 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
       if (j == i || r_j < 0.0) return;
       const Vec3& q = state_.position[uj];
       const double d2 = norm_squared(q - p);
-      if (a.senses_agents && d2 <= r2) agents.push_back({j, q, r_j});
+      if (a.senses_agents && d2 <= r2) agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
       if (safety != nullptr && j > i) {  // each pair once, (6)
         // The square root only for pairs that can lower the minimum or break (6).
         const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
@@ -385,7 +387,7 @@ void Simulation::observe() {
     const auto ui = static_cast<std::size_t>(i);
     if (state_.failed[ui] != 0) {
       // A failed agent decides nothing; what it does is its fault's (act).
-      decisions_[ui] = {Vec3{}, 0.0, 0.0, 0};
+      decisions_[ui] = {Vec3{}, 0.0, 0.0, 0, FilterOutcome::kUnchanged};
       memory_next_[ui] = state_.memory[ui];
       continue;
     }
@@ -398,7 +400,7 @@ void Simulation::observe() {
           a.group->members.size());
     }
     const Command d = decide_into(a, state_.memory[ui], obs, memory_next_[ui], table);
-    decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped};
+    decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
   }
   profile_.decide += seconds_since(t0);
 
@@ -420,7 +422,8 @@ void Simulation::measure() {
     Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
     t.min_scale = 1.0;
-    t.followers_inside = t.apf_clamped = 0;
+    t.followers_inside = t.apf_clamped = t.filter_active = 0;
+    t.infeasible = -1;
     const int end = std::min(n, (c + 1) * kChunk);
     for (int i = c * kChunk; i < end; ++i) {
       const auto ui = static_cast<std::size_t>(i);
@@ -430,6 +433,8 @@ void Simulation::measure() {
       t.xi_sq += d.xi_sq;
       t.zeta_sq += d.zeta_sq;
       t.apf_clamped += d.apf_clamped;
+      t.filter_active += d.filter == FilterOutcome::kProjected ? 1 : 0;
+      if (d.filter == FilterOutcome::kInfeasible && t.infeasible < 0) t.infeasible = i;
 
       // (2): formation error against the reference each slot is defined from: the acting
       // leader in this agent's view and the offset it holds now (reconfigured, scaled). Failed
@@ -481,6 +486,11 @@ void Simulation::measure() {
     row.followers_inside += t.followers_inside;
     row.scale = std::min(row.scale, t.min_scale);
     row.apf_clamped += t.apf_clamped;
+    row.filter_active += t.filter_active;
+    if (t.infeasible >= 0 && record_.filter_infeasible_agent < 0) {
+      record_.filter_infeasible_agent = t.infeasible;
+      record_.filter_infeasible_t = state_.t;
+    }
   }
   // The safety tallies of the decide pass: a minimum and sets, so thread order cannot matter.
   for (const Scratch& sc : scratch_) {
@@ -532,6 +542,15 @@ void Simulation::measure() {
   record_.max_formation_error = std::max(record_.max_formation_error, row.formation_error);
   if (row.formation_error > m.spec.metrics.settling_tolerance) record_.last_unsettled_t = state_.t;
   record_.apf_clamped += row.apf_clamped;
+  record_.filter_active += row.filter_active;
+  if (record_.filter_infeasible_agent >= 0 && error_.empty()) {
+    // Stop rather than take a step that breaks (5)-(6): the commands at t are not applied.
+    error_ = "safety filter: no command within u_max keeps (5)-(6) for agent ";
+    error_.append(m.ids[static_cast<std::size_t>(record_.filter_infeasible_agent)])
+        .append(" at t = ")
+        .append(std::to_string(state_.t))
+        .append(" s");
+  }
 }
 
 void Simulation::measure_resilience() {

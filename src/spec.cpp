@@ -27,6 +27,8 @@ constexpr EnumName<ObstacleShape> kShapes[] = {{ObstacleShape::kSphere, "sphere"
                                                {ObstacleShape::kBox, "box"}};
 constexpr EnumName<FaultMode> kFaultModes[] = {{FaultMode::kStop, "stop"},
                                                {FaultMode::kDrift, "drift"}};
+constexpr EnumName<SafetyFilter> kSafetyFilters[] = {{SafetyFilter::kNone, "none"},
+                                                     {SafetyFilter::kCbf, "cbf"}};
 
 template <class E>
 const char* name_of(E value) {
@@ -45,6 +47,7 @@ std::span<const EnumName<DynamicsType>> enum_names(DynamicsType) { return kDynam
 std::span<const EnumName<PathType>> enum_names(PathType) { return kPathTypes; }
 std::span<const EnumName<ObstacleShape>> enum_names(ObstacleShape) { return kShapes; }
 std::span<const EnumName<FaultMode>> enum_names(FaultMode) { return kFaultModes; }
+std::span<const EnumName<SafetyFilter>> enum_names(SafetyFilter) { return kSafetyFilters; }
 
 }  // namespace io
 
@@ -55,5 +58,6 @@ const char* to_string(DynamicsType type) { return io::name_of(type); }
 const char* to_string(PathType type) { return io::name_of(type); }
 const char* to_string(ObstacleShape shape) { return io::name_of(shape); }
 const char* to_string(FaultMode mode) { return io::name_of(mode); }
+const char* to_string(SafetyFilter filter) { return io::name_of(filter); }
 
 }  // namespace cohort

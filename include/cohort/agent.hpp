@@ -20,6 +20,7 @@ struct ControlProfile {
   ControllerSpec gains;  // k_f, gamma, k_c, mu, switching, adaptive gains
   ApfSpec apf;           // (19)-(27)
   double dt = 0.01;      // control period, s
+  SafetySpec safety;     // the safety filter after the controller
 };
 
 // The profile a default-constructed AgentParams points at (the scenario defaults).
@@ -72,6 +73,7 @@ struct AgentParams {
   bool senses_agents = true;
   bool planar = true;
   bool has_goal = false;
+  bool barrier = false;  // runs the safety filter (safety.filter: cbf) on its command
   double u_max = 1.0;                                  // (1), m/s
   const DynamicsSpec* dynamics = nullptr;              // null = single integrator (1)
   Vec3 offset;                                         // h_i (2), m
@@ -110,6 +112,7 @@ struct SensedObstacle {
   int obstacle = 0;       // index, for tie-breaking and diagnostics only
   double distance = 0.0;  // signed distance from p_i to the obstacle's surface, m
   Vec3 normal;            // unit vector from the obstacle towards p_i (gradient of distance)
+  double speed = 0.0;     // how fast the obstacle can move (0 = static), m/s
 };
 
 // Another agent as agent i's sensor reports it.
@@ -117,6 +120,10 @@ struct SensedAgent {
   int index = 0;        // for a deterministic direction when two agents coincide
   Vec3 position;        // m
   double radius = 0.0;  // m
+  // What the safety filter needs of it: how fast it can move, and whether it runs the same
+  // filter (then each of the pair takes half of their condition).
+  double speed = 0.0;  // m/s
+  bool shares_barrier = false;
 };
 
 // Everything agent i's decision may use at time t. Spans point into the caller's buffers and are
@@ -159,6 +166,13 @@ struct AgentMemory {
   Vec3 target;        // m
 };
 
+// What the safety filter did to a command.
+enum class FilterOutcome : std::uint8_t {
+  kUnchanged,   // the controller's command already kept (5)-(6) (or no filter)
+  kProjected,   // replaced by the closest command that does
+  kInfeasible,  // no command within u_max does: the step must not be taken
+};
+
 // What decide_into returns; the memory it writes in place.
 struct Command {
   Vec3 u;                        // saturated velocity command (28), m/s
@@ -166,6 +180,7 @@ struct Command {
   Vec3 zeta;                     // (13)/(16) containment error (0 unless control containment)
   Vec3 avoidance;                // (26)-(27) total repulsive term before saturation
   std::int32_t apf_clamped = 0;  // APF terms that hit d <= d_min this step
+  FilterOutcome filter = FilterOutcome::kUnchanged;
 };
 
 struct Decision {
@@ -175,6 +190,7 @@ struct Decision {
   Vec3 zeta;                     // (13)/(16) containment error (0 unless control containment)
   Vec3 avoidance;                // (26)-(27) total repulsive term before saturation
   std::int32_t apf_clamped = 0;  // APF terms that hit d <= d_min this step
+  FilterOutcome filter = FilterOutcome::kUnchanged;
 };
 
 // The initial memory of an agent (gains from the scenario).

@@ -89,6 +89,13 @@ struct Model {
   std::vector<double> obstacle_xy_extent;           // [obstacles] m: farthest x-y reach of the
                                                     // shape from its centre (radius, box corner)
   bool obstacles_move = false;
+  std::vector<double> obstacle_speed;  // [obstacles] m/s: the most its motion ever asks
+
+  // The safety filter (safety.filter: cbf): how fast each agent can move and whether it shares
+  // the condition (6) of its pairs (it runs the filter and senses agents); what its sensor
+  // reports of a body to the others' filters.
+  std::vector<double> max_speed;             // [agent_count] m/s
+  std::vector<std::uint8_t> barrier_shares;  // [agent_count]
 
   std::vector<AssumptionCheck> assumptions;
 

@@ -43,6 +43,11 @@ struct RunRecord {
   double max_formation_error = 0.0;
   double last_unsettled_t = -1.0;  // last time formation_error exceeded the settling tolerance
   std::int64_t apf_clamped = 0;    // singular APF terms, summed over steps
+  // The safety filter: agent-steps whose command it changed, and the first agent for which no
+  // command kept (5)-(6) (the run stops there; -1 = never).
+  std::int64_t filter_active = 0;
+  int filter_infeasible_agent = -1;
+  double filter_infeasible_t = -1.0;
   SafetyRecord safety;
   // Scaling (10)-(11): the smallest factor in use, and how often a formation began to shrink.
   double min_scale = 1.0;
@@ -90,6 +95,7 @@ class Simulation {
     double xi_sq = 0.0;    // |xi_i|^2, m^2
     double zeta_sq = 0.0;  // |zeta_i|^2, m^2
     std::int32_t apf_clamped = 0;
+    FilterOutcome filter = FilterOutcome::kUnchanged;
   };
   const std::vector<Commitment>& commitments() const { return decisions_; }
   // Each agent's memory as decided at state().t (what it carries into the next step).

@@ -148,6 +148,21 @@ struct ApfSpec {
   double d_max = 1.0;   // `d_max`, m, > 0: activation distance of (20)/(24)
   double d_min = 0.01;  // `d_min`, m, in (0, d_max): effective distances below it use the
                         // force at d_min (direction kept) and count as a safety event
+  // Local-minimum escape (SPEC "Beyond the report"), off by default: an agent whose speed has
+  // stayed below `stall_speed` for `stall_time` while its own error has not vanished adds a
+  // tangential term around what repels it most, until it has moved on.
+  bool escape = false;        // `escape`
+  double stall_speed = 0.05;  // `stall_speed`, m/s, > 0
+  double stall_time = 1.0;    // `stall_time`, s, > 0
+  double escape_gain = 1.0;   // `escape_gain`, > 0: tangential term as a multiple of the repulsion
+};
+
+// The safety filter (SPEC "Beyond the report"): after its controller, each agent projects its
+// command onto the commands that keep (5) and (6) true at the next step. YAML `safety:`.
+enum class SafetyFilter : std::uint8_t { kNone, kCbf };
+struct SafetySpec {
+  SafetyFilter filter = SafetyFilter::kNone;  // `filter`: none | cbf
+  double gamma = 0.5;  // `gamma`, in (0, 1]: each margin h keeps h(t + dt) >= (1 - gamma) h(t)
 };
 
 struct ObstacleSpec {
@@ -304,6 +319,7 @@ struct ScenarioSpec {
   StopSpec stop;
   ControllerSpec controller;
   ApfSpec apf;
+  SafetySpec safety;
   std::vector<KindSpec> kinds;
   std::vector<AgentSpec> agents;
   std::vector<ObstacleSpec> obstacles;
@@ -328,5 +344,6 @@ const char* to_string(DynamicsType type);
 const char* to_string(PathType type);
 const char* to_string(ObstacleShape shape);
 const char* to_string(FaultMode mode);
+const char* to_string(SafetyFilter filter);
 
 }  // namespace cohort

@@ -276,6 +276,15 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.line("d_safe", spec.apf.d_safe);
   w.line("d_max", spec.apf.d_max);
   w.line("d_min", spec.apf.d_min);
+  w.flag("escape", spec.apf.escape);
+  w.line("stall_speed", spec.apf.stall_speed);
+  w.line("stall_time", spec.apf.stall_time);
+  w.line("escape_gain", spec.apf.escape_gain);
+  w.close();
+
+  w.open("safety");
+  w.line("filter", to_string(spec.safety.filter));
+  w.line("gamma", spec.safety.gamma);
   w.close();
 
   if (spec.kinds.empty()) {

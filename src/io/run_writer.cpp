@@ -40,7 +40,7 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model)
   metrics_ = open_file(staging_ / "metrics.csv");
   trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
   metrics_ << "t,formation_error,containment_error,min_obstacle_margin,min_agent_margin,xi_norm,"
-              "zeta_norm,followers_inside,apf_clamped,scale\n";
+              "zeta_norm,followers_inside,apf_clamped,scale,filter_active\n";
 }
 
 RunWriter::~RunWriter() {
@@ -84,7 +84,8 @@ void RunWriter::record(const Simulation& sim) {
                                        m.zeta_norm,
                                        static_cast<double>(m.followers_inside),
                                        static_cast<double>(m.apf_clamped),
-                                       m.scale};
+                                       m.scale,
+                                       static_cast<double>(m.filter_active)};
   line_.clear();
   for (const std::optional<double>& v : row) {
     if (&v != row) line_ += ',';

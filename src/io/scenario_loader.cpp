@@ -26,7 +26,9 @@ using io::Value;
 constexpr std::string_view kTopKeys[] = {
     "name",       "description", "seed",   "dt",        "duration", "stop",    "controller",
     "apf",        "kinds",       "agents", "obstacles", "generate", "scaling", "faults",
-    "resilience", "mission",     "graph",  "metrics",   "output",   "expect",  "network"};
+    "resilience", "mission",     "graph",  "metrics",   "output",   "expect",  "network",
+    "safety"};
+constexpr std::string_view kSafetyKeys[] = {"filter", "gamma"};
 constexpr std::string_view kNetworkKeys[] = {"delay", "drop", "outages"};
 constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
 constexpr std::string_view kStopKeys[] = {"goals_reached"};
@@ -41,7 +43,9 @@ constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "adaptation_rate",
                                                 "adaptation_leak",
                                                 "k_max"};
-constexpr std::string_view kApfKeys[] = {"enabled", "k_rep", "d_safe", "d_max", "d_min"};
+constexpr std::string_view kApfKeys[] = {"enabled", "k_rep",       "d_safe",     "d_max",
+                                         "d_min",   "escape",      "stall_speed", "stall_time",
+                                         "escape_gain"};
 constexpr std::string_view kDynamicsKeys[] = {"type", "accel_max", "velocity_gain", "lookahead",
                                               "omega_max"};
 constexpr std::string_view kKindKeys[] = {"radius",           "u_max",         "sensor_range",
@@ -474,6 +478,10 @@ void read_apf(const Value& value, ApfSpec& apf) {
   read_field(map, "d_safe", apf.d_safe, io::kNonNegative);
   read_field(map, "d_max", apf.d_max, io::kPositive);
   read_field(map, "d_min", apf.d_min, io::kPositive);
+  read_field(map, "escape", apf.escape);
+  read_field(map, "stall_speed", apf.stall_speed, io::kPositive);
+  read_field(map, "stall_time", apf.stall_time, io::kPositive);
+  read_field(map, "escape_gain", apf.escape_gain, io::kPositive);
   if (apf.d_min >= apf.d_max) {
     if (auto d_min = map.get("d_min")) {
       d_min->fail("expected d_min in (0, d_max) = (0, " + io::format_number(apf.d_max) + "), got " +
@@ -819,6 +827,12 @@ ScenarioSpec interpret(const Value& root) {
   }
   if (auto controller = top.get("controller")) read_controller(*controller, spec.controller);
   if (auto apf = top.get("apf")) read_apf(*apf, spec.apf);
+  if (auto safety = top.get("safety")) {
+    const MapReader map(*safety, "a safety map {filter, gamma}");
+    map.check_keys(kSafetyKeys);
+    read_enum_field(map, "filter", spec.safety.filter);
+    read_field(map, "gamma", spec.safety.gamma, io::Range{0.0, true, 1.0, false});
+  }
   if (auto kinds = top.get("kinds")) spec.kinds = read_kinds(*kinds);
 
   if (auto generate = top.get("generate")) spec.generate = read_generate(*generate, spec.kinds);

@@ -117,6 +117,9 @@ Json summarize(const Simulation& sim, double wall_time_s) {
                  {"agent_violations", safety.agent_violations.size()},
                  {"collisions", safety.collisions.size()},
                  {"collision_pairs", collision_pairs(m, safety)},
+                 {"filter", to_string(m.spec.safety.filter)},
+                 {"filter_active", rec.filter_active},
+                 {"filter_infeasible", rec.filter_infeasible_agent >= 0 ? 1 : 0},
                  {"apf_clamped", rec.apf_clamped}};
 
   // Navigation: agents that steer to a goal.

@@ -30,6 +30,7 @@ struct StepMetrics {
   int followers_inside = 0;
   int apf_clamped = 0;  // APF terms at d <= d_min this step (singular cases, SPEC)
   double scale = 1.0;   // smallest scaling factor (10)-(11) in use by a formation member
+  int filter_active = 0;  // agents whose command the safety filter changed this step
 };
 
 // Containment of one follower at one moment.

@@ -1,0 +1,34 @@
+#pragma once
+// Discrete-time barrier conditions for the report's safety objectives (5) and (6), from what
+// agent i senses (SPEC "Beyond the report"; decentralised as in Wang, Ames and Egerstedt's
+// barrier certificates). With the margin h of (5) or (6) and the next step's displacement u dt,
+//     h(t + dt) >= (1 - gamma) h(t)
+// keeps h >= 0 for ever once it holds at t. The margins are convex in the positions (the signed
+// distance to a convex obstacle, the distance between two points), so the first-order bound
+// h(p + u dt) >= h(p) + grad h . u dt is exact, and the condition becomes linear in u:
+//   obstacle o (static or moving at most s_o):   n . u >= -gamma h / dt + s_o
+//   agent j that runs the same filter:           n . u >= -gamma h / (2 dt)   (each takes half)
+//   agent j that does not (at most s_j):         n . u >= -gamma h / dt + s_j
+// where n is the unit gradient of h. Each h is taken kBarrierMargin short, so rounding cannot
+// carry a margin that converges to the boundary below zero.
+
+#include <span>
+
+#include "cohort/agent.hpp"
+#include "cohort/safety/qp.hpp"
+
+namespace cohort {
+
+inline constexpr double kBarrierMargin = 1e-6;  // m
+
+struct BarrierConditions {
+  std::size_t count = 0;  // conditions written to the output
+  bool overflow = false;  // more binding conditions than the buffer holds
+};
+
+// The conditions agent `self` owes at obs.t, into `out` (only those that can bind within the
+// speed bound: the rest hold for every admissible command).
+BarrierConditions barrier_conditions(const AgentParams& self, const Observation& obs,
+                                     std::span<HalfSpace> out);
+
+}  // namespace cohort

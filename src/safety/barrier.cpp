@@ -1,0 +1,44 @@
+#include "cohort/safety/barrier.hpp"
+
+#include "cohort/avoidance/apf.hpp"
+
+namespace cohort {
+
+BarrierConditions barrier_conditions(const AgentParams& self, const Observation& obs,
+                                     std::span<HalfSpace> out) {
+  BarrierConditions result;
+  const ControlProfile& profile = *self.profile;
+  const double rate = profile.safety.gamma / profile.dt;  // gamma / dt, 1/s
+  const double d_safe = profile.apf.d_safe;
+  const auto add = [&](Vec3 n, double b) {
+    if (self.planar) n.z = 0.0;              // the step cannot move a ground robot vertically
+    if (b <= -self.u_max * norm(n)) return;  // holds for every |u| <= u_max
+    if (result.count == out.size()) {
+      result.overflow = true;
+      return;
+    }
+    out[result.count++] = {n, b};
+  };
+  if (self.senses_obstacles) {
+    for (const SensedObstacle& o : obs.obstacles) {
+      // (5): h = signed surface distance - (r_i + d_safe).
+      const double h =
+          obstacle_effective_distance(o.distance, self.radius, d_safe) - kBarrierMargin;
+      add(o.normal, -rate * h + o.speed);
+    }
+  }
+  if (self.senses_agents && self.role != Role::kTarget) {
+    for (const SensedAgent& a : obs.agents) {
+      // (6): h = |p_i - p_j| - (r_i + r_j + 2 d_safe).
+      const Vec3 diff = obs.position - a.position;
+      const double dist = norm(diff);
+      const Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};
+      const double h =
+          agent_effective_distance(dist, self.radius, a.radius, d_safe) - kBarrierMargin;
+      add(n, a.shares_barrier ? -0.5 * rate * h : -rate * h + a.speed);
+    }
+  }
+  return result;
+}
+
+}  // namespace cohort
