@@ -23,6 +23,11 @@ apf:
   k_rep: 0.05
   d_safe: 0.1
   d_max: 0.8
+  # A rescuer whose slot lies behind a lost robot (or an obstacle) stalls on the straight line to
+  # it; the escape walks it round (docs/safety.md). Only big pulls count, so a settled formation
+  # pushed a little by its neighbours is not taken for a stall.
+  escape: true
+  stall_pull: 2.0
 mission:
   explorers: [E1, E2]
   rescuers: [R1, R2, R3, R4, R5, R6, R7, R8, R9, R10]

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cohort/avoidance/apf.hpp"
+#include "cohort/avoidance/escape.hpp"
 #include "cohort/safety/barrier.hpp"
 #include "cohort/control/consensus.hpp"
 #include "cohort/control/path.hpp"
@@ -244,7 +245,11 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
       clamped += f.clamped ? 1 : 0;
     }
     avoidance = total;
+    const Vec3 pull = nominal;
     nominal += total;
+    if (apf.escape) {
+      nominal += escape_term(self, obs, pull, total, memory, next);
+    }
   }
 
   // (28) then the bound of (1).

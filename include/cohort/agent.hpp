@@ -161,6 +161,12 @@ struct AgentMemory {
   // those it has brought in (bit each), how long the current one has been inside the hull, and
   // where it last saw it.
   std::int32_t chasing = -1;
+  // apf.escape (avoidance/escape.hpp): the stall watch's clock (< 0 while escaping), the size of
+  // the controller's pull and where the agent was when the watch began. Floats: the watch only
+  // compares them with tolerances of centimetres.
+  float stall = 0.0F;       // s
+  float stall_pull = 0.0F;  // m/s
+  float stall_x = 0.0F, stall_y = 0.0F;  // m
   std::uint64_t rescued = 0;
   double hold = 0.0;  // s
   Vec3 target;        // m

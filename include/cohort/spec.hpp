@@ -154,6 +154,7 @@ struct ApfSpec {
   bool escape = false;        // `escape`
   double stall_speed = 0.05;  // `stall_speed`, m/s, > 0
   double stall_time = 1.0;    // `stall_time`, s, > 0
+  double stall_pull = 0.5;    // `stall_pull`, m/s, > 0: the controller must ask for more than this
   double escape_gain = 1.0;   // `escape_gain`, > 0: tangential term as a multiple of the repulsion
 };
 

@@ -279,6 +279,7 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.flag("escape", spec.apf.escape);
   w.line("stall_speed", spec.apf.stall_speed);
   w.line("stall_time", spec.apf.stall_time);
+  w.line("stall_pull", spec.apf.stall_pull);
   w.line("escape_gain", spec.apf.escape_gain);
   w.close();
 

@@ -45,7 +45,7 @@ constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "k_max"};
 constexpr std::string_view kApfKeys[] = {"enabled", "k_rep",       "d_safe",     "d_max",
                                          "d_min",   "escape",      "stall_speed", "stall_time",
-                                         "escape_gain"};
+                                         "escape_gain", "stall_pull"};
 constexpr std::string_view kDynamicsKeys[] = {"type", "accel_max", "velocity_gain", "lookahead",
                                               "omega_max"};
 constexpr std::string_view kKindKeys[] = {"radius",           "u_max",         "sensor_range",
@@ -481,6 +481,7 @@ void read_apf(const Value& value, ApfSpec& apf) {
   read_field(map, "escape", apf.escape);
   read_field(map, "stall_speed", apf.stall_speed, io::kPositive);
   read_field(map, "stall_time", apf.stall_time, io::kPositive);
+  read_field(map, "stall_pull", apf.stall_pull, io::kPositive);
   read_field(map, "escape_gain", apf.escape_gain, io::kPositive);
   if (apf.d_min >= apf.d_max) {
     if (auto d_min = map.get("d_min")) {
