@@ -48,7 +48,8 @@ Vec3 escape_term(const AgentParams& self, const Observation& obs, const Vec3& pu
                  const Vec3& repulsion, const AgentMemory& memory, AgentMemory& next) {
   const ApfSpec& apf = self.profile->apf;
   const double dt = self.profile->dt;
-  const Vec3& p = obs.position;
+  // The midpoint of the last step: an agent chattering between two points keeps it in place.
+  const Vec3 p = obs.position - obs.velocity * (0.5 * dt);
   Vec3 normal;
   if (memory.stall < 0.0F) {
     // Escaping: walk the boundary until closer and the way ahead is clear of what blocked it.

@@ -3,8 +3,8 @@
 // The report's field has equilibria besides the goal: in front of a concave obstacle the
 // attraction and the repulsion (26)-(27) cancel and the agent stands still short of its goal.
 // Detection: for stall_time the field has acted, the controller has asked for more than
-// stall_pull, and the agent has moved less than stall_speed * stall_time in all (it may
-// stand still or chatter in place, as a stiff field does at a coarse dt).
+// stall_pull, and the midpoint of its last step has moved less than stall_speed * stall_time: it
+// may stand still or chatter in place, as a stiff field does at a coarse dt.
 // Escape, a boundary walk in the manner of the Bug algorithms: the controller's pull is turned
 // towards the nearest obstacle (so the repulsion holds the agent at a distance) plus a tangent
 // counter-clockwise about z (escape_gain times as fast), until the pull has shrunk by 5% from
