@@ -10,6 +10,24 @@ option(COHORT_BUILD_TESTS "Build cohort's tests" ${COHORT_TOP_LEVEL})
 option(COHORT_BUILD_APPS "Build the cohort CLI" ${COHORT_TOP_LEVEL})
 option(COHORT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# The Python module (python/): on by default at top level when pybind11 and a Python 3 with its
+# headers are found, and not in the sanitizer build (the interpreter is not instrumented). Debian's
+# pybind11 and numpy are for Debian's own interpreter, so that one is preferred when present.
+set(COHORT_PYTHON_DEFAULT OFF)
+if(COHORT_TOP_LEVEL AND NOT COHORT_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the cohort module")
+  endif()
+  find_package(Python 3.8 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(COHORT_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(COHORT_BUILD_PYTHON "Build the cohort Python module (needs pybind11)" ${COHORT_PYTHON_DEFAULT})
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -62,4 +80,8 @@ endif()
 if(COHORT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(COHORT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
