@@ -50,9 +50,11 @@ std::vector<Override> to_overrides(const py::object& overrides) {
 }
 
 PyScenario compiled(ScenarioSpec spec) {
-  // Outside the GIL: a generated lattice of a million agents compiles in seconds.
+  // Outside the GIL: a generated lattice of a million agents compiles in seconds. The Model is
+  // built in place (new from the prvalue, no move): its formation groups point into its own
+  // spec, which a move would leave behind.
   py::gil_scoped_release release;
-  return {std::make_shared<const Model>(compile(std::move(spec)))};
+  return {std::shared_ptr<const Model>(new Model(compile(std::move(spec))))};
 }
 
 PyScenario load(const std::string& path_or_name, const py::object& overrides) {
