@@ -13,6 +13,9 @@ packages=(
   python3-pytest
   python3-matplotlib
   python3-venv
+  python3-pip
+  python3-setuptools
+  python3-wheel
 )
 if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy git); fi
 

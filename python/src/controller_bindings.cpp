@@ -247,7 +247,8 @@ linearly with the force at d_min. d: effective distance, m.
   m.def(
       "apf_force",
       [](double d, const DoubleArray& grad, double k_rep, double d_max, double d_min) {
-        const ApfForce f = apf_force(d, to_vec3(grad, "grad_d"), apf_spec(k_rep, 0.0, d_max, d_min));
+        const ApfForce f =
+            apf_force(d, to_vec3(grad, "grad_d"), apf_spec(k_rep, 0.0, d_max, d_min));
         return py::make_tuple(from_vec3(f.force), f.clamped);
       },
       py::arg("d"), py::arg("grad_d"), py::arg("k_rep") = apf.k_rep, py::arg("d_max") = apf.d_max,

@@ -14,6 +14,8 @@ void bind_errors(py::module_& m) {
       "the attributes file, line, column (1-based, 0 when the value has no file position), key\n"
       "(the dotted key path) and message (the text after the key) give its parts.\n"
       "A subclass of ValueError.";
+  // pybind11 takes a plain function pointer of exactly this signature.
+  // NOLINTNEXTLINE(performance-unnecessary-value-param)
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -77,9 +77,8 @@ PyScenario from_dict(const py::dict& d, const py::object& overrides) {
     throw py::type_error("cannot put a " + py::str(py::type::of(v)).cast<std::string>() +
                          " into a scenario");
   });
-  const auto text =
-      json.attr("dumps")(d, py::arg("indent") = 2, py::arg("default") = plain_default)
-          .cast<std::string>();
+  const auto text = json.attr("dumps")(d, py::arg("indent") = 2, py::arg("default") = plain_default)
+                        .cast<std::string>();
   return from_yaml(text, "<dict>", overrides);
 }
 
@@ -151,8 +150,8 @@ messages name "<dict>" and a line of that text. Raises ScenarioError.
           "(what a run writes as scenario.resolved.yaml).")
       .def("__repr__", [](const PyScenario& s) {
         return "<cohort.Scenario " + s.model->spec.name + ": " +
-               std::to_string(s.model->agent_count) + " agents, " +
-               std::to_string(s.model->steps) + " steps>";
+               std::to_string(s.model->agent_count) + " agents, " + std::to_string(s.model->steps) +
+               " steps>";
       });
 
   m.def(

@@ -243,12 +243,10 @@ Simulation was made with record_trajectory=False.
           "error", [](const PySimulation& s) { return s.sim().error(); },
           "Where the state became non-finite; \"\" unless failed.")
       .def_property_readonly(
-          "positions",
-          [](const PySimulation& s) { return from_vec3s(s.sim().state().position); },
+          "positions", [](const PySimulation& s) { return from_vec3s(s.sim().state().position); },
           "Agent positions now, (N, 3) float64 in m: a copy (it does not follow later steps).")
       .def_property_readonly(
-          "velocities",
-          [](const PySimulation& s) { return from_vec3s(s.sim().state().velocity); },
+          "velocities", [](const PySimulation& s) { return from_vec3s(s.sim().state().velocity); },
           "Agent velocities now, (N, 3) float64 in m/s: a copy.")
       .def_property_readonly(
           "ids", [](const PySimulation& s) { return s.scenario().model->ids; },

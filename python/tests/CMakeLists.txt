@@ -15,3 +15,9 @@ foreach(test IN LISTS COHORT_PYTHON_TESTS)
     PROPERTIES ENVIRONMENT
                "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;COHORT_CLI=$<TARGET_FILE:cohort_cli>;COHORT_REFERENCE=$<TARGET_FILE:cohort_py_reference>;COHORT_SOURCE_DIR=${PROJECT_SOURCE_DIR};COHORT_TEST_OUT=${CMAKE_BINARY_DIR}/test-out/python-${name}")
 endforeach()
+
+# pip install . into a fresh venv, offline (docs/python.md).
+add_test(NAME python.pip_install
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${Python_EXECUTABLE}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-out/python-pip)
+set_tests_properties(python.pip_install PROPERTIES ENVIRONMENT "PIP_CONFIG_FILE=/dev/null")

@@ -5,10 +5,9 @@
 // The APF case sums apf_force term by term here, a second route to the total the binding takes
 // from the per-agent decision.
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cohort/agent.hpp"
 #include "cohort/avoidance/apf.hpp"
@@ -20,7 +19,9 @@ namespace {
 using cohort::Vec3;
 using Json = nlohmann::json;
 
-Vec3 vec(const Json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Vec3 vec(const Json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 Json json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 cohort::Switching switching(const std::string& name) {
@@ -62,7 +63,8 @@ Json evaluate(const Json& c) {
     return {{"error", json(e)}, {"u", json(u)}};
   }
   if (fn == "apf_force") {
-    const cohort::ApfForce f = cohort::apf_force(c.at("d").get<double>(), vec(c.at("grad")), apf(c));
+    const cohort::ApfForce f =
+        cohort::apf_force(c.at("d").get<double>(), vec(c.at("grad")), apf(c));
     return {{"force", json(f.force)},
             {"clamped", f.clamped},
             {"potential", cohort::apf_potential(c.at("d").get<double>(), apf(c))}};
@@ -75,8 +77,8 @@ Json evaluate(const Json& c) {
     Vec3 total;
     int clamped = 0;
     for (std::size_t k = 0; k < c.at("distances").size(); ++k) {
-      const double d = cohort::obstacle_effective_distance(c["distances"][k].get<double>(), r,
-                                                           a.d_safe);
+      const double d =
+          cohort::obstacle_effective_distance(c["distances"][k].get<double>(), r, a.d_safe);
       const cohort::ApfForce f = cohort::apf_force(d, vec(c["normals"][k]), a);
       total += f.force;
       clamped += f.clamped ? 1 : 0;
