@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# clang-format check on every C++ file; with no argument also clang-tidy on the library and CLI
-# sources (needs build/ configured, for compile_commands.json).
+# clang-format check on every C++ file; with no argument also clang-tidy on the library, CLI and
+# Python binding sources (needs build/ configured, for compile_commands.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
 clang-format --dry-run -Werror "${files[@]}"
 echo "lint: clang-format clean (${#files[@]} files)"
 [[ "${1:-}" == --format-only ]] && exit 0
-mapfile -t sources < <(git ls-files 'src/*.cpp' 'apps/*.cpp')
+mapfile -t sources < <(git ls-files 'src/*.cpp' 'apps/*.cpp' 'python/src/*.cpp')
 # GCC-only warning flags in the compile commands are unknown to clang: not a finding.
 set +e
 printf '%s\n' "${sources[@]}" |

@@ -1,5 +1,6 @@
 """Errors of the C++ side arrive as Python exceptions with the library's message."""
 
+import json
 import subprocess
 
 import pytest
@@ -53,13 +54,22 @@ def test_unknown_builtin_lists_the_names():
 
 
 def test_compile_errors_arrive_too():
-    # A formation follower with no reference to hold its slot around fails in compile().
+    # A formation follower that hears nobody breaks Assumption 2, found by compile(): the message
+    # points at the follower's entry in the dict's text.
     d = {"name": "t", "agents": [
         {"id": "L", "role": "leader", "control": "none", "start": [0, 0]},
         {"id": "F", "role": "follower", "control": "formation", "offset": [1, 0], "start": [2, 0]}]}
     with pytest.raises(cohort.ScenarioError) as caught:
         cohort.Scenario.from_dict(d)
-    assert "F" in str(caught.value)
+    e = caught.value
+    assert "Assumption 2" in e.message and "no path from a leader or target to F" in e.message
+    assert e.key == "agents[1] (id F).hears"
+    text = json.dumps(d, indent=2).splitlines()
+    assert text[e.line - 1].strip() == "{"  # the entry's opening line...
+    assert '"id": "F"' in text[e.line]  # ...the one of agent F
+    # With the assumption allowed, the same scenario loads.
+    d["graph"] = {"allow": ["spanning_tree"]}
+    assert cohort.Scenario.from_dict(d).ids == ["L", "F"]
 
 
 def test_bad_arguments_are_value_errors():
