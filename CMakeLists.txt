@@ -82,6 +82,10 @@ if(COHORT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(COHORT_BUILD_PYTHON)
+if(COHORT_BUILD_PYTHON AND COHORT_SANITIZE)
+  # A sanitized extension cannot load into an interpreter that is not (the runtime must come
+  # first): the sanitizer build tests the library through the C++ suites only.
+  message(STATUS "cohort: the Python module is not built with COHORT_SANITIZE")
+elseif(COHORT_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
