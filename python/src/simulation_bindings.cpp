@@ -197,7 +197,8 @@ Arrays returned by its properties and methods are copies: they do not change whe
 simulation steps on and may be kept or modified freely.
 )doc")
       .def(py::init<const PyScenario&, int, bool>(), py::arg("scenario"), py::arg("threads") = 0,
-           py::arg("record_trajectory") = true)
+           py::arg("record_trajectory") = true,
+           "Starts a run of `scenario` at t = 0 (the state observed and measured there).")
       .def("step", &PySimulation::step, py::arg("n") = 1, R"doc(
 Advances up to n steps of dt (fewer when the run finishes, or stops on a non-finite state:
 see failed and error). The GIL is released meanwhile.
