@@ -88,7 +88,7 @@ class PySimulation {
     const auto rows = static_cast<py::ssize_t>(metrics_.size());
     py::array_t<double> t(rows), formation(rows), containment(rows), obstacle(rows), agent(rows),
         xi(rows), zeta(rows), scale(rows);
-    py::array_t<std::int64_t> inside(rows), clamped(rows);
+    py::array_t<std::int64_t> inside(rows), clamped(rows), filtered(rows);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (py::ssize_t k = 0; k < rows; ++k) {
       const StepMetrics& r = metrics_[static_cast<std::size_t>(k)];
@@ -102,6 +102,7 @@ class PySimulation {
       inside.mutable_at(k) = r.followers_inside;
       clamped.mutable_at(k) = r.apf_clamped;
       scale.mutable_at(k) = r.scale;
+      filtered.mutable_at(k) = r.filter_active;
     }
     // In the column order of metrics.csv.
     py::dict out;
@@ -115,6 +116,7 @@ class PySimulation {
     out["followers_inside"] = inside;
     out["apf_clamped"] = clamped;
     out["scale"] = scale;
+    out["filter_active"] = filtered;
     return out;
   }
 
@@ -222,7 +224,7 @@ deterministic, so the files are this run's), which costs the time of the run aga
 The metrics.csv columns so far as a dict of 1-D numpy arrays, one entry per step from t = 0:
 t, formation_error, containment_error, min_obstacle_margin, min_agent_margin, xi_norm,
 zeta_norm (float64; NaN where metrics.csv has an empty cell), followers_inside, apf_clamped
-(int64), scale (float64).
+(int64), scale (float64), filter_active (int64).
 )doc")
       .def("trajectory", &PySimulation::trajectory, R"doc(
 The trajectory so far as arrays: {"t": (K,), "positions": (K, N, 3), "velocities": (K, N, 3)
