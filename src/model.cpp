@@ -367,8 +367,9 @@ void build_groups(Model& m) {
     }
     for (const Vec3& h : g.original) g.radius = std::max(g.radius, norm(h));
     g.reference = &m.agents[static_cast<std::size_t>(ref)];
-    g.resilience = &s.resilience;
-    g.scaling = &s.scaling;
+    // Into the profile table, not into m.spec: a vector's elements stay put when the Model moves.
+    g.resilience = &m.profiles.front().resilience;
+    g.scaling = &m.profiles.front().scaling;
     g.heartbeats = gossip && g.members.size() <= 64;
     if (g.heartbeats) {
       m.heartbeat_width = std::max(m.heartbeat_width, static_cast<int>(g.members.size()));
@@ -598,7 +599,7 @@ Model compile(ScenarioSpec spec) {
   m.listed_count = static_cast<int>(listed);
 
   // Shared tables first, sized once: the agents point into them.
-  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety});
+  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, s.resilience, s.scaling});
   m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
   m.dynamics.reserve(listed + 1);
   for (const AgentSpec& a : s.agents) m.dynamics.push_back(a.dynamics);

@@ -21,6 +21,8 @@ struct ControlProfile {
   ApfSpec apf;           // (19)-(27)
   double dt = 0.01;      // control period, s
   SafetySpec safety;     // the safety filter after the controller
+  ResilienceSpec resilience;  // heartbeats, reconfiguration, election (formations point here)
+  ScalingSpec scaling;        // formation scaling (10)-(11)
 };
 
 // The profile a default-constructed AgentParams points at (the scenario defaults).

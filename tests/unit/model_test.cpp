@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 
 #include "cohort/io/scenario_loader.hpp"
+#include "cohort/simulation.hpp"
 
 namespace cohort {
 namespace {
@@ -135,6 +137,31 @@ TEST(Compile, RegionWithoutRoomIsAnError) {
             ", role: leader, control: none, start_region: {min: [0, 0], max: [0.5, 0.5]}}\n";
   }
   EXPECT_NE(error_of(text).find("start_region"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cohort
+
+namespace cohort {
+namespace {
+
+TEST(Compile, AMovedModelRunsAsTheOriginal) {
+  // Everything agents and formations point at lives in tables that survive a move.
+  for (const char* name : {"reconfiguration", "scaling_corridor", "rescue_mission"}) {
+    const Model original = compile(load_scenario(name));
+    Model source = compile(load_scenario(name));
+    const Model moved(std::move(source));
+    Simulation a(original), b(moved);
+    for (int k = 0; k < 400; ++k) {
+      a.step();
+      b.step();
+    }
+    ASSERT_EQ(a.state().position.size(), b.state().position.size());
+    EXPECT_EQ(std::memcmp(a.state().position.data(), b.state().position.data(),
+                          a.state().position.size() * sizeof(Vec3)),
+              0)
+        << name;
+  }
 }
 
 }  // namespace
