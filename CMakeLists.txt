@@ -35,9 +35,10 @@ if(COHORT_SANITIZE)
 endif()
 
 include(cmake/embed_scenarios.cmake)
+include(cmake/embed_replay.cmake)
 
 file(GLOB_RECURSE COHORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(cohort ${COHORT_SOURCES} ${COHORT_BUILTIN_SOURCE})
+add_library(cohort ${COHORT_SOURCES} ${COHORT_BUILTIN_SOURCE} ${COHORT_REPLAY_SOURCE})
 add_library(cohort::cohort ALIAS cohort)
 # yaml-cpp 0.7's inline node code trips GCC 12's -Wdangling-pointer (a false positive reported at
 # the inlining site, so the system-header exemption does not apply): silence it for the readers.

@@ -1,27 +1,42 @@
 #!/usr/bin/env bash
 # Installs what building and testing cohort needs on Debian 12 / Ubuntu 24.04, only where it is
-# missing: the compiler and build tools included. Uses sudo when not run as root.
+# missing: the compiler and build tools included, Node.js for bundling the replay page and
+# Chromium for its browser test; then the page's npm packages (npm ci in web/replay) when
+# web/replay/node_modules is missing or older than its package-lock.json. Uses sudo when not run
+# as root.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 
 packages=(
   g++ cmake ninja-build pkg-config
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev
+  nodejs chromium
 )
+# npm comes with some Node.js builds (NodeSource's) and is Debian's own package otherwise.
+command -v npm >/dev/null || packages+=(npm)
 if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy git); fi
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
-[[ ${#missing[@]} -eq 0 ]] && exit 0
-
-sudo=()
-if [[ $(id -u) -ne 0 ]]; then
-  command -v sudo >/dev/null || { echo "bootstrap: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-  sudo=(sudo)
+if [[ ${#missing[@]} -gt 0 ]]; then
+  sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "bootstrap: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  echo "bootstrap: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-echo "bootstrap: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-"${sudo[@]}" apt-get update -qq
-"${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+
+# The replay page's packages, exactly as locked. No install scripts (esbuild's binary comes in its
+# platform package) and no browser download (the tests drive Debian's chromium).
+installed=web/replay/node_modules/.package-lock.json
+if [[ ! -f $installed || web/replay/package-lock.json -nt $installed ]]; then
+  echo "bootstrap: npm ci in web/replay" >&2
+  (cd web/replay && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
+fi

@@ -27,6 +27,12 @@ if(COHORT_BUILD_APPS)
                                       ${CMAKE_BINARY_DIR}/test-out/cli-${name})
     set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "COHORT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # replay.html in headless Chromium (Debian's, driven by playwright-core from web/replay).
+  add_test(NAME replay.browser
+           COMMAND ${COHORT_NODE} --test ${PROJECT_SOURCE_DIR}/web/replay/test/replay.test.mjs)
+  set_tests_properties(replay.browser PROPERTIES
+    TIMEOUT 300
+    ENVIRONMENT "COHORT=$<TARGET_FILE:cohort_cli>;COHORT_TEST_OUT=${CMAKE_BINARY_DIR}/test-out/replay-browser;PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1")
 endif()
 
 # Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not

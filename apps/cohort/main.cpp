@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", options.overrides, "Override a value: KEY=VALUE (dotted path)");
   run->add_flag("--check", options.check, "Exit 1 unless every expectation of `expect:` holds");
   run->add_flag("--quiet", options.quiet, "Print nothing but errors");
+  bool no_replay = false;
+  run->add_flag("--no-replay", no_replay, "Write no replay.html (as --set output.replay=false)");
 
   auto* bench =
       app.add_subcommand("bench", "Time the step on the generated swarm field at growing N");
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     return 2;  // usage error
   }
 
+  if (no_replay) options.overrides.emplace_back("output.replay=false");
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
   if (app.got_subcommand("sweep")) return cohort::cli::sweep(sweep_options);

@@ -175,6 +175,10 @@ struct MetricsSpec {
 
 struct OutputSpec {
   int trajectory_every = 1;  // `trajectory_every`, steps, >= 1: trajectory.csv decimation
+  bool replay = true;        // `replay`: write replay.html (the run in 3D, docs/replay.md)
+  // `replay_samples`, >= 1: the most agent positions (frames x agents) replay.html keeps; its
+  // frames are every k-th row group of trajectory.csv, k as small as fits.
+  int replay_samples = 600000;
 };
 
 // One line of `expect:`: a summary value by dotted path and its bounds.

@@ -378,6 +378,8 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.close();
   w.open("output");
   w.line("trajectory_every", std::to_string(spec.output.trajectory_every));
+  w.flag("replay", spec.output.replay);
+  w.line("replay_samples", std::to_string(spec.output.replay_samples));
   w.close();
 
   if (spec.expect.empty()) {

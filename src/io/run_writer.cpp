@@ -28,6 +28,19 @@ std::ofstream open_file(const fs::path& path) {
 
 }  // namespace
 
+std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const StepMetrics& m) {
+  return {m.t,
+          m.formation_error,
+          m.containment_error,
+          m.min_obstacle_margin,
+          m.min_agent_margin,
+          m.xi_norm,
+          m.zeta_norm,
+          static_cast<double>(m.followers_inside),
+          static_cast<double>(m.apf_clamped),
+          m.scale};
+}
+
 RunWriter::RunWriter(fs::path out_dir, const Model& model)
     : out_dir_(std::move(out_dir)), model_(model) {
   staging_ = out_dir_;
@@ -39,8 +52,16 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model)
   trajectory_ = open_file(staging_ / "trajectory.csv");
   metrics_ = open_file(staging_ / "metrics.csv");
   trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
-  metrics_ << "t,formation_error,containment_error,min_obstacle_margin,min_agent_margin,xi_norm,"
-              "zeta_norm,followers_inside,apf_clamped,scale\n";
+  for (const char* column : kMetricsColumns) {
+    if (column != kMetricsColumns.front()) metrics_ << ',';
+    metrics_ << column;
+  }
+  metrics_ << '\n';
+  if (model_.spec.output.replay) {
+    ReplayLimits limits;
+    limits.samples = model_.spec.output.replay_samples;
+    replay_ = std::make_unique<ReplayRecorder>(model_, limits);
+  }
 }
 
 RunWriter::~RunWriter() {
@@ -72,26 +93,18 @@ void RunWriter::record(const Simulation& sim) {
       line_ += '\n';
       trajectory_ << line_;
     }
+    if (replay_) replay_->record_frame(sim);
   }
-  const StepMetrics& m = sim.metrics();
   // In the order of the header: a value per column, empty where it does not apply.
-  const std::optional<double> row[] = {m.t,
-                                       m.formation_error,
-                                       m.containment_error,
-                                       m.min_obstacle_margin,
-                                       m.min_agent_margin,
-                                       m.xi_norm,
-                                       m.zeta_norm,
-                                       static_cast<double>(m.followers_inside),
-                                       static_cast<double>(m.apf_clamped),
-                                       m.scale};
+  const auto row = metrics_row(sim.metrics());
   line_.clear();
   for (const std::optional<double>& v : row) {
-    if (&v != row) line_ += ',';
+    if (&v != row.data()) line_ += ',';
     append_optional(line_, v);
   }
   line_ += '\n';
   metrics_ << line_;
+  if (replay_) replay_->record_metrics(sim);
 }
 
 void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
@@ -105,6 +118,11 @@ void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
     std::ofstream y = open_file(staging_ / "scenario.resolved.yaml");
     y << resolved_yaml;
     if (!f || !y) throw std::runtime_error("writing " + staging_.string() + " failed");
+  }
+  if (replay_) {
+    std::ofstream r = open_file(staging_ / "replay.html");
+    r << replay_html(replay_template(), replay_->data(summary));
+    if (!r) throw std::runtime_error("writing " + staging_.string() + " failed");
   }
   std::error_code ec;
   fs::remove_all(out_dir_, ec);

@@ -100,7 +100,7 @@ constexpr std::string_view kSearchNames[] = {"sweep", "known"};     // index 0 =
 constexpr std::string_view kGraphKeys[] = {"allow"};
 constexpr std::string_view kAllowNames[] = {"spanning_tree", "leader_reachable", "hull"};
 constexpr std::string_view kMetricsKeys[] = {"settling_tolerance"};
-constexpr std::string_view kOutputKeys[] = {"trajectory_every"};
+constexpr std::string_view kOutputKeys[] = {"trajectory_every", "replay", "replay_samples"};
 constexpr std::string_view kExpectKeys[] = {"min", "max", "equals"};
 
 constexpr const char* kNameRule = "a name of letters, digits, '_' and '-'";
@@ -879,6 +879,8 @@ ScenarioSpec interpret(const Value& root) {
     const MapReader map(*output, "an output map");
     map.check_keys(kOutputKeys);
     read_field(map, "trajectory_every", spec.output.trajectory_every, 1);
+    read_field(map, "replay", spec.output.replay);
+    read_field(map, "replay_samples", spec.output.replay_samples, 1);
   }
   if (auto expect = top.get("expect")) spec.expect = read_expect(*expect);
   return spec;

@@ -16,12 +16,18 @@ expect_text "ok +Assumption 2" "$WORK/stdout" "validate reports Assumption 2"
 for k in 1 2; do
   expect_exit 0 "run $k" -- "$COHORT" run formation_containment_sine --out "$WORK/run$k" --quiet
 done
-for f in trajectory.csv metrics.csv scenario.resolved.yaml; do
+for f in trajectory.csv metrics.csv scenario.resolved.yaml replay.html; do
   if cmp -s "$WORK/run1/$f" "$WORK/run2/$f"; then passes=$((passes + 1)); else
     echo "FAIL: $f differs between two runs"; failures=$((failures + 1)); fi
 done
 if diff <(grep -v wall_time_s "$WORK/run1/summary.json") <(grep -v wall_time_s "$WORK/run2/summary.json") >/dev/null; then
   passes=$((passes + 1)); else echo "FAIL: summary.json differs"; failures=$((failures + 1)); fi
+
+expect_text '"format":"cohort-replay/1"' "$WORK/run1/replay.html" "replay.html holds the run's data"
+expect_exit 0 "--no-replay" -- "$COHORT" run containment_static --no-replay --quiet --out "$WORK/norep"
+if [[ -f "$WORK/norep/trajectory.csv" && ! -e "$WORK/norep/replay.html" ]]; then passes=$((passes + 1)); else
+  echo "FAIL: --no-replay still wrote replay.html"; failures=$((failures + 1)); fi
+expect_text '^  replay: false$' "$WORK/norep/scenario.resolved.yaml" "--no-replay is recorded as output.replay"
 
 expect_text '^t,id,role,kind,x,y,z,vx,vy,vz$' <(head -1 "$WORK/run1/trajectory.csv") "trajectory header"
 expect_text '^t,formation_error,containment_error,min_obstacle_margin,min_agent_margin' \

@@ -109,6 +109,8 @@ TEST(ScenarioLoader, MinimalScenarioHasDocumentedDefaults) {
   EXPECT_TRUE(spec.expect.empty());
   EXPECT_EQ(spec.metrics.settling_tolerance, 0.1);
   EXPECT_EQ(spec.output.trajectory_every, 1);
+  EXPECT_TRUE(spec.output.replay);
+  EXPECT_EQ(spec.output.replay_samples, 600000);
   ASSERT_EQ(spec.agents.size(), 1u);
   const AgentSpec& a = spec.agents[0];
   EXPECT_EQ(a.id, "L1");
@@ -224,7 +226,7 @@ TEST(ScenarioLoader, ReadsEverySection) {
       "     motion: {type: velocity, velocity: [0, 0.1]}}\n"
       "graph: {allow: [hull, spanning_tree]}\n"
       "metrics: {settling_tolerance: 0.2}\n"
-      "output: {trajectory_every: 10}\n"
+      "output: {trajectory_every: 10, replay: false, replay_samples: 5000}\n"
       "expect:\n"
       "  formation.final_error: {max: 0.1}\n"
       "  safety.collisions: {equals: 0}\n"
@@ -252,6 +254,8 @@ TEST(ScenarioLoader, ReadsEverySection) {
   EXPECT_EQ(spec.graph.allow, (std::vector<std::string>{"hull", "spanning_tree"}));
   EXPECT_EQ(spec.metrics.settling_tolerance, 0.2);
   EXPECT_EQ(spec.output.trajectory_every, 10);
+  EXPECT_FALSE(spec.output.replay);
+  EXPECT_EQ(spec.output.replay_samples, 5000);
   ASSERT_EQ(spec.expect.size(), 3u);
   EXPECT_EQ(spec.expect[0].path, "formation.final_error");
   EXPECT_EQ(spec.expect[0].max, 0.1);
@@ -291,6 +295,8 @@ TEST(ScenarioLoaderErrors, WrongTypes) {
   expect_error_at("name: t\nseed: 1.5\nagents: []\n", "seed", "seed", "non-negative integer");
   expect_error_at(with_agent_line("output: {trajectory_every: 0}"), "output",
                   "output.trajectory_every", "expected an integer >= 1, got 0");
+  expect_error_at(with_agent_line("output: {replay_samples: 0}"), "output", "output.replay_samples",
+                  "expected an integer >= 1, got 0");
 }
 
 TEST(ScenarioLoaderErrors, UnknownKeySuggestsNearest) {

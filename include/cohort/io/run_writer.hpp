@@ -1,13 +1,17 @@
 #pragma once
-// Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json and
-// scenario.resolved.yaml at the end. Everything is written into a staging folder next to the
-// target and moved into place only by commit(), so a run that fails or is interrupted never
-// leaves a folder that looks like a result.
+// Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json,
+// scenario.resolved.yaml and replay.html (unless output.replay is false) at the end. Everything is
+// written into a staging folder next to the target and moved into place only by commit(), so a run
+// that fails or is interrupted never leaves a folder that looks like a result.
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <string>
 
+#include "cohort/io/replay.hpp"
 #include "cohort/io/summary.hpp"
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/simulation.hpp"
@@ -26,8 +30,8 @@ class RunWriter {
   // multiple of output.trajectory_every, metrics always).
   void record(const Simulation& sim);
 
-  // Writes summary.json and scenario.resolved.yaml and moves the folder into place, replacing an
-  // earlier run's folder of the same name.
+  // Writes summary.json, scenario.resolved.yaml and replay.html and moves the folder into place,
+  // replacing an earlier run's folder of the same name.
   void commit(const Json& summary, const std::string& resolved_yaml);
 
  private:
@@ -37,8 +41,15 @@ class RunWriter {
   std::ofstream trajectory_;
   std::ofstream metrics_;
   bool committed_ = false;
-  std::string line_;  // reused row buffer
+  std::string line_;                        // reused row buffer
+  std::unique_ptr<ReplayRecorder> replay_;  // null when output.replay is false
 };
+
+// The columns of metrics.csv, in order, and one row's values (empty where it does not apply).
+inline constexpr std::array<const char*, 10> kMetricsColumns = {
+    "t",       "formation_error", "containment_error", "min_obstacle_margin", "min_agent_margin",
+    "xi_norm", "zeta_norm",       "followers_inside",  "apf_clamped",         "scale"};
+std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const StepMetrics& m);
 
 // Shortest text that reads back as the same double (std::to_chars); "0" for -0.
 void append_number(std::string& out, double value);

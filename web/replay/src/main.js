@@ -1,0 +1,224 @@
+// The replay page: reads the embedded run, builds the scene and the charts, and runs the clock
+// (play/pause, speed, time slider). window.__replay is the page's state for tests and the
+// console; window.__replayReady turns true once the first frame is drawn.
+import { readData, floorIndex } from './data.js';
+import { ReplayScene, ROLE_COLORS, TRAIL_SEGMENTS } from './scene.js';
+import { Charts } from './charts.js';
+
+const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 4, 8, 16, 32, 64];
+const TRAILS = [['off', 0], ['2 s', 2], ['5 s', 5], ['10 s', 10], ['30 s', 30], ['all', Infinity]];
+const SIZES = [['true size', 1], ['×2', 2], ['×5', 5], ['×10', 10], ['×25', 25]];
+
+const $ = (id) => document.getElementById(id);
+
+function fmt(x, digits = 3) {
+  if (x === null || x === undefined) return 'n/a';
+  return Number(x.toPrecision(digits)).toString();
+}
+
+function element(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'style') e.style.cssText = v;
+    else if (k in e) e[k] = v;
+    else e.setAttribute(k, v);
+  }
+  e.append(...children);
+  return e;
+}
+
+function select(options, value, onChange) {
+  const s = element('select');
+  options.forEach(([label, v], k) => s.append(element('option', { value: String(k), textContent: label, selected: v === value })));
+  s.addEventListener('change', () => onChange(options[Number(s.value)][1]));
+  return s;
+}
+
+function legend(data, scene) {
+  const box = $('legend');
+  const roles = new Set(data.agents.role.map((r) => data.roles[r]));
+  for (const role of ['target', 'leader', 'follower']) {
+    if (!roles.has(role)) continue;
+    box.append(element('span', { className: 'key' },
+      element('span', { className: 'swatch', style: `background:${ROLE_COLORS[role]}` }),
+      role === 'target' ? 'virtual target (octahedron)' : role));
+  }
+  if (data.faults.length) {
+    box.append(element('span', { className: 'key' }, element('span', { className: 'swatch', style: 'background:#9a9a9a' }), 'failed'));
+  }
+  for (const [kind, shape] of scene.kindShape) {
+    const name = data.kinds[kind] || 'no kind';
+    box.append(element('span', { className: 'key' }, `${shape}: ${name}`));
+  }
+  box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#6b7a8f' }), 'link'));
+  box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#1f77b4' }), 'leaders\u2019 hull'));
+}
+
+function main() {
+  const t0 = performance.now();
+  const data = readData($('cohort-replay-data'));
+  const decodeMs = performance.now() - t0;
+  const s = data.scenario;
+  document.title = `${s.name} \u2014 cohort replay`;
+  $('title').textContent = s.name;
+  $('subtitle').textContent = s.description || '';
+
+  const scene = new ReplayScene($('scene'), data);
+  const T = data.frames.t;
+  const tEnd = T[T.length - 1];
+  const state = { playing: false, speed: 1 };
+  legend(data, scene);
+
+  // Toggles and view options.
+  const toggles = $('toggles');
+  for (const [key, label] of [['trails', 'trails'], ['links', 'links'], ['hull', 'hull'], ['obstacles', 'obstacles'], ['goals', 'goals / zones']]) {
+    if (key === 'obstacles' && !data.obstacles.length) continue;
+    if (key === 'goals' && !data.goals.length && !data.mission) continue;
+    const box = element('input', { type: 'checkbox', checked: scene.show[key] });
+    box.addEventListener('change', () => { scene.show[key] = box.checked; scene.setTime(scene.time); });
+    toggles.append(element('label', {}, box, ` ${label}`));
+  }
+  const trailDefault = scene.trailCap >= scene.frames ? Infinity : 10;
+  scene.trailSeconds = trailDefault;
+  toggles.append(element('label', {}, 'trail ', select(TRAILS, trailDefault, (v) => {
+    scene.show.trails = v > 0;
+    scene.trailSeconds = v;
+    scene.setTime(scene.time);
+  })));
+  // Tiny bodies in a large field are sub-pixel: start larger than true size there.
+  const fieldPerBody = scene.size / (scene.medianRadius || 0.2);
+  const sizeDefault = SIZES.reduce((best, [, v]) => (fieldPerBody / v >= 400 ? v : best), 1);
+  scene.setSizeScale(sizeDefault);
+  toggles.append(element('label', {}, 'bodies ', select(SIZES, sizeDefault, (v) => scene.setSizeScale(v))));
+
+  // Clock.
+  const slider = $('slider');
+  slider.max = String(T.length - 1);
+  const speed = $('speed');
+  const span = tEnd - T[0];
+  const speedDefault = SPEEDS.find((v) => v >= 1 && span / v <= 40) ?? SPEEDS[SPEEDS.length - 1];
+  SPEEDS.forEach((v) => speed.append(element('option', { value: String(v), textContent: `${v}×`, selected: v === speedDefault })));
+  state.speed = speedDefault;
+  speed.addEventListener('change', () => { state.speed = Number(speed.value); });
+  const play = $('play');
+  const clock = $('clock');
+
+  const charts = new Charts($('charts'), data, (t) => setTime(t));
+  const setPlaying = (on) => {
+    state.playing = on;
+    play.textContent = on ? '❚❚ Pause' : '▶ Play';
+  };
+  function setTime(t, fromSlider = false) {
+    scene.setTime(t);
+    if (!fromSlider) slider.value = String(scene.frame);
+    clock.value = `t = ${scene.time.toFixed(2)} s / ${fmt(tEnd, 4)} s`;
+    clock.textContent = clock.value;
+    charts.setTime(scene.time);
+  }
+  slider.addEventListener('input', () => { setPlaying(false); setTime(T[Number(slider.value)], true); });
+  play.addEventListener('click', () => {
+    if (!state.playing && scene.time >= tEnd) setTime(T[0]);
+    setPlaying(!state.playing);
+  });
+  document.addEventListener('keydown', (e) => {
+    if (e.target instanceof HTMLSelectElement || e.target === slider) return;
+    if (e.key === ' ') { e.preventDefault(); play.click(); }
+    if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+      setPlaying(false);
+      const f = Math.min(Math.max(scene.frame + (e.key === 'ArrowRight' ? 1 : (scene.time > T[scene.frame] ? 0 : -1)), 0), T.length - 1);
+      setTime(T[f]);
+    }
+  });
+  $('view-fit').addEventListener('click', () => scene.view('fit'));
+  $('view-top').addEventListener('click', () => scene.view('top'));
+  $('view-side').addEventListener('click', () => scene.view('side'));
+
+  // Notes: what the page holds of the run.
+  const fr = data.frames;
+  const notes = [
+    `${data.agents.count} agents, ${data.obstacles.length} obstacles, ${fmt(data.run.sim_time, 4)} s simulated in ${data.run.steps} steps of ${s.dt} s.`,
+    `Scene: ${T.length} frames, every ${fr.stride === 1 ? '' : `${fr.stride}th `}row group of trajectory.csv` +
+      `${fr.stride === 1 ? '' : ` (of ${fr.trajectory_frames})`}, linearly interpolated between frames.`,
+  ];
+  if (scene.trailCap < scene.frames) notes.push(`Trails capped at ${scene.trailCap} frames (${fmt(scene.trailCapSeconds(), 3)} s; ${TRAIL_SEGMENTS} segments in all).`);
+  if (data.links.stride > 1) notes.push(`Links sampled every ${data.links.stride} frames.`);
+  if (data.metrics.stride > 1) notes.push(`Curves: every ${data.metrics.stride}th row of metrics.csv.`);
+  const sum = data.summary;
+  notes.push(`Final formation error ${fmt(sum.formation_final_error)} m, containment ${sum.containment_inside}/${sum.containment_followers} inside, ` +
+    `min margins obstacle ${fmt(sum.min_obstacle_margin)} m, agent ${fmt(sum.min_agent_margin)} m, ${sum.collisions} collisions.`);
+  $('notes').textContent = notes.join(' ');
+
+  // Hover: which agent is under the pointer.
+  const canvas = $('scene');
+  const tooltip = $('tooltip');
+  let hover = null;
+  let dragging = false;
+  canvas.addEventListener('pointerdown', () => { dragging = true; tooltip.hidden = true; });
+  window.addEventListener('pointerup', () => { dragging = false; });
+  canvas.addEventListener('pointermove', (e) => { if (!dragging) hover = [e.offsetX, e.offsetY]; });
+  canvas.addEventListener('pointerleave', () => { hover = null; tooltip.hidden = true; });
+  function showHover() {
+    const [x, y] = hover;
+    hover = null;
+    const i = scene.pick(x, y);
+    if (i < 0) { tooltip.hidden = true; return; }
+    const a = data.agents;
+    const p = scene.current;
+    tooltip.textContent = `${a.id[i]}  ${data.roles[a.role[i]]}${a.kind[i] ? ` (${data.kinds[a.kind[i]]})` : ''}\n` +
+      `(${fmt(p[i * 3], 4)}, ${fmt(p[i * 3 + 1], 4)}, ${fmt(p[i * 3 + 2], 4)}) m${scene.failed[i] ? '\nfailed' : ''}`;
+    tooltip.style.left = `${x + 14}px`;
+    tooltip.style.top = `${y + 10}px`;
+    tooltip.hidden = false;
+  }
+
+  const resize = () => { scene.resize(); charts.resize($('charts').clientWidth); };
+  window.addEventListener('resize', resize);
+  resize();
+  setTime(T[0]);
+
+  let last = performance.now();
+  function tick(now) {
+    const dt = Math.min(0.1, (now - last) / 1000);
+    last = now;
+    if (state.playing) {
+      const t = Math.min(scene.time + dt * state.speed, tEnd);
+      setTime(t);
+      if (t >= tEnd) setPlaying(false);
+    }
+    if (hover) showHover();
+    if (scene.dirty) scene.render();
+    requestAnimationFrame(tick);
+  }
+
+  window.__replay = {
+    data,
+    get time() { return scene.time; },
+    get frame() { return scene.frame; },
+    get playing() { return state.playing; },
+    setTime: (t) => { setPlaying(false); setTime(t); scene.render(); },
+    play: () => setPlaying(true),
+    pause: () => setPlaying(false),
+    positions: () => Float32Array.from(scene.current),
+    obstacleCenters: () => Float32Array.from(scene.currentObstacle),
+    linkCount: () => scene.links.geometry.drawRange.count / 2,
+    hullCount: () => (scene.hullSets[scene.linkKey] || []).length,
+    charts: () => charts.plots.map((p) => p.columns),
+    render: () => scene.render(),
+    canvas,
+    timing: { decodeMs, buildMs: 0, readyMs: 0 },
+  };
+  scene.render();
+  window.__replay.timing.buildMs = performance.now() - t0;
+  window.__replay.timing.readyMs = performance.now();
+  window.__replayReady = true;
+  requestAnimationFrame(tick);
+}
+
+try {
+  main();
+} catch (e) {
+  const box = $('error');
+  box.textContent = `The replay could not be shown:\n${e.message}`;
+  box.hidden = false;
+  console.error(e);
+}

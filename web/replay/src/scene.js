@@ -1,0 +1,634 @@
+// The 3D view: obstacles, agents (instanced, one mesh per kind), trails, communication links, the
+// leaders' hulls, goals and the mission's areas, all moved to the replay time by setTime().
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { floorIndex } from './data.js';
+
+THREE.Object3D.DEFAULT_UP.set(0, 0, 1); // the simulator's z is up
+
+export const ROLE_COLORS = { target: '#d62728', leader: '#1f77b4', follower: '#2ca02c' };
+const FAILED_COLOR = '#9a9a9a';
+const BACKGROUND = '#f4f5f7';
+const LINK_COLOR = '#6b7a8f';
+const HULL_COLOR = '#1f77b4';
+const OBSTACLE_COLOR = '#8d939b';
+
+// Largest number of trail segments drawn (all agents together): long runs of many agents get
+// shorter trails, never a slower page.
+export const TRAIL_SEGMENTS = 150000;
+
+// Body shapes by kind, in the order kinds first appear among the agents; targets are octahedra.
+export const KIND_SHAPES = ['sphere', 'cube', 'cone', 'cylinder', 'tetrahedron', 'dodecahedron'];
+function kindGeometry(shape, lowPoly) {
+  switch (shape) {
+    case 'cube': return new THREE.BoxGeometry(1.5, 1.5, 1.5);
+    case 'cone': return new THREE.ConeGeometry(1, 2, lowPoly ? 8 : 18).rotateX(Math.PI / 2);
+    case 'cylinder': return new THREE.CylinderGeometry(1, 1, 1.4, lowPoly ? 8 : 18).rotateX(Math.PI / 2);
+    case 'tetrahedron': return new THREE.TetrahedronGeometry(1.4);
+    case 'dodecahedron': return new THREE.DodecahedronGeometry(1.1);
+    default: return lowPoly ? new THREE.IcosahedronGeometry(1, 1) : new THREE.SphereGeometry(1, 20, 14);
+  }
+}
+
+function niceStep(x) {
+  const p = 10 ** Math.floor(Math.log10(x));
+  const m = x / p;
+  return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+}
+
+// Convex hull of points (x, y) by Andrew's monotone chain: indices into `xs`/`ys`, counter-
+// clockwise, collinear points dropped.
+function hull2d(ids, xs, ys) {
+  const pts = ids.slice().sort((a, b) => xs[a] - xs[b] || ys[a] - ys[b]);
+  if (pts.length < 3) return pts;
+  const cross = (o, a, b) => (xs[a] - xs[o]) * (ys[b] - ys[o]) - (ys[a] - ys[o]) * (xs[b] - xs[o]);
+  const lower = [];
+  for (const p of pts) {
+    while (lower.length >= 2 && cross(lower[lower.length - 2], lower[lower.length - 1], p) <= 0) lower.pop();
+    lower.push(p);
+  }
+  const upper = [];
+  for (let i = pts.length - 1; i >= 0; i--) {
+    const p = pts[i];
+    while (upper.length >= 2 && cross(upper[upper.length - 2], upper[upper.length - 1], p) <= 0) upper.pop();
+    upper.push(p);
+  }
+  lower.pop();
+  upper.pop();
+  return lower.concat(upper);
+}
+
+function dynamicLines(maxVertices, material, withColors) {
+  const geometry = new THREE.BufferGeometry();
+  const position = new THREE.BufferAttribute(new Float32Array(Math.max(1, maxVertices) * 3), 3);
+  position.setUsage(THREE.DynamicDrawUsage);
+  geometry.setAttribute('position', position);
+  if (withColors) {
+    const color = new THREE.BufferAttribute(new Float32Array(Math.max(1, maxVertices) * 3), 3);
+    color.setUsage(THREE.DynamicDrawUsage);
+    geometry.setAttribute('color', color);
+  }
+  geometry.setDrawRange(0, 0);
+  const lines = new THREE.LineSegments(geometry, material);
+  lines.frustumCulled = false; // the geometry changes every frame
+  return lines;
+}
+
+export class ReplayScene {
+  constructor(canvas, data) {
+    this.d = data;
+    this.n = data.agents.count;
+    this.frameT = data.frames.t;
+    this.frames = this.frameT.length;
+    this.position = data.frames.position;
+    this.current = new Float32Array(this.n * 3);
+    this.time = this.frameT[0];
+    this.frame = 0;
+    this.dirty = true;
+    this.show = { trails: true, links: true, hull: true, obstacles: true, goals: true };
+    this.trailSeconds = Infinity;
+    this.sizeScale = 1;
+
+    const lowPoly = this.n > 2000;
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: this.n <= 5000 });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(BACKGROUND);
+    this.scene.add(new THREE.AmbientLight(0xffffff, 1.1));
+
+    this.computeBounds();
+    const light = new THREE.DirectionalLight(0xffffff, 2.2);
+    light.position.set(0.4, -0.7, 1.0).multiplyScalar(this.size).add(this.center);
+    light.target.position.copy(this.center);
+    this.scene.add(light, light.target);
+
+    this.buildGround();
+    this.buildObstacles();
+    this.buildAgents(lowPoly);
+    this.buildTrails();
+    this.buildLinks();
+    this.buildHulls();
+    this.buildGoals();
+
+    this.camera = new THREE.PerspectiveCamera(45, 1, this.size / 2000, this.size * 40);
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.screenSpacePanning = true;
+    this.controls.addEventListener('change', () => { this.dirty = true; });
+    this.view('fit');
+    this.raycaster = new THREE.Raycaster();
+    this.setTime(this.time);
+  }
+
+  computeBounds() {
+    const min = [Infinity, Infinity, Infinity];
+    const max = [-Infinity, -Infinity, -Infinity];
+    const p = this.position;
+    for (let i = 0; i < p.length; i += 3) {
+      for (let c = 0; c < 3; c++) {
+        if (p[i + c] < min[c]) min[c] = p[i + c];
+        if (p[i + c] > max[c]) max[c] = p[i + c];
+      }
+    }
+    this.agentZ = [min[2], max[2]];
+    for (const o of this.d.obstacles) {
+      const r = o.shape === 'box' ? Math.hypot(o.half_extents[0], o.half_extents[1]) : o.radius;
+      for (let c = 0; c < 2; c++) {
+        min[c] = Math.min(min[c], o.center[c] - r);
+        max[c] = Math.max(max[c], o.center[c] + r);
+      }
+    }
+    this.min = new THREE.Vector3(...min);
+    this.max = new THREE.Vector3(...max);
+    this.center = this.min.clone().add(this.max).multiplyScalar(0.5);
+    this.size = Math.max(1, this.max.clone().sub(this.min).length());
+    this.medianRadius = 0.2;
+    const radii = this.d.agents.radius.filter((r) => r > 0).sort((a, b) => a - b);
+    if (radii.length) this.medianRadius = radii[radii.length >> 1];
+  }
+
+  buildGround() {
+    const span = Math.max(this.max.x - this.min.x, this.max.y - this.min.y) * 1.2 + 2;
+    const step = niceStep(span / 24);
+    const cells = Math.ceil(span / step / 2) * 2;
+    const grid = new THREE.GridHelper(cells * step, cells, '#c3c7cd', '#dfe2e6');
+    grid.rotateX(Math.PI / 2);
+    const cx = Math.round(this.center.x / step) * step;
+    const cy = Math.round(this.center.y / step) * step;
+    this.groundZ = this.agentZ[0] - 0.01;
+    grid.position.set(cx, cy, this.groundZ);
+    this.gridStep = step;
+    this.scene.add(grid);
+    const axes = new THREE.AxesHelper(step);
+    axes.position.set(0, 0, this.groundZ + 0.005);
+    this.scene.add(axes);
+  }
+
+  buildObstacles() {
+    const obstacles = this.d.obstacles;
+    this.obstacleCenter = this.d.frames.obstacle_center;
+    this.currentObstacle = new Float32Array(obstacles.length * 3);
+    obstacles.forEach((o, k) => this.currentObstacle.set(o.center, k * 3));
+    const material = new THREE.MeshStandardMaterial({ color: OBSTACLE_COLOR, roughness: 0.85 });
+    const top = this.agentZ[1] + Math.max(1.0, 5 * this.medianRadius);
+    const geometries = {
+      sphere: new THREE.SphereGeometry(1, 28, 18),
+      cylinder: new THREE.CylinderGeometry(1, 1, 1, 32).rotateX(Math.PI / 2),
+      box: new THREE.BoxGeometry(1, 1, 1),
+    };
+    this.obstacleMeshes = [];
+    for (const shape of Object.keys(geometries)) {
+      const members = [];
+      obstacles.forEach((o, k) => { if (o.shape === shape) members.push(k); });
+      if (!members.length) continue;
+      const mesh = new THREE.InstancedMesh(geometries[shape], material, members.length);
+      mesh.frustumCulled = false;
+      mesh.userData = { members, shape };
+      this.obstacleMeshes.push(mesh);
+      this.scene.add(mesh);
+    }
+    // Fixed parts of each obstacle's pose: scale, rotation and, for unbounded cylinders, the
+    // drawn height (from the ground to above the highest agent).
+    this.obstaclePose = obstacles.map((o) => {
+      const q = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(0, 0, 1), o.yaw || 0);
+      if (o.shape === 'sphere') return { q, s: new THREE.Vector3(o.radius, o.radius, o.radius) };
+      if (o.shape === 'cylinder') {
+        if (o.half_height > 0) return { q, s: new THREE.Vector3(o.radius, o.radius, 2 * o.half_height) };
+        const bottom = this.groundZ;
+        return { q, s: new THREE.Vector3(o.radius, o.radius, top - bottom), z: (top + bottom) / 2 };
+      }
+      const h = o.half_extents;
+      return { q, s: new THREE.Vector3(2 * h[0], 2 * h[1], 2 * h[2]) };
+    });
+    this.placeObstacles();
+  }
+
+  placeObstacles() {
+    const m = new THREE.Matrix4();
+    const p = new THREE.Vector3();
+    for (const mesh of this.obstacleMeshes) {
+      mesh.userData.members.forEach((k, slot) => {
+        const pose = this.obstaclePose[k];
+        const c = this.currentObstacle;
+        p.set(c[k * 3], c[k * 3 + 1], pose.z !== undefined ? pose.z : c[k * 3 + 2]);
+        mesh.setMatrixAt(slot, m.compose(p, pose.q, pose.s));
+      });
+      mesh.instanceMatrix.needsUpdate = true;
+    }
+  }
+
+  buildAgents(lowPoly) {
+    const a = this.d.agents;
+    const roles = this.d.roles;
+    this.roleOf = (i) => roles[a.role[i]];
+    // Kinds in the order they first appear among bodies get the shapes in KIND_SHAPES order.
+    this.kindShape = new Map();
+    for (let i = 0; i < this.n; i++) {
+      if (this.roleOf(i) === 'target') continue;
+      const k = a.kind[i];
+      if (!this.kindShape.has(k)) this.kindShape.set(k, KIND_SHAPES[this.kindShape.size % KIND_SHAPES.length]);
+    }
+    this.targetSize = Math.max(0.12, 0.8 * this.medianRadius);
+    const groups = new Map(); // 'target' or kind index -> agent indices
+    for (let i = 0; i < this.n; i++) {
+      const key = this.roleOf(i) === 'target' ? 'target' : a.kind[i];
+      if (!groups.has(key)) groups.set(key, []);
+      groups.get(key).push(i);
+    }
+    const material = new THREE.MeshLambertMaterial({ color: 0xffffff });
+    this.agentMeshes = [];
+    this.slotOf = new Int32Array(this.n); // agent -> instance slot in its mesh
+    this.meshOf = new Array(this.n);
+    for (const [key, members] of groups) {
+      const geometry = key === 'target' ? new THREE.OctahedronGeometry(1)
+        : kindGeometry(this.kindShape.get(key), lowPoly);
+      const mesh = new THREE.InstancedMesh(geometry, material, members.length);
+      mesh.frustumCulled = false;
+      mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      mesh.userData = { members };
+      members.forEach((i, slot) => { this.slotOf[i] = slot; this.meshOf[i] = mesh; });
+      this.agentMeshes.push(mesh);
+      this.scene.add(mesh);
+    }
+    this.failed = new Uint8Array(this.n);
+    this.faultAt = new Float64Array(this.n).fill(Infinity);
+    for (const f of this.d.faults) this.faultAt[f.agent] = Math.min(this.faultAt[f.agent], f.at);
+    this.hasFaults = this.d.faults.length > 0;
+    this.colorAgents();
+    this.scaleAgents();
+  }
+
+  agentColor(i) {
+    return this.failed[i] ? FAILED_COLOR : ROLE_COLORS[this.roleOf(i)] || '#444444';
+  }
+
+  colorAgents() {
+    const c = new THREE.Color();
+    for (let i = 0; i < this.n; i++) this.meshOf[i].setColorAt(this.slotOf[i], c.set(this.agentColor(i)));
+    for (const mesh of this.agentMeshes) mesh.instanceColor.needsUpdate = true;
+  }
+
+  scaleAgents() {
+    const r = this.d.agents.radius;
+    for (let i = 0; i < this.n; i++) {
+      const s = (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
+      const e = this.meshOf[i].instanceMatrix.array;
+      const o = this.slotOf[i] * 16;
+      e.fill(0, o, o + 16);
+      e[o] = s;
+      e[o + 5] = s;
+      e[o + 10] = s;
+      e[o + 15] = 1;
+    }
+    this.placeAgents();
+  }
+
+  placeAgents() {
+    const p = this.current;
+    for (let i = 0; i < this.n; i++) {
+      const e = this.meshOf[i].instanceMatrix.array;
+      const o = this.slotOf[i] * 16 + 12;
+      e[o] = p[i * 3];
+      e[o + 1] = p[i * 3 + 1];
+      e[o + 2] = p[i * 3 + 2];
+    }
+    for (const mesh of this.agentMeshes) mesh.instanceMatrix.needsUpdate = true;
+  }
+
+  buildTrails() {
+    this.trailCap = Math.max(1, Math.min(this.frames, Math.floor(TRAIL_SEGMENTS / this.n)));
+    const material = new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.75 });
+    this.trails = dynamicLines(this.n * this.trailCap * 2, material, true);
+    this.trailLayout = -1; // segments per agent the colours were written for
+    this.scene.add(this.trails);
+  }
+
+  // How many frames back a trail reaches at most (the cap), in seconds of the run: for the notes.
+  trailCapSeconds() {
+    if (this.trailCap >= this.frames) return Infinity;
+    const span = this.frameT[this.frames - 1] - this.frameT[0];
+    return (span * (this.trailCap - 1)) / (this.frames - 1);
+  }
+
+  updateTrails(frame) {
+    const n = this.n;
+    const first = Math.max(frame - this.trailCap + 1, floorIndex(this.frameT, this.time - this.trailSeconds));
+    const start = Math.min(first, frame);
+    const segments = frame - start + 1; // frame to frame, then the last frame to now
+    const pos = this.trails.geometry.attributes.position.array;
+    const p = this.position;
+    const cur = this.current;
+    let v = 0;
+    for (let i = 0; i < n; i++) {
+      for (let f = start; f < frame; f++) {
+        const a = (f * n + i) * 3;
+        const b = a + n * 3;
+        pos[v] = p[a]; pos[v + 1] = p[a + 1]; pos[v + 2] = p[a + 2];
+        pos[v + 3] = p[b]; pos[v + 4] = p[b + 1]; pos[v + 5] = p[b + 2];
+        v += 6;
+      }
+      const a = (frame * n + i) * 3;
+      pos[v] = p[a]; pos[v + 1] = p[a + 1]; pos[v + 2] = p[a + 2];
+      pos[v + 3] = cur[i * 3]; pos[v + 4] = cur[i * 3 + 1]; pos[v + 5] = cur[i * 3 + 2];
+      v += 6;
+    }
+    if (segments !== this.trailLayout || this.colorsChanged) {
+      const col = this.trails.geometry.attributes.color.array;
+      const bg = new THREE.Color(BACKGROUND);
+      const c = new THREE.Color();
+      let w = 0;
+      for (let i = 0; i < n; i++) {
+        c.set(this.agentColor(i)).lerp(bg, 0.3);
+        for (let s = 0; s < segments * 2; s++) {
+          col[w] = c.r; col[w + 1] = c.g; col[w + 2] = c.b;
+          w += 3;
+        }
+      }
+      this.trails.geometry.attributes.color.needsUpdate = true;
+      this.trailLayout = segments;
+    }
+    this.trails.geometry.attributes.position.needsUpdate = true;
+    this.trails.geometry.setDrawRange(0, n * segments * 2);
+  }
+
+  buildLinks() {
+    const links = this.d.links;
+    // Per keyframe: the undirected pairs to draw and, for each, its directed edges (sender,
+    // receiver), so a pair shows while either direction is up.
+    this.linkSets = links.edges.map((edges) => {
+      const pairs = new Map();
+      for (let k = 0; k < edges.length; k += 2) {
+        const s = edges[k];
+        const r = edges[k + 1];
+        const key = s < r ? s * this.n + r : r * this.n + s;
+        if (!pairs.has(key)) pairs.set(key, []);
+        pairs.get(key).push(s, r);
+      }
+      return [...pairs.values()];
+    });
+    let most = 0;
+    for (const set of this.linkSets) most = Math.max(most, set.length);
+    const material = new THREE.LineBasicMaterial({ color: LINK_COLOR, transparent: true, opacity: 0.45 });
+    this.links = dynamicLines(most * 2, material, false);
+    this.scene.add(this.links);
+    this.outages = this.d.outages;
+  }
+
+  directedUp(sender, receiver) {
+    if (this.failed[sender]) return false;
+    for (const o of this.outages) {
+      if (o.from === sender && o.to === receiver && this.time >= o.start && this.time < o.end) return false;
+    }
+    return true;
+  }
+
+  updateLinks(frame) {
+    const key = floorIndex(this.d.links.frame, frame);
+    this.linkKey = key;
+    const set = this.linkSets[key] || [];
+    const pos = this.links.geometry.attributes.position.array;
+    const cur = this.current;
+    const check = this.hasFaults || this.outages.length > 0;
+    let v = 0;
+    for (const dirs of set) {
+      if (check) {
+        let up = false;
+        for (let k = 0; k < dirs.length && !up; k += 2) up = this.directedUp(dirs[k], dirs[k + 1]);
+        if (!up) continue;
+      }
+      const a = dirs[0] * 3;
+      const b = dirs[1] * 3;
+      pos[v] = cur[a]; pos[v + 1] = cur[a + 1]; pos[v + 2] = cur[a + 2];
+      pos[v + 3] = cur[b]; pos[v + 4] = cur[b + 1]; pos[v + 5] = cur[b + 2];
+      v += 6;
+    }
+    this.links.geometry.attributes.position.needsUpdate = true;
+    this.links.geometry.setDrawRange(0, v / 3);
+  }
+
+  buildHulls() {
+    const a = this.d.agents;
+    const laws = this.d.laws;
+    const isContainment = (i) => laws[a.control[i]] === 'containment';
+    // For each links keyframe: the distinct leader sets that reach a containment follower through
+    // followers (what the containment metric (4) measures against; targets do not count).
+    this.hullSets = this.d.links.edges.map((edges) => {
+      const inbound = Array.from({ length: this.n }, () => []);
+      for (let k = 0; k < edges.length; k += 2) inbound[edges[k + 1]].push(edges[k]);
+      const seen = new Int32Array(this.n).fill(-1);
+      const sets = new Map();
+      for (let f = 0; f < this.n; f++) {
+        if (!isContainment(f)) continue;
+        const leaders = [];
+        const queue = [f];
+        seen[f] = f;
+        for (let h = 0; h < queue.length; h++) {
+          for (const j of inbound[queue[h]]) {
+            if (seen[j] === f) continue;
+            seen[j] = f;
+            if (this.roleOf(j) === 'target') continue;
+            if (isContainment(j)) queue.push(j);
+            else leaders.push(j);
+          }
+        }
+        if (!leaders.length) continue;
+        leaders.sort((x, y) => x - y);
+        sets.set(leaders.join(','), leaders);
+      }
+      return [...sets.values()];
+    });
+    let outline = 0;
+    let fill = 0;
+    for (const sets of this.hullSets) {
+      let o = 0;
+      let t = 0;
+      for (const s of sets) { o += s.length * 2; t += Math.max(0, s.length - 2) * 3; }
+      outline = Math.max(outline, o);
+      fill = Math.max(fill, t);
+    }
+    this.hullLines = dynamicLines(outline, new THREE.LineBasicMaterial({ color: HULL_COLOR }), false);
+    const geometry = new THREE.BufferGeometry();
+    const position = new THREE.BufferAttribute(new Float32Array(Math.max(1, fill) * 3), 3);
+    position.setUsage(THREE.DynamicDrawUsage);
+    geometry.setAttribute('position', position);
+    geometry.setDrawRange(0, 0);
+    this.hullFill = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({
+      color: HULL_COLOR, transparent: true, opacity: 0.1, side: THREE.DoubleSide, depthWrite: false,
+    }));
+    this.hullFill.frustumCulled = false;
+    this.scene.add(this.hullLines, this.hullFill);
+    this.hullX = new Float64Array(this.n);
+    this.hullY = new Float64Array(this.n);
+  }
+
+  updateHulls() {
+    const sets = this.hullSets[this.linkKey] || [];
+    const cur = this.current;
+    const xs = this.hullX;
+    const ys = this.hullY;
+    const line = this.hullLines.geometry.attributes.position.array;
+    const fill = this.hullFill.geometry.attributes.position.array;
+    let v = 0;
+    let w = 0;
+    const put = (arr, at, i) => { arr[at] = cur[i * 3]; arr[at + 1] = cur[i * 3 + 1]; arr[at + 2] = cur[i * 3 + 2]; };
+    for (const leaders of sets) {
+      const live = this.hasFaults ? leaders.filter((i) => !this.failed[i]) : leaders;
+      for (const i of live) { xs[i] = cur[i * 3]; ys[i] = cur[i * 3 + 1]; }
+      const h = hull2d(live, xs, ys);
+      if (h.length < 2) continue;
+      const closed = h.length > 2 ? h.length : 1;
+      for (let k = 0; k < closed; k++) {
+        put(line, v, h[k]);
+        put(line, v + 3, h[(k + 1) % h.length]);
+        v += 6;
+      }
+      for (let k = 1; k + 1 < h.length; k++) {
+        put(fill, w, h[0]);
+        put(fill, w + 3, h[k]);
+        put(fill, w + 6, h[k + 1]);
+        w += 9;
+      }
+    }
+    this.hullLines.geometry.attributes.position.needsUpdate = true;
+    this.hullLines.geometry.setDrawRange(0, v / 3);
+    this.hullFill.geometry.attributes.position.needsUpdate = true;
+    this.hullFill.geometry.setDrawRange(0, w / 3);
+  }
+
+  buildGoals() {
+    const verts = [];
+    const ring = (cx, cy, cz, r, segments = 48) => {
+      for (let k = 0; k < segments; k++) {
+        const a0 = (2 * Math.PI * k) / segments;
+        const a1 = (2 * Math.PI * (k + 1)) / segments;
+        verts.push(cx + r * Math.cos(a0), cy + r * Math.sin(a0), cz, cx + r * Math.cos(a1), cy + r * Math.sin(a1), cz);
+      }
+    };
+    for (const g of this.d.goals) {
+      const [x, y, z] = g.position;
+      const r = Math.max(g.tolerance, this.medianRadius);
+      ring(x, y, z, r);
+      verts.push(x - r, y, z, x + r, y, z, x, y - r, z, x, y + r, z);
+    }
+    this.goals = new THREE.Group();
+    if (verts.length) {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(verts, 3));
+      this.goals.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: '#9467bd' })));
+    }
+    const m = this.d.mission;
+    if (m) {
+      const zone = [];
+      verts.length = 0;
+      ring(m.safe_zone[0], m.safe_zone[1], this.groundZ + 0.01, m.safe_radius, 96);
+      zone.push(...verts);
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(zone, 3));
+      this.goals.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: '#2ca02c' })));
+      const [x0, y0] = m.area.min;
+      const [x1, y1] = m.area.max;
+      const z = this.groundZ + 0.01;
+      const rect = new THREE.BufferGeometry().setFromPoints(
+        [[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]].map(([x, y]) => new THREE.Vector3(x, y, z)));
+      const area = new THREE.Line(rect, new THREE.LineDashedMaterial({
+        color: '#7f7f7f', dashSize: this.gridStep / 2, gapSize: this.gridStep / 3,
+      }));
+      area.computeLineDistances();
+      this.goals.add(area);
+    }
+    this.scene.add(this.goals);
+  }
+
+  // Moves everything to time t: positions interpolated linearly between the two frames around t
+  // (exactly a frame's values at its own time).
+  setTime(t) {
+    const T = this.frameT;
+    t = Math.min(Math.max(t, T[0]), T[this.frames - 1]);
+    this.time = t;
+    const f = floorIndex(T, t);
+    this.frame = f;
+    const n3 = this.n * 3;
+    const p = this.position;
+    const cur = this.current;
+    const a = f * n3;
+    if (f + 1 < this.frames && t > T[f]) {
+      const alpha = (t - T[f]) / (T[f + 1] - T[f]);
+      const b = a + n3;
+      for (let k = 0; k < n3; k++) cur[k] = p[a + k] + alpha * (p[b + k] - p[a + k]);
+    } else {
+      cur.set(p.subarray(a, a + n3));
+    }
+    if (this.obstacleCenter) {
+      const o3 = this.d.obstacles.length * 3;
+      const c = this.obstacleCenter;
+      const oa = f * o3;
+      if (f + 1 < this.frames && t > T[f]) {
+        const alpha = (t - T[f]) / (T[f + 1] - T[f]);
+        for (let k = 0; k < o3; k++) this.currentObstacle[k] = c[oa + k] + alpha * (c[oa + o3 + k] - c[oa + k]);
+      } else {
+        this.currentObstacle.set(c.subarray(oa, oa + o3));
+      }
+      this.placeObstacles();
+    }
+    this.colorsChanged = false;
+    if (this.hasFaults) {
+      for (const fault of this.d.faults) {
+        const failed = t >= this.faultAt[fault.agent] ? 1 : 0;
+        if (failed !== this.failed[fault.agent]) { this.failed[fault.agent] = failed; this.colorsChanged = true; }
+      }
+      if (this.colorsChanged) this.colorAgents();
+    }
+    this.placeAgents();
+    this.trails.visible = this.show.trails;
+    if (this.show.trails) this.updateTrails(f);
+    this.links.visible = this.show.links;
+    this.linkKey = floorIndex(this.d.links.frame, f);
+    if (this.show.links) this.updateLinks(f);
+    this.hullLines.visible = this.hullFill.visible = this.show.hull;
+    if (this.show.hull) this.updateHulls();
+    for (const mesh of this.obstacleMeshes) mesh.visible = this.show.obstacles;
+    this.goals.visible = this.show.goals;
+    this.dirty = true;
+  }
+
+  setSizeScale(s) {
+    this.sizeScale = s;
+    this.scaleAgents();
+    this.dirty = true;
+  }
+
+  view(which) {
+    const c = this.center;
+    const s = this.size;
+    const dir = which === 'top' ? new THREE.Vector3(0, -0.001, 1)
+      : which === 'side' ? new THREE.Vector3(0, -1, 0.08) : new THREE.Vector3(-0.25, -0.85, 0.75);
+    this.camera.position.copy(c).addScaledVector(dir.normalize(), s * 1.05);
+    this.controls.target.copy(c);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  resize() {
+    const canvas = this.renderer.domElement;
+    const w = Math.max(1, canvas.clientWidth);
+    const h = Math.max(1, canvas.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.dirty = true;
+  }
+
+  render() {
+    this.renderer.render(this.scene, this.camera);
+    this.dirty = false;
+  }
+
+  // The agent under the canvas point (x, y) in CSS pixels, or -1.
+  pick(x, y) {
+    const canvas = this.renderer.domElement;
+    const ndc = new THREE.Vector2((x / canvas.clientWidth) * 2 - 1, -(y / canvas.clientHeight) * 2 + 1);
+    this.raycaster.setFromCamera(ndc, this.camera);
+    for (const mesh of this.agentMeshes) mesh.boundingSphere = null; // instances moved
+    const hit = this.raycaster.intersectObjects(this.agentMeshes, false)[0];
+    return hit && hit.instanceId !== undefined ? hit.object.userData.members[hit.instanceId] : -1;
+  }
+}

@@ -1,0 +1,231 @@
+// Browser test of replay.html (ctest: replay.browser). Runs cohort on showcase.yaml, opens the
+// run's replay.html from disk in Debian's headless Chromium driven by playwright-core (which never
+// downloads a browser of its own), and checks: the scene comes up with no console error and no
+// request but the file itself; the positions shown are trajectory.csv's at the slider's time
+// (decimated as docs/replay.md says); stepping the slider moves the scene; the canvas is not blank.
+//
+//   COHORT=build/bin/cohort COHORT_TEST_OUT=/tmp/x node --test web/replay/test/
+// Optional: CHROMIUM (default /usr/bin/chromium).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const cohort = process.env.COHORT;
+const work = process.env.COHORT_TEST_OUT || fs.mkdtempSync(path.join(os.tmpdir(), 'cohort-replay-'));
+const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
+// Software WebGL (SwiftShader through ANGLE): there is no GPU here, and Chromium only falls back to
+// it when told that it may.
+export const CHROMIUM_ARGS = [
+  '--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run',
+  '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+];
+const SAMPLES = 1000; // output.replay_samples for the run: forces a frame stride > 1
+
+let browser; // persistent context
+let userDataDir;
+let page;
+let run; // { dir, url, trajectory: Map t-text -> rows, times: [t-text...] }
+const consoleErrors = [];
+const requests = [];
+
+function parseTrajectory(file) {
+  const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
+  assert.equal(lines[0], 't,id,role,kind,x,y,z,vx,vy,vz');
+  const groups = new Map();
+  for (const line of lines.slice(1)) {
+    const cells = line.split(',');
+    if (!groups.has(cells[0])) groups.set(cells[0], []);
+    groups.get(cells[0]).push({ id: cells[1], role: cells[2], kind: cells[3], p: cells.slice(4, 7).map(Number) });
+  }
+  return groups;
+}
+
+before(async () => {
+  assert.ok(cohort, 'set COHORT to the cohort binary');
+  fs.rmSync(work, { recursive: true, force: true });
+  fs.mkdirSync(work, { recursive: true });
+  const dir = path.join(work, 'showcase');
+  const r = spawnSync(cohort, ['run', path.join(here, 'showcase.yaml'), '--out', dir, '--quiet',
+    '--set', `output.replay_samples=${SAMPLES}`], { encoding: 'utf8' });
+  assert.equal(r.status, 0, `cohort run failed: ${r.stderr}`);
+  const trajectory = parseTrajectory(path.join(dir, 'trajectory.csv'));
+  run = { dir, url: pathToFileURL(path.join(dir, 'replay.html')).href, trajectory, times: [...trajectory.keys()] };
+
+  userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'cohort-chromium-'));
+  browser = await chromium.launchPersistentContext(userDataDir, {
+    executablePath, headless: true, args: CHROMIUM_ARGS, viewport: { width: 1280, height: 800 },
+  });
+  // Anything but the page itself is refused (and counted by the request listener below).
+  await browser.route('**/*', (route) => (route.request().url() === run.url ? route.continue() : route.abort()));
+  page = browser.pages()[0] ?? await browser.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
+  page.on('request', (req) => { if (req.url() !== run.url) requests.push(req.url()); });
+  const started = Date.now();
+  await page.goto(run.url);
+  await page.waitForFunction(() => window.__replayReady === true, null, { timeout: 60000 });
+  run.loadMs = Date.now() - started;
+});
+
+after(async () => {
+  await browser?.close();
+  if (userDataDir) fs.rmSync(userDataDir, { recursive: true, force: true });
+});
+
+// What the page shows now: its time, frame, positions and slider value.
+const state = () => page.evaluate(() => ({
+  time: window.__replay.time,
+  frame: window.__replay.frame,
+  positions: Array.from(window.__replay.positions()),
+  slider: Number(document.getElementById('slider').value),
+}));
+
+// Pixels of the WebGL canvas, read in the same task as a render (no preserveDrawingBuffer needed),
+// against a blank canvas of the same size: how many differ, and how many distinct colours.
+const pixels = () => page.evaluate(() => {
+  const r = window.__replay;
+  r.render();
+  const src = r.canvas;
+  const copy = document.createElement('canvas');
+  copy.width = src.width;
+  copy.height = src.height;
+  const ctx = copy.getContext('2d');
+  ctx.drawImage(src, 0, 0);
+  const drawn = ctx.getImageData(0, 0, copy.width, copy.height).data;
+  const blank = document.createElement('canvas').getContext('2d').createImageData(copy.width, copy.height).data;
+  let differ = 0;
+  let notBackground = 0; // the scene's background is #f4f5f7
+  const colours = new Set();
+  let sum = 0;
+  for (let i = 0; i < drawn.length; i += 4) {
+    if (drawn[i] !== blank[i] || drawn[i + 1] !== blank[i + 1] || drawn[i + 2] !== blank[i + 2] || drawn[i + 3] !== blank[i + 3]) differ++;
+    if (Math.abs(drawn[i] - 244) + Math.abs(drawn[i + 1] - 245) + Math.abs(drawn[i + 2] - 247) > 6) notBackground++;
+    colours.add((drawn[i] << 16) | (drawn[i + 1] << 8) | drawn[i + 2]);
+    sum = (sum * 31 + drawn[i] + drawn[i + 1] * 7 + drawn[i + 2] * 13) % 1000000007;
+  }
+  return { total: drawn.length / 4, differ, notBackground, colours: colours.size, hash: sum };
+});
+
+// The page's positions must be trajectory.csv's rows at time `t` as float32 (the replay keeps
+// positions as float32; docs/replay.md).
+function assertPositionsAt(t, positions, ids) {
+  const rows = run.trajectory.get(String(t));
+  assert.ok(rows, `trajectory.csv has rows at t = ${t}`);
+  assert.equal(rows.length * 3, positions.length);
+  rows.forEach((row, i) => {
+    assert.equal(row.id, ids[i]);
+    for (let c = 0; c < 3; c++) {
+      assert.equal(positions[i * 3 + c], Math.fround(row.p[c]), `${row.id} coordinate ${c} at t = ${t}`);
+    }
+  });
+}
+
+test('the page loads with no console error and no network request', async () => {
+  assert.deepEqual(consoleErrors, []);
+  assert.deepEqual(requests, []);
+  assert.match(await page.title(), /^replay_showcase/);
+  console.log(`# replay.html ${fs.statSync(path.join(run.dir, 'replay.html')).size} bytes, ready in ${run.loadMs} ms`);
+});
+
+test('the data decimates trajectory.csv as documented', async () => {
+  const d = await page.evaluate(() => {
+    const x = window.__replay.data;
+    return { t: x.frames.t, stride: x.frames.stride, rows: x.frames.trajectory_frames, n: x.agents.count, ids: x.agents.id };
+  });
+  const expected = Math.ceil((run.times.length * d.n) / SAMPLES);
+  assert.ok(expected > 1, 'the test run is decimated');
+  assert.equal(d.stride, expected);
+  assert.equal(d.rows, run.times.length);
+  const kept = run.times.filter((_, k) => k % d.stride === 0 || k === run.times.length - 1).map(Number);
+  assert.deepEqual(d.t, kept);
+});
+
+test('the first frame shows the first trajectory rows', async () => {
+  const s = await state();
+  const ids = await page.evaluate(() => window.__replay.data.agents.id);
+  assert.equal(s.frame, 0);
+  assert.equal(s.time, Number(run.times[0]));
+  assertPositionsAt(run.times[0], s.positions, ids);
+});
+
+test('stepping the slider moves the scene to that frame', async () => {
+  const ids = await page.evaluate(() => window.__replay.data.agents.id);
+  const frameT = await page.evaluate(() => window.__replay.data.frames.t);
+  const before = await pixels();
+  const start = await state();
+  await page.focus('#slider');
+  for (let k = 0; k < 20; k++) await page.keyboard.press('ArrowRight');
+  const s = await state();
+  assert.equal(s.slider, 20);
+  assert.equal(s.frame, 20);
+  assert.equal(s.time, frameT[20]);
+  assertPositionsAt(String(frameT[20]), s.positions, ids);
+  assert.notDeepEqual(s.positions, start.positions);
+  const afterStep = await pixels();
+  assert.notEqual(afterStep.hash, before.hash, 'the picture changed with the slider');
+  await page.keyboard.press('End');
+  const end = await state();
+  assert.equal(end.frame, frameT.length - 1);
+  assert.equal(end.time, frameT[frameT.length - 1]);
+  assertPositionsAt(String(end.time), end.positions, ids);
+});
+
+test('moving obstacles move, the failed agent greys, links and hulls are drawn', async () => {
+  const at = async (t) => page.evaluate((t) => {
+    window.__replay.setTime(t);
+    return { obstacles: Array.from(window.__replay.obstacleCenters()), links: window.__replay.linkCount(), hulls: window.__replay.hullCount() };
+  }, t);
+  const a = await at(1);
+  const b = await at(5);
+  // drone_cage (obstacle 1) moves at [0.5, 0, 0] m/s from [-4, 6, 1]; the others stand still.
+  assert.ok(Math.abs(a.obstacles[3] - (-4 + 0.5 * 1)) < 1e-5);
+  assert.ok(Math.abs(b.obstacles[3] - (-4 + 0.5 * 5)) < 1e-5);
+  assert.deepEqual(a.obstacles.slice(0, 3), b.obstacles.slice(0, 3));
+  assert.ok(a.links > 0);
+  assert.equal(a.hulls, 1);
+  const failed = await page.evaluate(() => {
+    const r = window.__replay;
+    r.setTime(7);
+    return Array.from(document.querySelectorAll('#legend .key')).map((e) => e.textContent);
+  });
+  assert.ok(failed.includes('failed'));
+  const charts = await page.evaluate(() => window.__replay.charts());
+  assert.deepEqual(charts[0], ['formation_error', 'containment_error']);
+  assert.deepEqual(charts[1], ['min_obstacle_margin', 'min_agent_margin']);
+});
+
+test('the data survives a description that closes <script>', async () => {
+  const d = await page.evaluate(() => window.__replay.data.scenario.description);
+  assert.ok(d.includes('</script><!-- & more'));
+  const html = fs.readFileSync(path.join(run.dir, 'replay.html'), 'utf8');
+  const open = html.indexOf('<script id="cohort-replay-data"');
+  const start = html.indexOf('>', open) + 1;
+  const text = html.slice(start, html.indexOf('</script>', start));
+  assert.ok(!text.includes('<'), 'no < inside the data element');
+  assert.equal(JSON.parse(text).scenario.description, d);
+});
+
+test('play advances the time', async () => {
+  await page.evaluate(() => window.__replay.setTime(0));
+  await page.click('#play');
+  await page.waitForFunction(() => window.__replay.time > 0.2, null, { timeout: 20000 });
+  await page.click('#play');
+  assert.equal(await page.evaluate(() => window.__replay.playing), false);
+});
+
+test('the canvas is not blank', async () => {
+  const p = await pixels();
+  assert.ok(p.differ > p.total * 0.5, `${p.differ} of ${p.total} pixels differ from a blank canvas`);
+  assert.ok(p.notBackground > p.total * 0.01, `${p.notBackground} of ${p.total} pixels show something`);
+  assert.ok(p.colours > 50, `${p.colours} distinct colours`);
+  await page.screenshot({ path: path.join(work, 'replay.png') });
+  assert.deepEqual(consoleErrors, []);
+  assert.deepEqual(requests, []);
+});
