@@ -117,6 +117,8 @@ export class Charts {
       ctx.stroke();
     }
     ctx.font = `${10 * (window.devicePixelRatio || 1)}px sans-serif`;
+    ctx.textAlign = 'left'; // uPlot leaves its axes' alignment on the context
+    ctx.textBaseline = 'alphabetic';
     ctx.fillStyle = '#555';
     ctx.strokeStyle = '#999';
     ctx.setLineDash([2, 3]);

@@ -41,14 +41,14 @@ function legend(data, scene) {
     if (!roles.has(role)) continue;
     box.append(element('span', { className: 'key' },
       element('span', { className: 'swatch', style: `background:${ROLE_COLORS[role]}` }),
-      role === 'target' ? 'virtual target (octahedron)' : role));
+      role === 'target' ? `virtual target (${scene.shapeName('target')})` : role));
   }
   if (data.faults.length) {
     box.append(element('span', { className: 'key' }, element('span', { className: 'swatch', style: 'background:#9a9a9a' }), 'failed'));
   }
-  for (const [kind, shape] of scene.kindShape) {
+  for (const kind of scene.kindShape.keys()) {
     const name = data.kinds[kind] || 'no kind';
-    box.append(element('span', { className: 'key' }, `${shape}: ${name}`));
+    box.append(element('span', { className: 'key' }, `${scene.shapeName(kind)}: ${name}`));
   }
   box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#6b7a8f' }), 'link'));
   box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#1f77b4' }), 'leaders\u2019 hull'));
@@ -87,7 +87,8 @@ function main() {
   })));
   // Tiny bodies in a large field are sub-pixel: start larger than true size there.
   const fieldPerBody = scene.size / (scene.medianRadius || 0.2);
-  const sizeDefault = SIZES.reduce((best, [, v]) => (fieldPerBody / v >= 400 ? v : best), 1);
+  // (Sprites are never drawn smaller than a few pixels anyway.)
+  const sizeDefault = scene.sprites ? 1 : SIZES.reduce((best, [, v]) => (fieldPerBody / v >= 400 ? v : best), 1);
   scene.setSizeScale(sizeDefault);
   toggles.append(element('label', {}, 'bodies ', select(SIZES, sizeDefault, (v) => scene.setSizeScale(v))));
 
@@ -205,6 +206,7 @@ function main() {
     charts: () => charts.plots.map((p) => p.columns),
     render: () => scene.render(),
     canvas,
+    scene, // the ReplayScene, for the console
     timing: { decodeMs, buildMs: 0, readyMs: 0 },
   };
   scene.render();

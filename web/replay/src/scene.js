@@ -15,18 +15,58 @@ const OBSTACLE_COLOR = '#8d939b';
 
 // Largest number of trail segments drawn (all agents together): long runs of many agents get
 // shorter trails, never a slower page.
-export const TRAIL_SEGMENTS = 150000;
+export const TRAIL_SEGMENTS = 100000;
 
 // Body shapes by kind, in the order kinds first appear among the agents; targets are octahedra.
 export const KIND_SHAPES = ['sphere', 'cube', 'cone', 'cylinder', 'tetrahedron', 'dodecahedron'];
+// Above this many agents the bodies are point sprites of the body's size, one flat shape per kind
+// (the same order), instead of instanced meshes: one vertex per agent instead of dozens, which
+// is what keeps software WebGL playing (docs/replay.md has the numbers).
+export const SPRITES_ABOVE = 2000;
+export const SPRITE_SHAPES = ['disc', 'square', 'triangle', 'ring', 'inverted triangle', 'hexagon'];
+const SPRITE_TARGET = 6; // diamond
+
+const SPRITE_VERTEX = `
+attribute vec3 bodyColor;
+attribute float bodySize;
+attribute float bodyShape;
+uniform float pixelsPerMetre;
+varying vec3 vColor;
+varying float vShape;
+void main() {
+  vec4 mv = modelViewMatrix * vec4(position, 1.0);
+  gl_Position = projectionMatrix * mv;
+  gl_PointSize = max(4.0, bodySize * pixelsPerMetre / -mv.z);
+  vColor = bodyColor;
+  vShape = bodyShape;
+}`;
+const SPRITE_FRAGMENT = `
+varying vec3 vColor;
+varying float vShape;
+void main() {
+  vec2 p = gl_PointCoord * 2.0 - 1.0;
+  p.y = -p.y;
+  int s = int(vShape + 0.5);
+  float r = length(p);
+  bool inside;
+  if (s == 0) inside = r <= 1.0;
+  else if (s == 1) inside = max(abs(p.x), abs(p.y)) <= 0.85;
+  else if (s == 2) inside = p.y >= -0.75 && p.y <= 0.95 - 1.9 * abs(p.x);
+  else if (s == 3) inside = r <= 1.0 && r >= 0.55;
+  else if (s == 4) inside = -p.y >= -0.75 && -p.y <= 0.95 - 1.9 * abs(p.x);
+  else if (s == 5) inside = max(abs(p.x) * 0.866 + abs(p.y) * 0.5, abs(p.y)) <= 0.9;
+  else inside = abs(p.x) + abs(p.y) <= 1.0;
+  if (!inside) discard;
+  gl_FragColor = vec4(vColor * (1.0 - 0.25 * r * r), 1.0);
+}`;
 function kindGeometry(shape, lowPoly) {
   switch (shape) {
     case 'cube': return new THREE.BoxGeometry(1.5, 1.5, 1.5);
-    case 'cone': return new THREE.ConeGeometry(1, 2, lowPoly ? 8 : 18).rotateX(Math.PI / 2);
-    case 'cylinder': return new THREE.CylinderGeometry(1, 1, 1.4, lowPoly ? 8 : 18).rotateX(Math.PI / 2);
+    case 'cone': return new THREE.ConeGeometry(1, 2, lowPoly ? 6 : 18).rotateX(Math.PI / 2);
+    case 'cylinder': return new THREE.CylinderGeometry(1, 1, 1.4, lowPoly ? 6 : 18).rotateX(Math.PI / 2);
     case 'tetrahedron': return new THREE.TetrahedronGeometry(1.4);
     case 'dodecahedron': return new THREE.DodecahedronGeometry(1.1);
-    default: return lowPoly ? new THREE.IcosahedronGeometry(1, 1) : new THREE.SphereGeometry(1, 20, 14);
+    default: return lowPoly ? new THREE.OctahedronGeometry(1, 0) : new THREE.SphereGeometry(1, 20, 14);
   }
 }
 
@@ -89,7 +129,7 @@ export class ReplayScene {
     this.trailSeconds = Infinity;
     this.sizeScale = 1;
 
-    const lowPoly = this.n > 2000;
+    const lowPoly = this.n > 2000; // many agents: fewer facets each
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: this.n <= 5000 });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     this.scene = new THREE.Scene();
@@ -170,9 +210,10 @@ export class ReplayScene {
     obstacles.forEach((o, k) => this.currentObstacle.set(o.center, k * 3));
     const material = new THREE.MeshStandardMaterial({ color: OBSTACLE_COLOR, roughness: 0.85 });
     const top = this.agentZ[1] + Math.max(1.0, 5 * this.medianRadius);
+    const fine = obstacles.length <= 200; // many obstacles: fewer facets each
     const geometries = {
-      sphere: new THREE.SphereGeometry(1, 28, 18),
-      cylinder: new THREE.CylinderGeometry(1, 1, 1, 32).rotateX(Math.PI / 2),
+      sphere: fine ? new THREE.SphereGeometry(1, 28, 18) : new THREE.SphereGeometry(1, 12, 8),
+      cylinder: new THREE.CylinderGeometry(1, 1, 1, fine ? 32 : 12).rotateX(Math.PI / 2),
       box: new THREE.BoxGeometry(1, 1, 1),
     };
     this.obstacleMeshes = [];
@@ -228,6 +269,49 @@ export class ReplayScene {
       if (!this.kindShape.has(k)) this.kindShape.set(k, KIND_SHAPES[this.kindShape.size % KIND_SHAPES.length]);
     }
     this.targetSize = Math.max(0.12, 0.8 * this.medianRadius);
+    this.failed = new Uint8Array(this.n);
+    this.faultAt = new Float64Array(this.n).fill(Infinity);
+    for (const f of this.d.faults) this.faultAt[f.agent] = Math.min(this.faultAt[f.agent], f.at);
+    this.hasFaults = this.d.faults.length > 0;
+    this.sprites = this.n > SPRITES_ABOVE;
+    if (this.sprites) this.buildSprites();
+    else this.buildMeshes(lowPoly);
+    this.colorAgents();
+    this.scaleAgents();
+  }
+
+  // What a kind (or 'target') looks like, for the legend.
+  shapeName(kind) {
+    if (kind === 'target') return this.sprites ? 'diamond' : 'octahedron';
+    const shape = this.kindShape.get(kind);
+    return this.sprites ? SPRITE_SHAPES[KIND_SHAPES.indexOf(shape)] : shape;
+  }
+
+  buildSprites() {
+    const n = this.n;
+    const geometry = new THREE.BufferGeometry();
+    this.spritePosition = new THREE.BufferAttribute(this.current, 3).setUsage(THREE.DynamicDrawUsage);
+    this.spriteColor = new THREE.BufferAttribute(new Float32Array(n * 3), 3);
+    this.spriteSize = new THREE.BufferAttribute(new Float32Array(n), 1);
+    const shape = new Float32Array(n);
+    for (let i = 0; i < n; i++) {
+      shape[i] = this.roleOf(i) === 'target' ? SPRITE_TARGET : KIND_SHAPES.indexOf(this.kindShape.get(this.d.agents.kind[i]));
+    }
+    geometry.setAttribute('position', this.spritePosition);
+    geometry.setAttribute('bodyColor', this.spriteColor);
+    geometry.setAttribute('bodySize', this.spriteSize);
+    geometry.setAttribute('bodyShape', new THREE.BufferAttribute(shape, 1));
+    this.spriteMaterial = new THREE.ShaderMaterial({
+      uniforms: { pixelsPerMetre: { value: 1 } }, vertexShader: SPRITE_VERTEX, fragmentShader: SPRITE_FRAGMENT,
+    });
+    const points = new THREE.Points(geometry, this.spriteMaterial);
+    points.frustumCulled = false;
+    this.agentMeshes = [points];
+    this.scene.add(points);
+  }
+
+  buildMeshes(lowPoly) {
+    const a = this.d.agents;
     const groups = new Map(); // 'target' or kind index -> agent indices
     for (let i = 0; i < this.n; i++) {
       const key = this.roleOf(i) === 'target' ? 'target' : a.kind[i];
@@ -249,12 +333,6 @@ export class ReplayScene {
       this.agentMeshes.push(mesh);
       this.scene.add(mesh);
     }
-    this.failed = new Uint8Array(this.n);
-    this.faultAt = new Float64Array(this.n).fill(Infinity);
-    for (const f of this.d.faults) this.faultAt[f.agent] = Math.min(this.faultAt[f.agent], f.at);
-    this.hasFaults = this.d.faults.length > 0;
-    this.colorAgents();
-    this.scaleAgents();
   }
 
   agentColor(i) {
@@ -263,12 +341,28 @@ export class ReplayScene {
 
   colorAgents() {
     const c = new THREE.Color();
+    if (this.sprites) {
+      const col = this.spriteColor.array;
+      for (let i = 0; i < this.n; i++) {
+        c.set(this.agentColor(i));
+        col[i * 3] = c.r; col[i * 3 + 1] = c.g; col[i * 3 + 2] = c.b;
+      }
+      this.spriteColor.needsUpdate = true;
+      return;
+    }
     for (let i = 0; i < this.n; i++) this.meshOf[i].setColorAt(this.slotOf[i], c.set(this.agentColor(i)));
     for (const mesh of this.agentMeshes) mesh.instanceColor.needsUpdate = true;
   }
 
   scaleAgents() {
     const r = this.d.agents.radius;
+    if (this.sprites) {
+      const size = this.spriteSize.array;
+      for (let i = 0; i < this.n; i++) size[i] = 2 * (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
+      this.spriteSize.needsUpdate = true;
+      this.placeAgents();
+      return;
+    }
     for (let i = 0; i < this.n; i++) {
       const s = (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
       const e = this.meshOf[i].instanceMatrix.array;
@@ -283,6 +377,10 @@ export class ReplayScene {
   }
 
   placeAgents() {
+    if (this.sprites) {
+      this.spritePosition.needsUpdate = true; // it is this.current itself
+      return;
+    }
     const p = this.current;
     for (let i = 0; i < this.n; i++) {
       const e = this.meshOf[i].instanceMatrix.array;
@@ -618,6 +716,10 @@ export class ReplayScene {
   }
 
   render() {
+    if (this.sprites) {
+      const h = this.renderer.getDrawingBufferSize(new THREE.Vector2()).y;
+      this.spriteMaterial.uniforms.pixelsPerMetre.value = h / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+    }
     this.renderer.render(this.scene, this.camera);
     this.dirty = false;
   }
@@ -627,6 +729,13 @@ export class ReplayScene {
     const canvas = this.renderer.domElement;
     const ndc = new THREE.Vector2((x / canvas.clientWidth) * 2 - 1, -(y / canvas.clientHeight) * 2 + 1);
     this.raycaster.setFromCamera(ndc, this.camera);
+    if (this.sprites) {
+      const points = this.agentMeshes[0];
+      points.geometry.boundingSphere = null; // the agents moved
+      this.raycaster.params.Points.threshold = Math.max(this.medianRadius * this.sizeScale, this.size / 2000);
+      const hit = this.raycaster.intersectObject(points, false)[0];
+      return hit ? hit.index : -1;
+    }
     for (const mesh of this.agentMeshes) mesh.boundingSphere = null; // instances moved
     const hit = this.raycaster.intersectObjects(this.agentMeshes, false)[0];
     return hit && hit.instanceId !== undefined ? hit.object.userData.members[hit.instanceId] : -1;

@@ -14,18 +14,12 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS } from './args.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const cohort = process.env.COHORT;
 const work = process.env.COHORT_TEST_OUT || fs.mkdtempSync(path.join(os.tmpdir(), 'cohort-replay-'));
 const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
-// Software WebGL (SwiftShader through ANGLE): there is no GPU here, and Chromium only falls back to
-// it when told that it may.
-export const CHROMIUM_ARGS = [
-  '--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--no-first-run',
-  '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-];
 const SAMPLES = 1000; // output.replay_samples for the run: forces a frame stride > 1
 
 let browser; // persistent context
@@ -49,6 +43,7 @@ function parseTrajectory(file) {
 
 before(async () => {
   assert.ok(cohort, 'set COHORT to the cohort binary');
+  assert.ok(fs.existsSync(executablePath), `no Chromium at ${executablePath}: scripts/bootstrap.sh installs it`);
   fs.rmSync(work, { recursive: true, force: true });
   fs.mkdirSync(work, { recursive: true });
   const dir = path.join(work, 'showcase');
@@ -218,6 +213,42 @@ test('play advances the time', async () => {
   await page.waitForFunction(() => window.__replay.time > 0.2, null, { timeout: 20000 });
   await page.click('#play');
   assert.equal(await page.evaluate(() => window.__replay.playing), false);
+});
+
+test('a run of more than 2000 agents draws sprites and keeps its data', async () => {
+  const dir = path.join(work, 'large');
+  const r = spawnSync(cohort, ['run', 'scale_swarms', '--out', dir, '--quiet', '--set', 'generate.swarms=250',
+    '--set', 'duration=4', '--set', 'output.trajectory_every=4'], { encoding: 'utf8' });
+  assert.equal(r.status, 0, `cohort run failed: ${r.stderr}`);
+  const url = pathToFileURL(path.join(dir, 'replay.html')).href;
+  const trajectory = parseTrajectory(path.join(dir, 'trajectory.csv'));
+  const large = await browser.newPage();
+  const errors = [];
+  const others = [];
+  large.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  large.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  large.on('request', (req) => { if (req.url() !== url) others.push(req.url()); });
+  await browser.unroute('**/*');
+  await browser.route('**/*', (route) => ([run.url, url].includes(route.request().url()) ? route.continue() : route.abort()));
+  await large.goto(url);
+  await large.waitForFunction(() => window.__replayReady === true, null, { timeout: 60000 });
+  const s = await large.evaluate(() => {
+    const x = window.__replay;
+    x.setTime(x.data.frames.t[5]);
+    return { sprites: x.scene.sprites, n: x.data.agents.count, t: x.time, ids: x.data.agents.id, positions: Array.from(x.positions()) };
+  });
+  assert.equal(s.sprites, true);
+  assert.equal(s.n, 2500);
+  const rows = trajectory.get(String(s.t));
+  rows.forEach((row, i) => {
+    assert.equal(row.id, s.ids[i]);
+    for (let c = 0; c < 3; c++) assert.equal(s.positions[i * 3 + c], Math.fround(row.p[c]));
+  });
+  const legend = await large.evaluate(() => document.getElementById('legend').textContent);
+  assert.match(legend, /disc: ugv/);
+  assert.deepEqual(errors, []);
+  assert.deepEqual(others, []);
+  await large.close();
 });
 
 test('the canvas is not blank', async () => {
