@@ -6,7 +6,7 @@ import { ReplayScene, ROLE_COLORS, TRAIL_SEGMENTS } from './scene.js';
 import { Charts } from './charts.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 4, 8, 16, 32, 64];
-const TRAILS = [['off', 0], ['2 s', 2], ['5 s', 5], ['10 s', 10], ['30 s', 30], ['all', Infinity]];
+const TRAILS = [['2 s', 2], ['5 s', 5], ['10 s', 10], ['30 s', 30], ['all', Infinity]];
 const SIZES = [['true size', 1], ['×2', 2], ['×5', 5], ['×10', 10], ['×25', 25]];
 
 const $ = (id) => document.getElementById(id);
@@ -81,7 +81,6 @@ function main() {
   const trailDefault = scene.trailCap >= scene.frames ? Infinity : 10;
   scene.trailSeconds = trailDefault;
   toggles.append(element('label', {}, 'trail ', select(TRAILS, trailDefault, (v) => {
-    scene.show.trails = v > 0;
     scene.trailSeconds = v;
     scene.setTime(scene.time);
   })));
@@ -113,7 +112,6 @@ function main() {
     scene.setTime(t);
     if (!fromSlider) slider.value = String(scene.frame);
     clock.value = `t = ${scene.time.toFixed(2)} s / ${fmt(tEnd, 4)} s`;
-    clock.textContent = clock.value;
     charts.setTime(scene.time);
   }
   slider.addEventListener('input', () => { setPlaying(false); setTime(T[Number(slider.value)], true); });
@@ -122,7 +120,9 @@ function main() {
     setPlaying(!state.playing);
   });
   document.addEventListener('keydown', (e) => {
-    if (e.target instanceof HTMLSelectElement || e.target === slider) return;
+    // Controls keep their own keys (space presses a focused button, arrows move the slider).
+    const t = e.target;
+    if (t instanceof HTMLSelectElement || t instanceof HTMLInputElement || t instanceof HTMLButtonElement) return;
     if (e.key === ' ') { e.preventDefault(); play.click(); }
     if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
       setPlaying(false);

@@ -4,7 +4,7 @@
 // request but the file itself; the positions shown are trajectory.csv's at the slider's time
 // (decimated as docs/replay.md says); stepping the slider moves the scene; the canvas is not blank.
 //
-//   COHORT=build/bin/cohort COHORT_TEST_OUT=/tmp/x node --test web/replay/test/
+//   COHORT=build/bin/cohort COHORT_TEST_OUT=/tmp/x node --test web/replay/test/replay.test.mjs
 // Optional: CHROMIUM (default /usr/bin/chromium).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
