@@ -145,8 +145,10 @@ function main() {
   if (data.links.stride > 1) notes.push(`Links sampled every ${data.links.stride} frames.`);
   if (data.metrics.stride > 1) notes.push(`Curves: every ${data.metrics.stride}th row of metrics.csv.`);
   const sum = data.summary;
-  notes.push(`Final formation error ${fmt(sum.formation_final_error)} m, containment ${sum.containment_inside}/${sum.containment_followers} inside, ` +
-    `min margins obstacle ${fmt(sum.min_obstacle_margin)} m, agent ${fmt(sum.min_agent_margin)} m, ${sum.collisions} collisions.`);
+  const containment = sum.containment_followers > 0
+    ? `, ${sum.containment_inside}/${sum.containment_followers} followers inside their hull` : '';
+  notes.push(`Final formation error ${fmt(sum.formation_final_error)} m${containment}; ` +
+    `min margins obstacle ${fmt(sum.min_obstacle_margin)} m, agent ${fmt(sum.min_agent_margin)} m; ${sum.collisions} collisions.`);
   $('notes').textContent = notes.join(' ');
 
   // Hover: which agent is under the pointer.
