@@ -59,14 +59,14 @@ void main() {
   if (!inside) discard;
   gl_FragColor = vec4(vColor * (1.0 - 0.25 * r * r), 1.0);
 }`;
-function kindGeometry(shape, lowPoly) {
+function kindGeometry(shape) {
   switch (shape) {
     case 'cube': return new THREE.BoxGeometry(1.5, 1.5, 1.5);
-    case 'cone': return new THREE.ConeGeometry(1, 2, lowPoly ? 6 : 18).rotateX(Math.PI / 2);
-    case 'cylinder': return new THREE.CylinderGeometry(1, 1, 1.4, lowPoly ? 6 : 18).rotateX(Math.PI / 2);
+    case 'cone': return new THREE.ConeGeometry(1, 2, 18).rotateX(Math.PI / 2);
+    case 'cylinder': return new THREE.CylinderGeometry(1, 1, 1.4, 18).rotateX(Math.PI / 2);
     case 'tetrahedron': return new THREE.TetrahedronGeometry(1.4);
     case 'dodecahedron': return new THREE.DodecahedronGeometry(1.1);
-    default: return lowPoly ? new THREE.OctahedronGeometry(1, 0) : new THREE.SphereGeometry(1, 20, 14);
+    default: return new THREE.SphereGeometry(1, 20, 14);
   }
 }
 
@@ -129,7 +129,6 @@ export class ReplayScene {
     this.trailSeconds = Infinity;
     this.sizeScale = 1;
 
-    const lowPoly = this.n > 2000; // many agents: fewer facets each
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: this.n <= 5000 });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     this.scene = new THREE.Scene();
@@ -144,7 +143,7 @@ export class ReplayScene {
 
     this.buildGround();
     this.buildObstacles();
-    this.buildAgents(lowPoly);
+    this.buildAgents();
     this.buildTrails();
     this.buildLinks();
     this.buildHulls();
@@ -257,7 +256,7 @@ export class ReplayScene {
     }
   }
 
-  buildAgents(lowPoly) {
+  buildAgents() {
     const a = this.d.agents;
     const roles = this.d.roles;
     this.roleOf = (i) => roles[a.role[i]];
@@ -275,7 +274,7 @@ export class ReplayScene {
     this.hasFaults = this.d.faults.length > 0;
     this.sprites = this.n > SPRITES_ABOVE;
     if (this.sprites) this.buildSprites();
-    else this.buildMeshes(lowPoly);
+    else this.buildMeshes();
     this.colorAgents();
     this.scaleAgents();
   }
@@ -310,7 +309,7 @@ export class ReplayScene {
     this.scene.add(points);
   }
 
-  buildMeshes(lowPoly) {
+  buildMeshes() {
     const a = this.d.agents;
     const groups = new Map(); // 'target' or kind index -> agent indices
     for (let i = 0; i < this.n; i++) {
@@ -324,7 +323,7 @@ export class ReplayScene {
     this.meshOf = new Array(this.n);
     for (const [key, members] of groups) {
       const geometry = key === 'target' ? new THREE.OctahedronGeometry(1)
-        : kindGeometry(this.kindShape.get(key), lowPoly);
+        : kindGeometry(this.kindShape.get(key));
       const mesh = new THREE.InstancedMesh(geometry, material, members.length);
       mesh.frustumCulled = false;
       mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
