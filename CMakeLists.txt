@@ -57,6 +57,17 @@ if(COHORT_BUILD_APPS)
   add_executable(cohort_cli ${COHORT_APP_SOURCES})
   set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
   target_link_libraries(cohort_cli PRIVATE cohort::cohort CLI11::CLI11 cohort_options)
+  # The figure script (`cohort plot`, `run --plots`) goes next to the binary: bin/../share/cohort;
+  # the source tree's copy is the fallback.
+  set(COHORT_FIGURES_SCRIPT ${PROJECT_SOURCE_DIR}/plot/cohort_figures.py)
+  set(COHORT_FIGURES_COPY ${CMAKE_BINARY_DIR}/share/cohort/cohort_figures.py)
+  add_custom_command(OUTPUT ${COHORT_FIGURES_COPY}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${COHORT_FIGURES_SCRIPT} ${COHORT_FIGURES_COPY}
+                     DEPENDS ${COHORT_FIGURES_SCRIPT}
+                     COMMENT "Copying the figure script to share/cohort")
+  add_custom_target(cohort_figures_script ALL DEPENDS ${COHORT_FIGURES_COPY})
+  add_dependencies(cohort_cli cohort_figures_script)
+  target_compile_definitions(cohort_cli PRIVATE COHORT_FIGURES_SOURCE="${COHORT_FIGURES_SCRIPT}")
 endif()
 
 if(COHORT_BUILD_TESTS)

@@ -7,6 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev
+  python3-matplotlib python3-numpy
 )
 if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy git); fi
 

@@ -27,6 +27,11 @@ if(COHORT_BUILD_APPS)
                                       ${CMAKE_BINARY_DIR}/test-out/cli-${name})
     set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "COHORT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # The figures (plot/cohort_figures.py, `cohort plot`, `run --plots`), with the Python the CLI
+  # runs by default (Debian's, which has python3-matplotlib).
+  add_test(NAME figures.script
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/figures_test.py
+                   $<TARGET_FILE:cohort_cli> ${CMAKE_BINARY_DIR}/test-out/figures)
 endif()
 
 # Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not

@@ -16,6 +16,16 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool check = false;
   bool quiet = false;
+  bool plots = false;  // make the figures into the run folder at the end (plot_run)
+};
+
+struct PlotOptions {
+  std::string run_dir;
+  std::string out_dir;        // "" = the run folder
+  std::vector<double> times;  // snapshot times, s; empty = the script's choice
+  bool links = false;         // communication links in every scene figure
+  bool no_links = false;      // in none
+  bool quiet = false;         // do not list the files written
 };
 
 struct BenchOptions {
@@ -44,5 +54,8 @@ int bench(const BenchOptions& options);
 int bench_one(const BenchOptions& options, long agents, int threads);
 int validate_scenario(const std::string& scenario, const std::vector<std::string>& overrides);
 int run_scenario(const RunOptions& options);
+// Runs the figure script (plot/cohort_figures.py) on a finished run folder: 2 when the folder is
+// not a run's, or Python, matplotlib or the script is missing; 1 when the script fails.
+int plot_run(const PlotOptions& options);
 
 }  // namespace cohort::cli

@@ -26,6 +26,20 @@ int main(int argc, char** argv) {
   run->add_option("--set", options.overrides, "Override a value: KEY=VALUE (dotted path)");
   run->add_flag("--check", options.check, "Exit 1 unless every expectation of `expect:` holds");
   run->add_flag("--quiet", options.quiet, "Print nothing but errors");
+  run->add_flag("--plots", options.plots,
+                "Also write the figures (PNG and PDF) into the run folder, as `cohort plot`");
+
+  auto* plot = app.add_subcommand("plot", "Write the figures of a finished run (PNG and PDF)");
+  cohort::cli::PlotOptions plot_options;
+  plot->add_option("run_dir", plot_options.run_dir, "A folder `cohort run` wrote")->required();
+  plot->add_option("--out", plot_options.out_dir, "Write the figures here (default: RUN_DIR)");
+  plot->add_option("--times", plot_options.times, "Snapshot times, s (default: chosen per run)")
+      ->delimiter(',');
+  auto* links =
+      plot->add_flag("--links", plot_options.links, "Draw communication links everywhere");
+  plot->add_flag("--no-links", plot_options.no_links, "Draw no communication links")
+      ->excludes(links);
+  plot->add_flag("--quiet", plot_options.quiet, "Do not list the files written");
 
   auto* bench =
       app.add_subcommand("bench", "Time the step on the generated swarm field at growing N");
@@ -79,6 +93,7 @@ int main(int argc, char** argv) {
   }
 
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
+  if (app.got_subcommand("plot")) return cohort::cli::plot_run(plot_options);
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
   if (app.got_subcommand("sweep")) return cohort::cli::sweep(sweep_options);
   if (app.got_subcommand("bench-one")) {

@@ -6,6 +6,7 @@
 #include "cohort/io/summary.hpp"
 #include "commands.hpp"
 #include "load.hpp"
+#include "progress.hpp"
 
 namespace cohort::cli {
 namespace {
@@ -56,11 +57,14 @@ int run_scenario(const RunOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model);
     writer.record(sim);
+    Progress progress(model.steps, model.spec.duration, options.quiet);
     while (!sim.finished()) {
       sim.step();
       if (sim.failed()) break;
       writer.record(sim);
+      progress.update(sim.state().step, sim.state().t);
     }
+    progress.finish();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (sim.failed()) {
@@ -74,6 +78,12 @@ int run_scenario(const RunOptions& options) {
     if (!options.quiet) {
       print_summary(summary);
       std::cout << "  results in " << out.string() << '\n';
+    }
+    if (options.plots) {
+      PlotOptions plot;
+      plot.run_dir = out.string();
+      plot.quiet = options.quiet;
+      if (const int code = plot_run(plot); code != 0) return code;
     }
     if (options.check) {
       for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';

@@ -41,19 +41,23 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model)
   trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
   metrics_ << "t,formation_error,containment_error,min_obstacle_margin,min_agent_margin,xi_norm,"
               "zeta_norm,followers_inside,apf_clamped,scale\n";
+  scene_.emplace(staging_, model);
 }
 
 RunWriter::~RunWriter() {
   if (committed_) return;
   trajectory_.close();
   metrics_.close();
+  if (scene_) scene_->close();
   std::error_code ec;
   fs::remove_all(staging_, ec);
 }
 
 void RunWriter::record(const Simulation& sim) {
   const State& s = sim.state();
-  if (s.step % model_.spec.output.trajectory_every == 0 || sim.finished()) {
+  const bool sampled = s.step % model_.spec.output.trajectory_every == 0 || sim.finished();
+  scene_->record(sim, sampled);
+  if (sampled) {
     for (int i = 0; i < model_.agent_count; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       line_.clear();
@@ -99,6 +103,7 @@ void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
   metrics_.close();
   if (!trajectory_ || !metrics_)
     throw std::runtime_error("writing " + staging_.string() + " failed");
+  scene_->commit(staging_);
   {
     std::ofstream f = open_file(staging_ / "summary.json");
     f << summary.dump(2) << '\n';

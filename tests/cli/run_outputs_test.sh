@@ -16,7 +16,8 @@ expect_text "ok +Assumption 2" "$WORK/stdout" "validate reports Assumption 2"
 for k in 1 2; do
   expect_exit 0 "run $k" -- "$COHORT" run formation_containment_sine --out "$WORK/run$k" --quiet
 done
-for f in trajectory.csv metrics.csv scenario.resolved.yaml; do
+for f in trajectory.csv metrics.csv scenario.resolved.yaml scene.json agent_metrics.csv obstacles.csv \
+         links.csv; do
   if cmp -s "$WORK/run1/$f" "$WORK/run2/$f"; then passes=$((passes + 1)); else
     echo "FAIL: $f differs between two runs"; failures=$((failures + 1)); fi
 done

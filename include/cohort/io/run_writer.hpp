@@ -2,12 +2,14 @@
 // Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json and
 // scenario.resolved.yaml at the end. Everything is written into a staging folder next to the
 // target and moved into place only by commit(), so a run that fails or is interrupted never
-// leaves a folder that looks like a result.
+// leaves a folder that looks like a result. What the figures need besides: SceneWriter.
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
+#include "cohort/io/scene_writer.hpp"
 #include "cohort/io/summary.hpp"
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/simulation.hpp"
@@ -36,6 +38,7 @@ class RunWriter {
   const Model& model_;
   std::ofstream trajectory_;
   std::ofstream metrics_;
+  std::optional<SceneWriter> scene_;
   bool committed_ = false;
   std::string line_;  // reused row buffer
 };

@@ -1,0 +1,126 @@
+// `cohort plot RUN_DIR` and `cohort run ... --plots`: the figures of a finished run, made by the
+// matplotlib script plot/cohort_figures.py (docs/figures.md) run with /usr/bin/python3 or
+// $COHORT_PYTHON. The build copies the script to <build>/share/cohort/, next to bin/.
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <system_error>
+
+#include "commands.hpp"
+
+extern char** environ;
+
+namespace cohort::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kScriptName = "cohort_figures.py";
+
+// Where the figure script is: next to the binary (<prefix>/share/cohort, the build copies it
+// there), else in the source tree the binary was built from.
+fs::path find_script(std::vector<fs::path>& tried) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "cohort" / kScriptName);
+#ifdef COHORT_FIGURES_SOURCE
+  tried.emplace_back(COHORT_FIGURES_SOURCE);
+#endif
+  for (const fs::path& p : tried) {
+    if (fs::is_regular_file(p, ec)) return p;
+  }
+  return {};
+}
+
+// Runs argv[0] with argv and waits; stdout to /dev/null when quiet. Returns the exit status,
+// or -1 with `error` set when it could not be started, or 128 + signal.
+int run_process(const std::vector<std::string>& args, bool quiet, std::string& error) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  std::cout.flush();
+  pid_t pid = 0;
+  const int started = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) {
+    error = std::strerror(started);
+    return -1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      error = std::strerror(errno);
+      return -1;
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+}  // namespace
+
+int plot_run(const PlotOptions& options) {
+  const fs::path run_dir(options.run_dir);
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) {
+    std::cerr << "error: " << options.run_dir << ": no such run folder\n";
+    return 2;
+  }
+  for (const char* name : {"summary.json", "metrics.csv", "trajectory.csv"}) {
+    if (!fs::is_regular_file(run_dir / name, ec)) {
+      std::cerr << "error: " << options.run_dir << " is not a finished run folder: no " << name
+                << " (make one with: cohort run SCENARIO --out DIR)\n";
+      return 2;
+    }
+  }
+  std::vector<fs::path> tried;
+  const fs::path script = find_script(tried);
+  if (script.empty()) {
+    std::cerr << "error: the figure script " << kScriptName << " is not installed; looked in:\n";
+    for (const fs::path& p : tried) std::cerr << "  " << p.string() << '\n';
+    return 2;
+  }
+  const char* python_env = std::getenv("COHORT_PYTHON");
+  const std::string python =
+      python_env != nullptr && *python_env != '\0' ? python_env : "/usr/bin/python3";
+
+  std::vector<std::string> args{python, script.string(), options.run_dir};
+  if (!options.out_dir.empty()) args.insert(args.end(), {"--out", options.out_dir});
+  if (!options.times.empty()) {
+    std::ostringstream times;
+    for (std::size_t k = 0; k < options.times.size(); ++k) {
+      times << (k > 0 ? "," : "") << options.times[k];
+    }
+    args.insert(args.end(), {"--times", times.str()});
+  }
+  if (options.links) args.emplace_back("--links");
+  if (options.no_links) args.emplace_back("--no-links");
+
+  std::string error;
+  const int code = run_process(args, options.quiet, error);
+  if (code == -1) {
+    std::cerr << "error: cannot run " << python << ": " << error
+              << " (the figures need Python 3 with matplotlib: sudo apt-get install "
+                 "python3-matplotlib python3-numpy, or set COHORT_PYTHON)\n";
+    return 2;
+  }
+  if (code == 0 || code == 2) return code;  // 2: the script said what was wrong
+  std::cerr << "error: the figure script failed (" << python << " " << script.string()
+            << " exited with " << code << ")\n";
+  return 1;
+}
+
+}  // namespace cohort::cli

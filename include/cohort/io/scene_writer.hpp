@@ -1,0 +1,54 @@
+#pragma once
+// What the figures need beyond trajectory.csv and metrics.csv, written next to them by the
+// RunWriter (docs/figures.md):
+//   scene.json         agents (role, kind, body radius, formation), obstacle shapes, formations
+//                      and their offsets, fault and detection events, the mission's search area
+//                      and safe zone; written at the end of the run
+//   agent_metrics.csv  t,id,formation_error,containment_error: each agent's share of the group
+//                      norms of metrics.csv (slot error (2), distance to its leaders' hull (4)),
+//                      at the trajectory's times; empty where it does not apply
+//   obstacles.csv      t,id,x,y,z: every obstacle's centre at t = 0, then at the trajectory's
+//                      times those that move
+//   links.csv          t,receiver,sender,up: the communication links as a change log (up = 1 the
+//                      link appears, 0 it goes), at the trajectory's times
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cohort/io/summary.hpp"
+#include "cohort/simulation.hpp"
+
+namespace cohort {
+
+class SceneWriter {
+ public:
+  // Opens the CSV files in `folder`; throws std::runtime_error when it cannot.
+  SceneWriter(const std::filesystem::path& folder, const Model& model);
+
+  // The rows of the simulation's current moment; `sampled` is true at the trajectory's times.
+  void record(const Simulation& sim, bool sampled);
+
+  // Closes the CSV files and writes scene.json; throws std::runtime_error on a write error.
+  void commit(const std::filesystem::path& folder);
+
+  void close();
+
+ private:
+  void record_links(const Simulation& sim);
+
+  const Model& model_;
+  std::ofstream agents_, obstacles_, links_;
+  std::string line_;
+  std::vector<int> offsets_, sources_;  // the links last written
+  bool first_ = true;
+  // Events: agents whose fault may strike, when it struck and when it was first detected.
+  std::vector<int> faulty_;
+  std::vector<double> struck_at_, detected_at_;
+  std::vector<int> hull_, queue_;  // leaders_reaching scratch
+  std::vector<Vec3> hull_points_;
+};
+
+}  // namespace cohort

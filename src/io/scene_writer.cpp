@@ -1,0 +1,235 @@
+#include "cohort/io/scene_writer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cohort/geometry/hull.hpp"
+#include "cohort/io/run_writer.hpp"
+
+namespace cohort {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::ofstream open_csv(const fs::path& path, const char* header) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+  f << header << '\n';
+  return f;
+}
+
+Json vec3(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+}  // namespace
+
+SceneWriter::SceneWriter(const fs::path& folder, const Model& model) : model_(model) {
+  agents_ = open_csv(folder / "agent_metrics.csv", "t,id,formation_error,containment_error");
+  obstacles_ = open_csv(folder / "obstacles.csv", "t,id,x,y,z");
+  links_ = open_csv(folder / "links.csv", "t,receiver,sender,up");
+  for (int i = 0; i < model.agent_count; ++i) {
+    if (std::isfinite(model.fault_at[static_cast<std::size_t>(i)])) faulty_.push_back(i);
+  }
+  struck_at_.assign(faulty_.size(), -1.0);
+  detected_at_.assign(faulty_.size(), -1.0);
+}
+
+void SceneWriter::record(const Simulation& sim, bool sampled) {
+  const Model& m = model_;
+  const State& s = sim.state();
+  const RunRecord& rec = sim.record();
+  for (std::size_t k = 0; k < faulty_.size(); ++k) {
+    const auto i = static_cast<std::size_t>(faulty_[k]);
+    if (struck_at_[k] < 0.0 && s.failed[i] != 0) struck_at_[k] = m.fault_at[i];  // as scheduled
+    if (detected_at_[k] < 0.0 && i < rec.detected_at.size() && rec.detected_at[i] >= 0.0)
+      detected_at_[k] = rec.detected_at[i];
+  }
+  if (!sampled) return;
+
+  // Each agent's terms of the group norms, as Simulation::measure() sums them: (2) against the
+  // reference in the agent's own view with the offset it holds now; (4) the distance to the hull
+  // of the leaders that reach it (tests/cli/figures_test.py checks they add up to metrics.csv).
+  const std::vector<AgentMemory>& memory = sim.next_memory();
+  for (int i = 0; i < m.agent_count; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const AgentParams& a = m.agents[ui];
+    const Vec3& p = s.position[ui];
+    int ref = m.reference[ui];
+    if (a.group != nullptr && ref >= 0) {
+      const int leader = memory[ui].leader;
+      ref = leader == a.member || leader < 0 ? -1
+                                             : a.group->members[static_cast<std::size_t>(leader)];
+    }
+    const bool slot = ref >= 0 && s.failed[ui] == 0;
+    bool contained = false;
+    double hull_distance = 0.0;
+    if (a.control == ControlLaw::kContainment) {
+      hull_points_.clear();
+      if (m.has_range_links) {
+        hull_.clear();
+        leaders_reaching(m, sim.links(), i, hull_, queue_);
+        for (int k : hull_) hull_points_.push_back(s.position[static_cast<std::size_t>(k)]);
+      } else {
+        for (int k : m.upstream(i)) hull_points_.push_back(s.position[static_cast<std::size_t>(k)]);
+      }
+      if (!hull_points_.empty()) {
+        contained = true;
+        hull_distance = distance_to_hull(p, hull_points_);
+      }
+    }
+    if (!slot && !contained) continue;
+    line_.clear();
+    append_number(line_, s.t);
+    line_ += ',';
+    line_ += m.ids[ui];
+    line_ += ',';
+    if (slot) {
+      const Vec3 e = p - s.position[static_cast<std::size_t>(ref)] - memory[ui].offset;
+      append_number(line_, std::sqrt(norm_squared(e)));
+    }
+    line_ += ',';
+    if (contained) append_number(line_, hull_distance);
+    line_ += '\n';
+    agents_ << line_;
+  }
+
+  for (std::size_t k = 0; k < s.obstacle_center.size(); ++k) {
+    if (!first_ && m.obstacle_motion[k].type == PathType::kStatic) continue;
+    line_.clear();
+    append_number(line_, s.t);
+    line_ += ',';
+    line_ += m.obstacle_ids[k];
+    for (const double v :
+         {s.obstacle_center[k].x, s.obstacle_center[k].y, s.obstacle_center[k].z}) {
+      line_ += ',';
+      append_number(line_, v);
+    }
+    line_ += '\n';
+    obstacles_ << line_;
+  }
+  record_links(sim);
+  first_ = false;
+}
+
+void SceneWriter::record_links(const Simulation& sim) {
+  const Digraph& g = sim.links();
+  if (!first_ && g.offsets == offsets_ && g.sources == sources_) return;
+  const auto row = [&](int receiver, int sender, bool up) {
+    line_.clear();
+    append_number(line_, sim.state().t);
+    line_ += ',';
+    line_ += model_.ids[static_cast<std::size_t>(receiver)];
+    line_ += ',';
+    line_ += model_.ids[static_cast<std::size_t>(sender)];
+    line_ += up ? ",1\n" : ",0\n";
+    links_ << line_;
+  };
+  // Both lists are ascending per receiver: merge them.
+  for (int i = 0; i < g.nodes; ++i) {
+    const std::span<const int> now = g.in_neighbours(i);
+    std::span<const int> before;
+    if (!first_) {
+      const auto ui = static_cast<std::size_t>(i);
+      before = {sources_.data() + offsets_[ui], sources_.data() + offsets_[ui + 1]};
+    }
+    std::size_t a = 0, b = 0;
+    while (a < now.size() || b < before.size()) {
+      if (b == before.size() || (a < now.size() && now[a] < before[b])) {
+        row(i, now[a++], true);
+      } else if (a == now.size() || before[b] < now[a]) {
+        row(i, before[b++], false);
+      } else {
+        ++a;
+        ++b;
+      }
+    }
+  }
+  offsets_ = g.offsets;
+  sources_ = g.sources;
+}
+
+void SceneWriter::close() {
+  agents_.close();
+  obstacles_.close();
+  links_.close();
+}
+
+void SceneWriter::commit(const fs::path& folder) {
+  close();
+  if (!agents_ || !obstacles_ || !links_)
+    throw std::runtime_error("writing " + folder.string() + " failed");
+  const Model& m = model_;
+  Json agents = Json::array();
+  for (int i = 0; i < m.agent_count; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const AgentParams& a = m.agents[ui];
+    Json group = nullptr;
+    if (a.group != nullptr) group = static_cast<int>(a.group - m.groups.data());
+    agents.push_back({{"id", m.ids[ui]},
+                      {"role", to_string(a.role)},
+                      {"kind", m.kind_names[m.kind[ui]]},
+                      {"control", to_string(a.control)},
+                      {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius)},
+                      {"planar", a.planar},
+                      {"group", group}});
+  }
+  Json obstacles = Json::array();
+  for (std::size_t k = 0; k < m.obstacle_geometry.size(); ++k) {
+    const ObstacleGeometry& g = m.obstacle_geometry[k];
+    Json o = {{"id", m.obstacle_ids[k]},
+              {"shape", to_string(g.shape)},
+              {"center", vec3(m.obstacle_start[k])},
+              {"moves", m.obstacle_motion[k].type != PathType::kStatic}};
+    if (g.shape == ObstacleShape::kBox) {
+      o["half_extents"] = vec3(g.half_extents);
+      o["yaw"] = std::atan2(g.sin_yaw, g.cos_yaw);
+    } else {
+      o["radius"] = g.radius;
+      if (g.shape == ObstacleShape::kCylinder)
+        o["height"] = g.half_height > 0.0 ? Json(2.0 * g.half_height) : Json(nullptr);
+    }
+    obstacles.push_back(std::move(o));
+  }
+  Json groups = Json::array();
+  for (const FormationGroup& g : m.groups) {
+    Json members = Json::array();
+    Json offsets = Json::array();
+    for (std::size_t k = 0; k < g.members.size(); ++k) {
+      members.push_back(m.ids[static_cast<std::size_t>(g.members[k])]);
+      offsets.push_back(vec3(g.original[k]));
+    }
+    groups.push_back({{"reference", members[0]}, {"members", members}, {"offsets", offsets}});
+  }
+  Json events = Json::array();
+  for (std::size_t k = 0; k < faulty_.size(); ++k) {
+    const auto i = static_cast<std::size_t>(faulty_[k]);
+    if (struck_at_[k] >= 0.0) {
+      events.push_back({{"t", struck_at_[k]},
+                        {"event", "fault"},
+                        {"agent", m.ids[i]},
+                        {"mode", to_string(m.fault_mode[i])}});
+    }
+    if (detected_at_[k] >= 0.0)
+      events.push_back({{"t", detected_at_[k]}, {"event", "detected"}, {"agent", m.ids[i]}});
+  }
+  Json mission = nullptr;
+  if (m.spec.mission) {
+    const MissionSpec& ms = *m.spec.mission;
+    mission = {{"area", {{"min", vec3(ms.area.min)}, {"max", vec3(ms.area.max)}}},
+               {"safe_zone", vec3(ms.safe_zone)},
+               {"safe_radius", ms.safe_radius}};
+  }
+  Json scene = {{"scenario", m.spec.name},
+                {"dt", m.spec.dt},
+                {"trajectory_every", m.spec.output.trajectory_every},
+                {"d_safe", m.spec.apf.d_safe},
+                {"agents", std::move(agents)},
+                {"obstacles", std::move(obstacles)},
+                {"groups", std::move(groups)},
+                {"events", std::move(events)},
+                {"mission", std::move(mission)}};
+  std::ofstream f(folder / "scene.json", std::ios::binary);
+  f << scene.dump(1) << '\n';
+  if (!f) throw std::runtime_error("cannot write " + (folder / "scene.json").string());
+}
+
+}  // namespace cohort
