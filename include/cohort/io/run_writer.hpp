@@ -2,7 +2,8 @@
 // Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json,
 // scenario.resolved.yaml and replay.html (unless output.replay is false) at the end. Everything is
 // written into a staging folder next to the target and moved into place only by commit(), so a run
-// that fails or is interrupted never leaves a folder that looks like a result.
+// that fails or is interrupted never leaves a folder that looks like a result. What the figures
+// need besides: SceneWriter.
 
 #include <array>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "cohort/io/replay.hpp"
+#include "cohort/io/scene_writer.hpp"
 #include "cohort/io/summary.hpp"
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/simulation.hpp"
@@ -40,6 +42,7 @@ class RunWriter {
   const Model& model_;
   std::ofstream trajectory_;
   std::ofstream metrics_;
+  std::optional<SceneWriter> scene_;
   bool committed_ = false;
   std::string line_;                        // reused row buffer
   std::unique_ptr<ReplayRecorder> replay_;  // null when output.replay is false
