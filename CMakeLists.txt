@@ -9,6 +9,10 @@ endif()
 option(COHORT_BUILD_TESTS "Build cohort's tests" ${COHORT_TOP_LEVEL})
 option(COHORT_BUILD_APPS "Build the cohort CLI" ${COHORT_TOP_LEVEL})
 option(COHORT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COHORT_FUZZ "Build the libFuzzer target on the scenario loader (clang; implies COHORT_SANITIZE)" OFF)
+if(COHORT_FUZZ)
+  set(COHORT_SANITIZE ON)
+endif()
 
 # The Python module (python/): on by default at top level when pybind11 and a Python 3 with its
 # headers are found, and not in the sanitizer build (the interpreter is not instrumented). Debian's
@@ -51,6 +55,10 @@ if(COHORT_SANITIZE)
                                                   -fno-sanitize-recover=undefined)
   target_link_options(cohort_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(COHORT_FUZZ)
+  # Coverage instrumentation for libFuzzer on everything of ours the target reaches.
+  target_compile_options(cohort_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 include(cmake/embed_scenarios.cmake)
 include(cmake/embed_replay.cmake)
@@ -61,7 +69,7 @@ add_library(cohort::cohort ALIAS cohort)
 # yaml-cpp 0.7's inline node code trips GCC 12's -Wdangling-pointer (a false positive reported at
 # the inlining site, so the system-header exemption does not apply): silence it for the readers.
 file(GLOB COHORT_YAML_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
-set_source_files_properties(${COHORT_YAML_SOURCES} PROPERTIES COMPILE_OPTIONS "-Wno-dangling-pointer")
+set_source_files_properties(${COHORT_YAML_SOURCES} PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-dangling-pointer>")
 target_include_directories(cohort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                          $<INSTALL_INTERFACE:include>
                                   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -92,6 +100,10 @@ endif()
 if(COHORT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(COHORT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(COHORT_BUILD_PYTHON AND COHORT_SANITIZE)

@@ -15,4 +15,7 @@ if [[ "${COHORT_SKIP_SANITIZERS:-0}" != 1 ]]; then
     ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)"
 fi
 
+# The libFuzzer target on the scenario loader, for a bounded time (skip with COHORT_SKIP_FUZZ=1).
+if [[ "${COHORT_SKIP_FUZZ:-0}" != 1 ]]; then scripts/fuzz.sh; fi
+
 scripts/lint.sh

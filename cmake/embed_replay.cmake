@@ -28,3 +28,7 @@ add_custom_command(
   DEPENDS ${COHORT_REPLAY_PAGE} ${PROJECT_SOURCE_DIR}/cmake/write_replay_template.cmake
   COMMENT "Embedding the replay page"
   VERBATIM)
+# One raw string literal holds the page: clang's -Wpedantic warns past the standard's 64 KiB
+# minimum, which both compilers exceed without trouble.
+set_source_files_properties(${COHORT_REPLAY_SOURCE} PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:Clang>:-Wno-overlength-strings>")

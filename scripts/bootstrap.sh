@@ -24,7 +24,10 @@ packages=(
 )
 # npm comes with some Node.js builds (NodeSource's) and is Debian's own package otherwise.
 command -v npm >/dev/null || packages+=(npm)
-if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy git); fi
+# The lint step and the fuzz target (clang with its libFuzzer and OpenMP runtimes).
+if [[ "${COHORT_LINT:-0}" == 1 ]]; then
+  packages+=(clang-format clang-tidy git clang libclang-rt-dev libomp-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer target on the scenario loader with clang (AddressSanitizer and
+# UndefinedBehaviorSanitizer on) into build-fuzz/ and runs it for COHORT_FUZZ_SECONDS (default 60)
+# from the built-in scenarios as seeds. Fails on a crash, a leak or a sanitizer report.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${COHORT_FUZZ_SECONDS:-60}
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DCOHORT_FUZZ=ON -DCOHORT_BUILD_TESTS=OFF -DCOHORT_BUILD_APPS=OFF -DCOHORT_BUILD_PYTHON=OFF >/dev/null
+cmake --build build-fuzz --parallel "$(nproc)" --target cohort_scenario_fuzz
+corpus=build-fuzz/corpus
+mkdir -p "$corpus"
+cp scenarios/*.yaml "$corpus"/
+UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
+  build-fuzz/bin/cohort_scenario_fuzz -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=2048 \
+  -timeout=10 -print_final_stats=1 -artifact_prefix=build-fuzz/ "$corpus" 2>&1 | tail -n 12
