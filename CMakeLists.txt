@@ -51,12 +51,33 @@ target_link_libraries(cohort PUBLIC yaml-cpp nlohmann_json::nlohmann_json
 set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                         POSITION_INDEPENDENT_CODE ON)
 
+# The distributed runtime (runtime/, docs/distributed.md): only where Cyclone DDS is installed.
+option(COHORT_WITH_DDS "Build the DDS runtime (world, agent, launch) when CycloneDDS is found" ON)
+set(COHORT_HAVE_DDS OFF)
+if(COHORT_WITH_DDS)
+  find_package(CycloneDDS QUIET)
+  if(CycloneDDS_FOUND)
+    set(COHORT_HAVE_DDS ON)
+    add_subdirectory(runtime)
+  else()
+    message(STATUS "CycloneDDS not found: building without world/agent/launch")
+  endif()
+endif()
+
 if(COHORT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   file(GLOB COHORT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/*.cpp)
+  if(COHORT_HAVE_DDS)
+    file(GLOB COHORT_DDS_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/dds/*.cpp)
+    list(APPEND COHORT_APP_SOURCES ${COHORT_DDS_APP_SOURCES})
+  endif()
   add_executable(cohort_cli ${COHORT_APP_SOURCES})
   set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
   target_link_libraries(cohort_cli PRIVATE cohort::cohort CLI11::CLI11 cohort_options)
+  if(COHORT_HAVE_DDS)
+    target_link_libraries(cohort_cli PRIVATE cohort::dds)
+    target_compile_definitions(cohort_cli PRIVATE COHORT_HAVE_DDS)
+  endif()
 endif()
 
 if(COHORT_BUILD_TESTS)

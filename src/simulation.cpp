@@ -390,6 +390,7 @@ void Simulation::observe() {
       continue;
     }
     const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
+    if (options_.external_decisions) continue;  // supply() brings the decision
     const AgentParams& a = m.agents[ui];
     std::span<double> table;
     if (a.group != nullptr && a.group->heartbeats) {
@@ -401,6 +402,7 @@ void Simulation::observe() {
     decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped};
   }
   profile_.decide += seconds_since(t0);
+  if (options_.external_decisions) return;  // commit_supplied() measures
 
   t0 = Clock::now();
   measure();
@@ -714,6 +716,26 @@ void Simulation::step() {
   ++profile_.steps;
 
   observe();
+}
+
+void Simulation::supply(int i, const Commitment& decision, const AgentMemory& next) {
+  const auto ui = static_cast<std::size_t>(i);
+  decisions_[ui] = decision;
+  memory_next_[ui] = next;
+}
+
+void Simulation::commit_supplied() {
+  const auto t0 = Clock::now();
+  measure();
+  profile_.measure += seconds_since(t0);
+}
+
+void Simulation::fail(int i) {
+  const auto ui = static_cast<std::size_t>(i);
+  if (state_.failed[ui] != 0) return;
+  state_.failed[ui] = 1;
+  decisions_[ui] = {Vec3{}, 0.0, 0.0, 0};
+  memory_next_[ui] = state_.memory[ui];
 }
 
 bool Simulation::goals_reached() const {

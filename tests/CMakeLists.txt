@@ -29,6 +29,23 @@ if(COHORT_BUILD_APPS)
   endforeach()
 endif()
 
+# The distributed runtime over DDS (docs/distributed.md): each test on a DDS domain of its own
+# (and a discovery tag of its own, set by tests/dds/lib.sh).
+if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
+  set(COHORT_DDS_TESTS
+      "lockstep_test\;formation_containment_sine\;11"
+      "lockstep_test\;rescue_mission\;12")
+  foreach(entry IN LISTS COHORT_DDS_TESTS)
+    list(GET entry 0 script)
+    list(GET entry 1 scenario)
+    list(GET entry 2 domain)
+    add_test(NAME dds.${script}.${scenario}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${script}.sh $<TARGET_FILE:cohort_cli>
+                     ${CMAKE_BINARY_DIR}/test-out/dds-${script}-${scenario} ${domain} ${scenario})
+    set_tests_properties(dds.${script}.${scenario} PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
+
 # Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not
 # under the sanitizers, which replace the allocator themselves.
 if(NOT COHORT_SANITIZE)

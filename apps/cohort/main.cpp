@@ -3,6 +3,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#ifdef COHORT_HAVE_DDS
+#include "dds/dds_commands.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"cohort: distributed formation-containment control of robot swarms"};
@@ -67,6 +70,10 @@ int main(int argc, char** argv) {
   bench_one->add_flag("--brute", bench_options.brute);
   bench_one->add_option("--set", bench_options.overrides);
 
+#ifdef COHORT_HAVE_DDS
+  auto* dds_commands = cohort::cli::add_dds_commands(app);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -78,6 +85,9 @@ int main(int argc, char** argv) {
     return 2;  // usage error
   }
 
+#ifdef COHORT_HAVE_DDS
+  if (const int code = cohort::cli::dispatch_dds(app, dds_commands, argv[0]); code >= 0) return code;
+#endif
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
   if (app.got_subcommand("sweep")) return cohort::cli::sweep(sweep_options);

@@ -27,6 +27,10 @@ enum class NeighbourSearch : std::uint8_t {
 struct SimulationOptions {
   int threads = 0;  // worker threads for the step; 0 = every core
   NeighbourSearch search = NeighbourSearch::kGrid;
+  // The decisions come from outside (the distributed runtime's world): the step senses but does
+  // not decide; supply() gives each live agent's decision at state().t and commit_supplied()
+  // measures, before the next step() applies them.
+  bool external_decisions = false;
 };
 
 // Wall time spent in each phase, summed over steps, s.
@@ -107,6 +111,16 @@ class Simulation {
   Observation observe_agent(int i, std::vector<Message>& inbox,
                             std::vector<SensedObstacle>& obstacles,
                             std::vector<SensedAgent>& agents) const;
+
+  // With options.external_decisions: agent i's decision at state().t, taken elsewhere (its
+  // command and error norms, and the memory it carries into the next step, for the metrics and
+  // the sensors that read it). Failed agents need none.
+  void supply(int i, const Commitment& decision, const AgentMemory& next);
+  // Measures at state().t with the supplied decisions (what step() does after deciding).
+  void commit_supplied();
+  // Agent i has failed from now on (a fault seen from outside, e.g. its process died): it is
+  // silent and stops, as a scheduled `stop` fault.
+  void fail(int i);
 
  private:
   struct Scratch;  // per-thread observation and measurement buffers

@@ -1,0 +1,101 @@
+#include "dds_commands.hpp"
+
+#include <unistd.h>
+
+#include <climits>
+#include <memory>
+#include <string>
+
+#include "cohort/dds/runtime.hpp"
+
+namespace cohort::cli {
+
+struct DdsCommands {
+  CLI::App* world = nullptr;
+  CLI::App* agent = nullptr;
+  CLI::App* launch = nullptr;
+  dds::WorldOptions world_options;
+  dds::AgentOptions agent_options;
+  dds::LaunchOptions launch_options;
+};
+
+namespace {
+
+void add_common(CLI::App* c, dds::CommonOptions& o) {
+  c->add_option("scenario", o.scenario, "YAML file or built-in scenario name")->required();
+  c->add_option("--set", o.overrides, "Override a value: KEY=VALUE (dotted path)");
+  c->add_flag("--lockstep", o.lockstep,
+              "Step only once every live agent's command for the step is in (reproduces run)");
+  c->add_option("--domain", o.network.domain, "DDS domain id (0-232)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  c->add_option("--iface", o.network.iface,
+                "Network interface: lo = this machine only; another = multicast discovery on it")
+      ->capture_default_str();
+  c->add_option("--peer", o.network.peers, "Unicast discovery peer address (repeatable)");
+  c->add_option("--heartbeat-period", o.heartbeat_period, "Process heartbeat period, s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c->add_option("--liveness-timeout", o.liveness_timeout,
+                "Wall time without heartbeats after which a process counts as dead, s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c->add_option("--startup-timeout", o.startup_timeout, "Wait for every process to show up, s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+
+std::string self_path(const char* argv0) {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n > 0) return std::string(buf, static_cast<std::size_t>(n));
+  return argv0;
+}
+
+}  // namespace
+
+DdsCommands* add_dds_commands(CLI::App& app) {
+  static DdsCommands commands;
+  DdsCommands* d = &commands;
+  d->world = app.add_subcommand(
+      "world", "Over DDS: own time, physics and sensors of a scenario; write its record");
+  add_common(d->world, d->world_options.common);
+  d->world->add_option("--out", d->world_options.out_dir, "Output folder (default out/<name>)");
+  d->world->add_option("--rate", d->world_options.rate,
+                       "Free-running: simulated seconds per wall second")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  d->world->add_flag("--quiet", d->world_options.quiet, "Print nothing but errors");
+  d->world->add_flag("--check", d->world_options.check, "Exit 1 unless every expectation holds");
+
+  d->agent = app.add_subcommand("agent", "Over DDS: one agent of a scenario, in this process");
+  add_common(d->agent, d->agent_options.common);
+  d->agent->add_option("--id", d->agent_options.id, "Agent id (or index)")->required();
+
+  d->launch = app.add_subcommand(
+      "launch", "Over DDS: start the world and one process per agent, collect the record");
+  add_common(d->launch, d->launch_options.common);
+  d->launch->add_option("--out", d->launch_options.out_dir, "Output folder (default out/<name>)");
+  d->launch->add_option("--rate", d->launch_options.rate,
+                        "Free-running: simulated seconds per wall second")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  d->launch->add_option("--kill", d->launch_options.kills,
+                        "SIGKILL an agent's process at a simulated time: ID@SECONDS (repeatable)");
+  d->launch->add_flag("--quiet", d->launch_options.quiet, "Print nothing but errors");
+  d->launch->add_flag("--check", d->launch_options.check, "Exit 1 unless every expectation holds");
+  return d;
+}
+
+int dispatch_dds(CLI::App& app, DdsCommands* d, const char* argv0) {
+  (void)app;
+  if (d->world->parsed()) return dds::run_world(d->world_options);
+  if (d->agent->parsed()) return dds::run_agent(d->agent_options);
+  if (d->launch->parsed()) {
+    d->launch_options.self = self_path(argv0);
+    return dds::run_launch(d->launch_options);
+  }
+  return -1;
+}
+
+}  // namespace cohort::cli

@@ -1,0 +1,65 @@
+#pragma once
+// The distributed runtime (docs/distributed.md): the same scenario as `cohort run`, with one
+// process per robot talking over Eclipse Cyclone DDS.
+//   world:  owns time, physics and sensors; publishes each agent's sensor view, integrates the
+//           commands it receives, writes the run's record (the outputs of `cohort run`).
+//   agent:  one robot; hears its in-neighbours' states and its own sensor view, runs the
+//           library's per-agent decide and publishes its state, command and heartbeats.
+//   launch: starts the world and one agent per robot on this machine and stops them all.
+// Each returns the process exit code: 0 done, 1 the run failed, 2 bad input or usage.
+
+#include <string>
+#include <vector>
+
+namespace cohort::dds {
+
+// How a process joins the DDS domain.
+struct NetworkOptions {
+  int domain = 0;  // DDS domain id (0-232): separate runs on one network use separate ids
+  // Network interface. "lo" (the default): this machine only, unicast discovery over loopback.
+  // Any other name: that interface, with multicast discovery (across machines). Ignored when
+  // CYCLONEDDS_URI is set (the configuration is then entirely the user's).
+  std::string iface = "lo";
+  std::vector<std::string> peers;  // unicast discovery peers (addresses), on top of multicast
+};
+
+struct CommonOptions {
+  std::string scenario;
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  bool lockstep = false;               // world steps only once every live agent's command is in
+  NetworkOptions network;
+  double heartbeat_period = 0.1;   // s of wall time between process heartbeats
+  double liveness_timeout = 2.0;   // s of wall time without a heartbeat: the process is dead
+  double startup_timeout = 60.0;   // s to wait for every process to show up
+};
+
+struct WorldOptions {
+  CommonOptions common;
+  std::string out_dir;  // "" = out/<scenario name>
+  bool quiet = false;
+  bool check = false;  // exit 1 unless the scenario's expectations hold
+  double rate = 1.0;   // free-running: simulated seconds per wall second
+};
+
+struct AgentOptions {
+  CommonOptions common;
+  std::string id;  // agent id (or index)
+};
+
+struct LaunchOptions {
+  CommonOptions common;
+  std::string out_dir;
+  bool quiet = false;
+  bool check = false;
+  double rate = 1.0;
+  // Faults for real: SIGKILL agent ID once the world's time reaches T ("ID@T"); these deaths are
+  // expected, any other death of a process stops the run.
+  std::vector<std::string> kills;
+  std::string self;  // path of the cohort executable (argv[0] resolved)
+};
+
+int run_world(const WorldOptions& options);
+int run_agent(const AgentOptions& options);
+int run_launch(const LaunchOptions& options);
+
+}  // namespace cohort::dds

@@ -1,0 +1,211 @@
+// `cohort agent`: one robot. It knows its own parameters (compiled from the scenario, as every
+// robot is configured) and nothing of any other agent but what their state messages say.
+#include <algorithm>
+#include <deque>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "common.hpp"
+
+namespace cohort::dds {
+namespace {
+
+// The newest few states from one sender.
+struct Inbox {
+  int sender = 0;
+  std::deque<StateRecord> states;  // ascending step
+  void add(StateRecord r) {
+    if (!states.empty() && r.step <= states.back().step) {
+      // A duplicate or a late one: keep the order.
+      for (auto& s : states) {
+        if (s.step == r.step) {
+          s = r;
+          return;
+        }
+      }
+      return;
+    }
+    states.push_back(std::move(r));
+    while (states.size() > 8) states.pop_front();
+  }
+  const StateRecord* at(std::int64_t step) const {
+    for (const auto& s : states) {
+      if (s.step == step) return &s;
+    }
+    return nullptr;
+  }
+  const StateRecord* latest() const { return states.empty() ? nullptr : &states.back(); }
+};
+
+}  // namespace
+
+int run_agent(const AgentOptions& options) {
+  install_stop_handlers();
+  const CommonOptions& common = options.common;
+  const Model model = load(common);
+  const int i = find_agent(model, options.id);
+  if (i < 0) {
+    std::cerr << "error: " << model.spec.source << " has no agent " << options.id << '\n';
+    return 2;
+  }
+  const auto ui = static_cast<std::size_t>(i);
+  const AgentParams& self = model.agents[ui];
+  const std::string& id = model.ids[ui];
+  const bool lockstep = common.lockstep;
+
+  // Who it may hear: its `hears` list, or (with range links) anyone in radio range.
+  std::vector<int> possible;
+  if (model.has_range_links) {
+    for (int j = 0; j < model.agent_count; ++j) {
+      if (j != i) possible.push_back(j);
+    }
+  } else {
+    const auto in = model.fixed_graph.in_neighbours(i);
+    possible.assign(in.begin(), in.end());
+  }
+
+  Domain domain(common.network);
+  const Profile step_profile = lockstep ? Profile::kStep : Profile::kLatest;
+  Reader<SensorViewMsg> views(domain, &cohort_msgs_msg_dds__SensorView__desc,
+                              agent_topic(id, "sensors"), Profile::kLatest);
+  Reader<WorldStatusMsg> status(domain, &cohort_msgs_msg_dds__WorldStatus__desc, kWorldStatusTopic,
+                                Profile::kLatest);
+  std::vector<std::unique_ptr<Reader<AgentStateMsg>>> state_readers;
+  std::vector<Inbox> inboxes;
+  for (int j : possible) {
+    state_readers.push_back(std::make_unique<Reader<AgentStateMsg>>(
+        domain, &cohort_msgs_msg_dds__AgentState__desc,
+        agent_topic(model.ids[static_cast<std::size_t>(j)], "state"), step_profile));
+    inboxes.push_back({j, {}});
+  }
+  Writer<AgentStateMsg> state_writer(domain, &cohort_msgs_msg_dds__AgentState__desc,
+                                     agent_topic(id, "state"), step_profile);
+  Writer<PoseStampedMsg> pose_writer(domain, &geometry_msgs_msg_dds__PoseStamped__desc,
+                                     agent_topic(id, "pose"), Profile::kRosPose);
+  Writer<CommandMsg> command_writer(domain, &cohort_msgs_msg_dds__Command__desc,
+                                    agent_topic(id, "command"), step_profile);
+  WaitSet waitset(domain);
+  waitset.attach(views);
+  waitset.attach(status);
+  for (const auto& r : state_readers) waitset.attach(*r);
+  Heartbeater heartbeat(domain, agent_topic(id, "heartbeat"), i, common.heartbeat_period);
+
+  // Its own controller state and heartbeat table.
+  AgentMemory memory = initial_memory(self);
+  AgentMemory next;
+  const bool gossips = model.heartbeat_width > 0 && self.group != nullptr && self.group->heartbeats;
+  const std::size_t table_size = gossips ? self.group->members.size() : 0;
+  std::vector<double> table(table_size, 0.0), table_next(table_size, 0.0);
+  const std::string frame = "world";
+
+  std::optional<ViewRecord> view;
+  std::int64_t decided = -1, published = -1;
+  std::vector<Message> inbox;
+  const double started = mono_s();
+  std::uint64_t extra_written = 0;
+  while (!g_stop.load()) {
+    waitset.wait(0.2);
+    bool done = false;
+    status.take([&](const WorldStatusMsg& s) { done = done || s.done; });
+    if (done) break;
+    views.take([&](const SensorViewMsg& m) {
+      if (!view || m.step >= view->step) view = from_msg(m);
+    });
+    for (std::size_t k = 0; k < state_readers.size(); ++k) {
+      state_readers[k]->take([&](const AgentStateMsg& m) { inboxes[k].add(from_msg(m)); });
+    }
+    std::uint64_t received = views.received() + status.received();
+    for (const auto& r : state_readers) received += r->received();
+    heartbeat.received.store(received);
+    if (!view) {
+      if (mono_s() - started > common.startup_timeout) {
+        std::cerr << "error: agent " << id << ": no sensor view from the world in "
+                  << common.startup_timeout << " s\n";
+        return 1;
+      }
+      continue;
+    }
+    if (view->step <= decided) continue;
+    if (!view->alive) {  // its scheduled fault: silent from now on
+      decided = view->step;
+      heartbeat.step.store(decided);
+      continue;
+    }
+
+    // Its state at the step, for those that hear it (and a pose for anyone listening).
+    if (published < view->step) {
+      Message own;
+      own.sender = i;
+      own.role = self.role;
+      own.control = memory.acting;
+      own.position = view->position;
+      own.velocity = view->velocity;
+      own.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
+      own.stamp = view->t;
+      own.scale = memory.scale;
+      own.scale_heading = memory.scale_heading;
+      own.scale_stamp = memory.scale_stamp;
+      own.heartbeats = std::span<const double>(table.data(), table.size());
+      state_writer.write(to_msg(view->step, own));
+      PoseStampedMsg pose{};
+      pose.header.stamp = ros_time(view->t);
+      pose.header.frame_id = const_cast<char*>(frame.c_str());
+      pose.pose.position = {view->position.x, view->position.y, view->position.z};
+      pose.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+      pose_writer.write(pose);
+      published = view->step;
+    }
+
+    // What it hears: in lockstep, exactly the step's state of every sender in range; running
+    // free, the newest state it has of each.
+    inbox.clear();
+    bool complete = true;
+    for (int j : view->senders) {
+      const auto it = std::find_if(inboxes.begin(), inboxes.end(),
+                                   [j](const Inbox& b) { return b.sender == j; });
+      const StateRecord* r = nullptr;
+      if (it != inboxes.end()) r = lockstep ? it->at(view->step) : it->latest();
+      if (r == nullptr) {
+        complete = complete && !lockstep;
+        continue;
+      }
+      inbox.push_back(r->message);
+    }
+    if (!complete) continue;
+
+    Observation obs;
+    obs.t = view->t;
+    obs.position = view->position;
+    obs.velocity = view->velocity;
+    obs.inbox = inbox;
+    obs.obstacles = view->obstacles;
+    obs.agents = view->agents;
+    obs.corridor = view->corridor;
+    obs.heartbeats = std::span<const double>(table.data(), table.size());
+    const Command c =
+        decide_into(self, memory, obs, next, std::span<double>(table_next.data(), table_next.size()));
+
+    CommandMsg cmd{};
+    cmd.step = view->step;
+    cmd.agent = i;
+    cmd.u = {c.u.x, c.u.y, c.u.z};
+    cmd.xi_sq = norm_squared(c.xi);
+    cmd.zeta_sq = norm_squared(c.zeta);
+    cmd.apf_clamped = c.apf_clamped;
+    cmd.memory._maximum = cmd.memory._length = sizeof(AgentMemory);
+    cmd.memory._buffer = reinterpret_cast<std::uint8_t*>(&next);
+    cmd.memory._release = false;
+    cmd.view_sent_ns = view->sent_ns;
+    command_writer.write(cmd);
+    memory = next;
+    table.swap(table_next);
+    decided = view->step;
+    heartbeat.step.store(decided);
+    heartbeat.written.store(state_writer.written() + pose_writer.written() +
+                            command_writer.written() + extra_written);
+  }
+  return 0;
+}
+
+}  // namespace cohort::dds

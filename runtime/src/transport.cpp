@@ -1,0 +1,130 @@
+#include "transport.hpp"
+
+#include <csignal>
+#include <cstdlib>
+
+namespace cohort::dds {
+
+std::atomic<bool> g_stop{false};
+
+namespace {
+void on_stop(int) { g_stop.store(true); }
+}  // namespace
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+dds_entity_t check(dds_entity_t rc, const char* what) {
+  if (rc < 0) throw DdsError(std::string(what) + ": " + dds_strretcode(rc));
+  return rc;
+}
+
+std::string domain_config(const NetworkOptions& net) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && *uri != '\0') return "";
+  std::string xml = "<CycloneDDS><Domain id=\"any\"><General><Interfaces>";
+  xml += "<NetworkInterface name=\"" + net.iface + "\"/></Interfaces>";
+  const bool local = net.iface == "lo";
+  // Loopback carries no multicast on Linux: discovery by unicast to the participant ports of
+  // 127.0.0.1, which needs a participant index per process (up to 120 per domain and machine).
+  if (local) xml += "<AllowMulticast>false</AllowMulticast>";
+  xml += "</General><Discovery>";
+  // A discovery tag of its own: participants with another tag do not see these even on the same
+  // domain and port (how tests running at once stay apart).
+  if (const char* tag = std::getenv("COHORT_DDS_TAG"); tag != nullptr && *tag != '\0') {
+    xml += "<Tag>" + std::string(tag) + "</Tag>";
+  }
+  if (local || !net.peers.empty()) {
+    xml += "<ParticipantIndex>auto</ParticipantIndex>";
+    xml += "<MaxAutoParticipantIndex>119</MaxAutoParticipantIndex><Peers>";
+    if (local) xml += "<Peer address=\"127.0.0.1\"/>";
+    for (const std::string& p : net.peers) xml += "<Peer address=\"" + p + "\"/>";
+    xml += "</Peers>";
+  }
+  xml += "</Discovery></Domain></CycloneDDS>";
+  return xml;
+}
+
+std::string ros_name(const std::string& id) {
+  std::string out;
+  out.reserve(id.size() + 1);
+  for (char c : id) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    out += ok ? c : '_';
+  }
+  if (out.empty() || (out[0] >= '0' && out[0] <= '9')) out.insert(out.begin(), 'a');
+  return out;
+}
+
+std::string agent_topic(const std::string& id, const char* leaf) {
+  return "rt/cohort/" + ros_name(id) + "/" + leaf;
+}
+
+dds_qos_t* make_qos(Profile profile, int depth) {
+  dds_qos_t* q = dds_create_qos();
+  switch (profile) {
+    case Profile::kStep:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+      break;
+    case Profile::kLatest:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Profile::kHeartbeat:
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));
+      break;
+    case Profile::kRosPose:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
+      break;
+  }
+  return q;
+}
+
+Domain::Domain(const NetworkOptions& net) {
+  if (net.domain < 0 || net.domain > 232) throw DdsError("DDS domain id must be in 0..232");
+  const std::string xml = domain_config(net);
+  const auto id = static_cast<dds_domainid_t>(net.domain);
+  if (!xml.empty()) domain_ = check(dds_create_domain(id, xml.c_str()), "dds_create_domain");
+  participant_ = check(dds_create_participant(id, nullptr, nullptr), "dds_create_participant");
+}
+
+Domain::~Domain() {
+  dds_delete(participant_);
+  if (domain_ > 0) dds_delete(domain_);
+}
+
+dds_entity_t Domain::topic(const dds_topic_descriptor_t* desc, const std::string& name) {
+  for (const auto& [n, t] : topics_) {
+    if (n == name) return t;
+  }
+  const dds_entity_t t =
+      check(dds_create_topic(participant_, desc, name.c_str(), nullptr, nullptr), "dds_create_topic");
+  topics_.emplace_back(name, t);
+  return t;
+}
+
+WaitSet::WaitSet(Domain& d) {
+  ws_ = check(dds_create_waitset(d.participant()), "dds_create_waitset");
+}
+WaitSet::~WaitSet() { dds_delete(ws_); }
+
+void WaitSet::wait(double seconds) {
+  dds_waitset_wait(ws_, nullptr, 0, static_cast<dds_duration_t>(seconds * 1e9));
+}
+
+void WaitSet::wake() { dds_waitset_set_trigger(ws_, true); }
+
+}  // namespace cohort::dds

@@ -1,0 +1,360 @@
+// `cohort world`: time, physics and sensors. It runs the library's Simulation with the decisions
+// taken elsewhere (SimulationOptions::external_decisions): each step it publishes every agent's
+// sensor view, collects the commands, supplies them and steps; it writes the same record as
+// `cohort run`, plus dds.json (timings, rates, faults seen).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "cohort/io/run_writer.hpp"
+#include "cohort/io/scenario_loader.hpp"
+#include "cohort/io/summary.hpp"
+#include "cohort/simulation.hpp"
+#include "common.hpp"
+
+namespace cohort::dds {
+namespace {
+
+struct Link {  // what the world has of one agent
+  std::unique_ptr<Writer<SensorViewMsg>> view;
+  std::unique_ptr<Reader<CommandMsg>> command;
+  std::unique_ptr<Reader<HeartbeatMsg>> heartbeat;
+  double last_seen = -1.0;  // mono_s() of its last heartbeat; < 0 = never
+  std::uint64_t written = 0, received = 0;
+  bool dead = false;  // its process stopped (missed heartbeats)
+  bool has_command = false;
+  std::int64_t command_step = -1;
+  Simulation::Commitment decision;
+  AgentMemory memory;
+  std::int64_t view_sent_ns = 0;
+  double received_at = 0.0;
+};
+
+struct Stats {
+  std::vector<double> step_s;     // lockstep: views out to the last command in, s
+  std::vector<double> command_s;  // view sent to its command received, s
+  std::vector<double> staleness;  // free-running: steps between the view a command used and now
+};
+
+Json percentiles(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+  };
+  double sum = 0;
+  for (double x : v) sum += x;
+  return {{"count", v.size()},
+          {"mean", sum / static_cast<double>(v.size())},
+          {"p50", at(0.5)},
+          {"p90", at(0.9)},
+          {"p99", at(0.99)},
+          {"max", v.back()}};
+}
+
+}  // namespace
+
+int run_world(const WorldOptions& options) {
+  install_stop_handlers();
+  const CommonOptions& common = options.common;
+  try {
+    const Model model = load(common);
+    const int n = model.agent_count;
+    const auto un = static_cast<std::size_t>(n);
+    const std::filesystem::path out = options.out_dir.empty()
+                                          ? std::filesystem::path("out") / model.spec.name
+                                          : std::filesystem::path(options.out_dir);
+    RunWriter writer(out, model);
+    SimulationOptions so;
+    so.threads = 1;
+    so.external_decisions = true;
+    Simulation sim(model, so);
+
+    Domain domain(common.network);
+    const Profile step_profile = common.lockstep ? Profile::kStep : Profile::kLatest;
+    std::vector<Link> links(un);
+    WaitSet waitset(domain);
+    for (std::size_t i = 0; i < un; ++i) {
+      const std::string& id = model.ids[i];
+      links[i].view = std::make_unique<Writer<SensorViewMsg>>(
+          domain, &cohort_msgs_msg_dds__SensorView__desc, agent_topic(id, "sensors"),
+          Profile::kLatest);
+      links[i].command = std::make_unique<Reader<CommandMsg>>(
+          domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"), step_profile);
+      links[i].heartbeat = std::make_unique<Reader<HeartbeatMsg>>(
+          domain, &cohort_msgs_msg_dds__Heartbeat__desc, agent_topic(id, "heartbeat"),
+          Profile::kHeartbeat);
+      waitset.attach(*links[i].command);
+      waitset.attach(*links[i].heartbeat);
+    }
+    Writer<WorldStatusMsg> status(domain, &cohort_msgs_msg_dds__WorldStatus__desc,
+                                  kWorldStatusTopic, Profile::kLatest);
+    Heartbeater heartbeat(domain, kWorldHeartbeatTopic, -1, common.heartbeat_period);
+
+    const auto poll = [&](std::int64_t step) {
+      for (std::size_t i = 0; i < un; ++i) {
+        Link& l = links[i];
+        l.heartbeat->take([&](const HeartbeatMsg& h) {
+          l.last_seen = mono_s();
+          l.written = h.written;
+          l.received = h.received;
+        });
+        l.command->take([&](const CommandMsg& c) {
+          if (common.lockstep && c.step != step) return;  // an old one
+          l.has_command = true;
+          l.command_step = c.step;
+          l.decision = {{c.u.x, c.u.y, c.u.z}, c.xi_sq, c.zeta_sq, c.apf_clamped};
+          l.memory = memory_from_bytes(c.memory, sim.state().memory[i]);
+          l.view_sent_ns = c.view_sent_ns;
+          l.received_at = static_cast<double>(now_ns() - c.view_sent_ns) * 1e-9;
+        });
+      }
+    };
+
+    // Every agent must show up first.
+    const double start_wait = mono_s();
+    while (!g_stop.load()) {
+      poll(0);
+      const auto missing = std::count_if(links.begin(), links.end(),
+                                         [](const Link& l) { return l.last_seen < 0.0; });
+      if (missing == 0) break;
+      if (mono_s() - start_wait > common.startup_timeout) {
+        std::cerr << "error: world: " << missing << " of " << n << " agents did not show up in "
+                  << common.startup_timeout << " s (first missing: ";
+        for (std::size_t i = 0; i < un; ++i) {
+          if (links[i].last_seen < 0.0) {
+            std::cerr << model.ids[i];
+            break;
+          }
+        }
+        std::cerr << ")\n";
+        return 1;
+      }
+      waitset.wait(0.05);
+    }
+    if (!options.quiet) {
+      std::cerr << "world: " << n << " agents up in " << mono_s() - start_wait << " s, "
+                << (common.lockstep ? "lockstep" : "free-running") << '\n';
+    }
+
+    std::vector<Message> inbox;
+    std::vector<SensedObstacle> obstacles;
+    std::vector<SensedAgent> agents;
+    ViewScratch scratch;
+    std::vector<std::uint8_t> told_failed(un, 0);
+    const auto publish_view = [&](std::size_t i) {
+      const State& s = sim.state();
+      ViewRecord v;
+      v.step = s.step;
+      v.t = s.t;
+      v.agent = static_cast<int>(i);
+      v.alive = s.failed[i] == 0;
+      v.position = s.position[i];
+      v.velocity = s.velocity[i];
+      if (v.alive) {
+        const Observation obs = sim.observe_agent(static_cast<int>(i), inbox, obstacles, agents);
+        v.obstacles.assign(obs.obstacles.begin(), obs.obstacles.end());
+        v.agents.assign(obs.agents.begin(), obs.agents.end());
+        v.corridor = obs.corridor;
+        for (const Message& m : obs.inbox) v.senders.push_back(m.sender);
+      }
+      v.sent_ns = now_ns();
+      links[i].view->write(to_msg(v, scratch));
+    };
+    const auto publish_status = [&](bool done) {
+      WorldStatusMsg st{};
+      st.step = sim.state().step;
+      st.t = sim.state().t;
+      st.lockstep = common.lockstep;
+      st.done = done;
+      status.write(st);
+    };
+
+    Stats stats;
+    struct Death {
+      int agent;
+      double t;      // simulated time the world saw it
+      double wall;   // s since the run began
+    };
+    std::vector<Death> deaths;
+    const double run_start = mono_s();
+    const double dt = model.spec.dt;
+    double tick = mono_s();
+
+    // One step's decisions: views out, commands in (all of them in lockstep; whatever is there
+    // when the step's time is up running free), supplied to the simulation.
+    const auto exchange = [&]() -> bool {
+      const State& s = sim.state();
+      const std::int64_t k = s.step;
+      const double t0 = mono_s();
+      for (std::size_t i = 0; i < un; ++i) {
+        if (common.lockstep) links[i].has_command = false;
+        if (s.failed[i] == 0 || !told_failed[i]) publish_view(i);
+        if (s.failed[i] != 0) told_failed[i] = 1;
+      }
+      publish_status(false);
+      heartbeat.step.store(k);
+      if (common.lockstep) {
+        while (true) {
+          if (g_stop.load()) return false;
+          poll(k);
+          bool all = true;
+          bool someone_died = false;
+          for (std::size_t i = 0; i < un; ++i) {
+            Link& l = links[i];
+            if (sim.state().failed[i] != 0 || l.has_command) continue;
+            if (mono_s() - l.last_seen > common.liveness_timeout) {
+              // Its process is gone: a fault, found by its missed heartbeats.
+              l.dead = true;
+              sim.fail(static_cast<int>(i));
+              told_failed[i] = 1;
+              deaths.push_back({static_cast<int>(i), sim.state().t, mono_s() - run_start});
+              someone_died = true;
+              if (!options.quiet) {
+                std::cerr << "world: agent " << model.ids[i] << " missed its heartbeats for "
+                          << common.liveness_timeout << " s at t = " << sim.state().t
+                          << " s: failed\n";
+              }
+              continue;
+            }
+            all = false;
+          }
+          if (someone_died) {
+            // The ones still deciding this step hear that the dead one is silent.
+            for (std::size_t i = 0; i < un; ++i) {
+              if (sim.state().failed[i] == 0 && !links[i].has_command) publish_view(i);
+            }
+          }
+          if (all) break;
+          waitset.wait(0.05);
+        }
+        stats.step_s.push_back(mono_s() - t0);
+      } else {
+        tick += dt / options.rate;
+        while (mono_s() < tick) {
+          if (g_stop.load()) return false;
+          poll(k);
+          waitset.wait(std::max(0.0, std::min(0.02, tick - mono_s())));
+        }
+        poll(k);
+        for (std::size_t i = 0; i < un; ++i) {
+          Link& l = links[i];
+          if (sim.state().failed[i] != 0 || l.dead) continue;
+          if (mono_s() - l.last_seen > common.liveness_timeout) {
+            l.dead = true;
+            sim.fail(static_cast<int>(i));
+            deaths.push_back({static_cast<int>(i), sim.state().t, mono_s() - run_start});
+            if (!options.quiet) {
+              std::cerr << "world: agent " << model.ids[i] << " missed its heartbeats at t = "
+                        << sim.state().t << " s: failed\n";
+            }
+          }
+        }
+      }
+      for (std::size_t i = 0; i < un; ++i) {
+        Link& l = links[i];
+        if (sim.state().failed[i] != 0) continue;
+        if (!l.has_command) {  // running free, nothing yet: hold still
+          sim.supply(static_cast<int>(i), {}, sim.state().memory[i]);
+          continue;
+        }
+        sim.supply(static_cast<int>(i), l.decision, l.memory);
+        stats.command_s.push_back(l.received_at);
+        if (!common.lockstep) stats.staleness.push_back(static_cast<double>(k - l.command_step));
+      }
+      sim.commit_supplied();
+      return true;
+    };
+
+    bool stopped = !exchange();
+    if (!stopped) writer.record(sim);
+    while (!stopped && !sim.finished()) {
+      sim.step();
+      if (sim.failed()) break;
+      stopped = !exchange();
+      if (stopped) break;
+      writer.record(sim);
+    }
+    const double wall = mono_s() - run_start;
+    publish_status(true);
+    if (stopped) {
+      std::cerr << "world: stopped at t = " << sim.state().t << " s\n";
+      return 1;
+    }
+    if (sim.failed()) {
+      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
+                << '\n';
+      return 1;
+    }
+    // A last look at the counters, then the record.
+    poll(sim.state().step);
+    Json summary = summarize(sim, wall);
+    const std::vector<std::string> failures = check_expectations(model.spec, summary);
+
+    std::uint64_t written = heartbeat.written.load(), received = 0;
+    for (const Link& l : links) {
+      written += l.view->written();
+      received += l.command->received() + l.heartbeat->received();
+    }
+    std::uint64_t agents_written = 0, agents_received = 0;
+    for (const Link& l : links) {
+      agents_written += l.written;
+      agents_received += l.received;
+    }
+    Json deaths_json = Json::array();
+    for (const Death& d : deaths) {
+      const auto ui = static_cast<std::size_t>(d.agent);
+      const auto& at = sim.record().detected_at;
+      deaths_json.push_back({{"agent", model.ids[ui]},
+                             {"world_saw_at_t", d.t},
+                             {"wall_s", d.wall},
+                             {"members_saw_at_t", at.empty() || at[ui] < 0.0 ? Json(nullptr)
+                                                                             : Json(at[ui])}});
+    }
+    const double steps = static_cast<double>(sim.state().step + 1);
+    Json dds{{"mode", common.lockstep ? "lockstep" : "free-running"},
+             {"agents", n},
+             {"steps", sim.state().step + 1},
+             {"wall_time_s", wall},
+             {"steps_per_s", steps / wall},
+             {"step_latency_s", percentiles(stats.step_s)},
+             {"command_latency_s", percentiles(stats.command_s)},
+             {"command_staleness_steps", percentiles(stats.staleness)},
+             {"samples_written", written + agents_written},
+             {"samples_written_per_s", static_cast<double>(written + agents_written) / wall},
+             {"samples_received", received + agents_received},
+             {"samples_received_per_s", static_cast<double>(received + agents_received) / wall},
+             {"dead_processes", deaths_json},
+             {"domain", common.network.domain}};
+    writer.commit(summary, to_resolved_yaml(model.spec));
+    {
+      std::ofstream f(out / "dds.json");
+      f << dds.dump(2) << '\n';
+    }
+    if (!options.quiet) {
+      std::cout << model.spec.name << ": " << steps << " steps over DDS ("
+                << (common.lockstep ? "lockstep" : "free-running") << ", " << n << " agents) in "
+                << wall << " s; formation final " << summary["formation"]["final_error"].dump()
+                << " m\n  results in " << out.string() << '\n';
+    }
+    // Give the agents a moment to read `done` before this participant goes away.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (options.check) {
+      for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';
+      if (!failures.empty()) return 1;
+    }
+    return 0;
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  }
+}
+
+}  // namespace cohort::dds
