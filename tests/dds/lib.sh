@@ -27,3 +27,16 @@ same_trajectory() {
       exit bad
     }' "$1" "$2"
 }
+
+# The process group `cohort launch` put its children in (from its log), and whether any of them is
+# still running. Tests look for and stop only those: by process group, never by name.
+launch_group() { grep -oE 'process group [0-9]+' "$1" | head -1 | grep -oE '[0-9]+$'; }
+group_running() { [[ -n "$1" ]] && pgrep -g "$1" >/dev/null; }
+# no_group_left WHAT LOG: every process launch started is gone within 5 s.
+no_group_left() {
+  local g; g=$(launch_group "$2")
+  for _ in $(seq 50); do group_running "$g" || { passes=$((passes + 1)); return 0; }; sleep 0.1; done
+  failures=$((failures + 1)); echo "FAIL: $1: processes left running:"; pgrep -ag "$g"
+  kill -KILL -- "-$g" 2>/dev/null
+  return 1
+}

@@ -6,7 +6,8 @@ SCENARIO=${4:-formation_containment_sine}
 
 expect_exit 0 "run $SCENARIO" -- "$COHORT" run "$SCENARIO" --quiet --out "$WORK/run"
 expect_exit 0 "launch $SCENARIO --lockstep" -- \
-  "$COHORT" launch "$SCENARIO" --lockstep --quiet --domain "$DOMAIN" --out "$WORK/dds"
+  "$COHORT" launch "$SCENARIO" --lockstep --domain "$DOMAIN" --out "$WORK/dds"
+cp "$WORK/stderr" "$WORK/launch.log"
 for f in trajectory.csv metrics.csv summary.json dds.json; do
   expect_text . "$WORK/dds/$f" "launch wrote $f"
 done
@@ -22,9 +23,5 @@ else
 fi
 expect_text '"mode": "lockstep"' "$WORK/dds/dds.json" "dds.json says lockstep"
 # Nothing of the launch is left running.
-if pgrep -f -- "--domain $DOMAIN " >/dev/null; then
-  failures=$((failures + 1)); echo "FAIL: processes of domain $DOMAIN still running"; pgrep -af -- "--domain $DOMAIN "
-else
-  passes=$((passes + 1))
-fi
+no_group_left "after the run" "$WORK/launch.log"
 finish

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# `cohort launch` leaves nothing running: not when an agent dies unexpectedly (it stops the rest
+# and fails), not on SIGINT or SIGTERM, not when the world cannot start, not when launch itself is
+# SIGKILLed (the children's parent-death signal).
+source "$(dirname "$0")/lib.sh"
+SCENARIO=formation_containment_sine  # 30 s of simulated time: running free, 30 s of wall time
+
+wait_up() {  # wait_up LOG: until launch's world and 7 agents are running
+  local g
+  for _ in $(seq 100); do
+    g=$(launch_group "$1")
+    [[ -n "$g" && $(pgrep -cg "$g") -ge 8 ]] && { sleep 1; return 0; }
+    sleep 0.1
+  done
+  return 1
+}
+
+# An agent dies that nobody planned to kill: launch stops everything and exits 1.
+"$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out "$WORK/died" >"$WORK/died.log" 2>&1 &
+launch=$!
+wait_up "$WORK/died.log"
+kill -KILL "$(pgrep -g "$(launch_group "$WORK/died.log")" -f -- "--id 3$")"
+wait $launch; code=$?
+[[ $code -eq 1 ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: died: launch exit $code, expected 1"; cat "$WORK/died.log"; }
+expect_text "agent L3 killed by signal" "$WORK/died.log" "died: launch names the dead agent"
+no_group_left "an agent died" "$WORK/died.log"
+[[ ! -e "$WORK/died/summary.json" ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: died: a result folder was left"; }
+
+# SIGINT and SIGTERM to launch.
+for sig in INT TERM; do
+  "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out "$WORK/sig" >"$WORK/sig.log" 2>&1 &
+  launch=$!
+  wait_up "$WORK/sig.log"
+  kill -$sig $launch
+  wait $launch; code=$?
+  [[ $code -eq 130 ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: SIG$sig: launch exit $code, expected 130"; cat "$WORK/sig.log"; }
+  no_group_left "SIG$sig" "$WORK/sig.log"
+done
+
+# The world cannot start (its output folder cannot be made): launch stops the agents.
+expect_exit 2 "world fails to start" -- "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out /proc/cohort-no
+cp "$WORK/stderr" "$WORK/nostart.log"
+no_group_left "world failed to start" "$WORK/nostart.log"
+
+# launch itself is SIGKILLed: no handler runs, the children go by their parent-death signal.
+"$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out "$WORK/k" >"$WORK/k.log" 2>&1 &
+launch=$!
+wait_up "$WORK/k.log"
+kill -KILL $launch
+wait $launch 2>/dev/null
+no_group_left "launch SIGKILLed" "$WORK/k.log"
+finish
