@@ -35,6 +35,7 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
   set(COHORT_DDS_TESTS
       "lockstep_test\;formation_containment_sine\;11"
       "lockstep_test\;rescue_mission\;12"
+      "lockstep_test\;reconfiguration\;15"
       "kill_test\;kill_reconfigure\;13"
       "cleanup_test\;formation_containment_sine\;14")
   foreach(entry IN LISTS COHORT_DDS_TESTS)
