@@ -58,6 +58,7 @@ if(COHORT_WITH_DDS)
   find_package(CycloneDDS QUIET)
   if(CycloneDDS_FOUND)
     set(COHORT_HAVE_DDS ON)
+    enable_language(C)  # the C that idlc generates for the message types
     add_subdirectory(runtime)
   else()
     message(STATUS "CycloneDDS not found: building without world/agent/launch")

@@ -37,7 +37,8 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
       "lockstep_test\;rescue_mission\;12"
       "lockstep_test\;reconfiguration\;15"
       "kill_test\;kill_reconfigure\;13"
-      "cleanup_test\;formation_containment_sine\;14")
+      "cleanup_test\;formation_containment_sine\;14"
+      "netns_test\;formation_containment_sine\;16")
   foreach(entry IN LISTS COHORT_DDS_TESTS)
     list(GET entry 0 script)
     list(GET entry 1 scenario)
@@ -45,8 +46,18 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
     add_test(NAME dds.${script}.${scenario}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/${script}.sh $<TARGET_FILE:cohort_cli>
                      ${CMAKE_BINARY_DIR}/test-out/dds-${script}-${scenario} ${domain} ${scenario})
-    set_tests_properties(dds.${script}.${scenario} PROPERTIES TIMEOUT 600)
+    # 77: skipped (netns_test where the kernel refuses network namespaces).
+    set_tests_properties(dds.${script}.${scenario} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endforeach()
+endif()
+
+# What goes on the wire (type names, ROS 2's CDR for PoseStamped, the codec): needs no ROS 2.
+if(COHORT_HAVE_DDS)
+  add_executable(cohort_dds_tests ${CMAKE_CURRENT_SOURCE_DIR}/dds/wire_test.cpp)
+  target_link_libraries(cohort_dds_tests PRIVATE cohort::dds cohort_msgs GTest::gtest
+                                                 GTest::gtest_main cohort_options)
+  target_include_directories(cohort_dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+  gtest_discover_tests(cohort_dds_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not

@@ -1,0 +1,117 @@
+// What goes on the wire, checked without ROS 2: the type names ROS 2's DDS mapping expects, and
+// a PoseStamped_ serialised by Cyclone to exactly the bytes of ROS 2's geometry_msgs/PoseStamped
+// in plain CDR (XCDR1, little endian, as rmw_cyclonedds_cpp writes it); the codec round trip of
+// the library's Message.
+#include <dds/ddsi/ddsi_serdata.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "codec.hpp"
+#include "transport.hpp"
+
+namespace cohort::dds {
+namespace {
+
+TEST(Wire, TypeNamesFollowTheRos2Mapping) {
+  EXPECT_STREQ(geometry_msgs_msg_dds__PoseStamped__desc.m_typename,
+               "geometry_msgs::msg::dds_::PoseStamped_");
+  EXPECT_STREQ(cohort_msgs_msg_dds__AgentState__desc.m_typename,
+               "cohort_msgs::msg::dds_::AgentState_");
+  EXPECT_STREQ(cohort_msgs_msg_dds__SensorView__desc.m_typename,
+               "cohort_msgs::msg::dds_::SensorView_");
+  EXPECT_STREQ(cohort_msgs_msg_dds__Command__desc.m_typename, "cohort_msgs::msg::dds_::Command_");
+  EXPECT_STREQ(cohort_msgs_msg_dds__Heartbeat__desc.m_typename,
+               "cohort_msgs::msg::dds_::Heartbeat_");
+  EXPECT_EQ(agent_topic("L1", "pose"), "rt/cohort/L1/pose");
+  EXPECT_EQ(agent_topic("s0.L1", "state"), "rt/cohort/s0_L1/state");
+  EXPECT_EQ(agent_topic("7", "state"), "rt/cohort/a7/state");
+}
+
+void put(std::vector<unsigned char>& out, const void* p, std::size_t n, std::size_t align) {
+  // CDR alignment is relative to the start of the payload, after the 4-byte encapsulation header.
+  while ((out.size() - 4) % align != 0) out.push_back(0);
+  const auto* b = static_cast<const unsigned char*>(p);
+  out.insert(out.end(), b, b + n);
+}
+
+TEST(Wire, PoseStampedIsRos2sCdr) {
+  ::setenv("COHORT_DDS_TAG", "cohort-wire-test", 1);
+  NetworkOptions net;
+  net.domain = 201;
+  Domain d(net);
+  const std::string topic = "rt/cohort/wire_test/pose";
+  Reader<PoseStampedMsg> reader(d, &geometry_msgs_msg_dds__PoseStamped__desc, topic,
+                                Profile::kRosPose);
+  Writer<PoseStampedMsg> writer(d, &geometry_msgs_msg_dds__PoseStamped__desc, topic,
+                                Profile::kRosPose);
+  PoseStampedMsg m{};
+  m.header.stamp = {12, 345000000};
+  char frame[] = "world";
+  m.header.frame_id = frame;
+  m.pose.position = {1.5, -2.25, 0.125};
+  m.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  writer.write(m);
+
+  struct ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  dds_return_t n = 0;
+  for (int k = 0; k < 200 && n <= 0; ++k) {
+    n = dds_takecdr(reader.entity(), &sd, 1, &info, DDS_ANY_STATE);
+    if (n <= 0) dds_sleepfor(DDS_MSECS(10));
+  }
+  ASSERT_EQ(n, 1);
+  const std::uint32_t size = ddsi_serdata_size(sd);
+  std::vector<unsigned char> got(size);
+  ddsi_serdata_to_ser(sd, 0, size, got.data());
+  ddsi_serdata_unref(sd);
+
+  // ROS 2: builtin_interfaces/Time {int32 sec, uint32 nanosec}, string frame_id, Pose {Point
+  // {x, y, z}, Quaternion {x, y, z, w}} (float64 each), CDR_LE encapsulation.
+  std::vector<unsigned char> want{0x00, 0x01, 0x00, 0x00};
+  const std::int32_t sec = 12;
+  const std::uint32_t nsec = 345000000, len = 6;
+  put(want, &sec, 4, 4);
+  put(want, &nsec, 4, 4);
+  put(want, &len, 4, 4);
+  put(want, "world", 6, 1);
+  for (double v : {1.5, -2.25, 0.125, 0.0, 0.0, 0.0, 1.0}) put(want, &v, 8, 8);
+  // Cyclone may pad the payload to a multiple of 4 (the encapsulation options say how much).
+  ASSERT_GE(got.size(), want.size());
+  EXPECT_EQ(0, std::memcmp(got.data(), want.data(), want.size()));
+  for (std::size_t k = want.size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0);
+}
+
+TEST(Wire, MessageRoundTrip) {
+  Message m;
+  m.sender = 4;
+  m.role = Role::kLeader;
+  m.control = ControlLaw::kFormation;
+  m.position = {1.0 / 3.0, -2.0, 1e-300};
+  m.velocity = {0.1, 0.2, 0.3};
+  m.offset = {2, -2, 0};
+  m.stamp = 12.34;
+  m.scale = 0.75;
+  m.scale_heading = 1.0;
+  m.scale_stamp = 3.0;
+  std::vector<double> table{1.0, 2.5, -1e300};
+  m.heartbeats = table;
+  const AgentStateMsg msg = to_msg(17, m);
+  const StateRecord r = from_msg(msg);
+  EXPECT_EQ(r.step, 17);
+  EXPECT_EQ(r.message.sender, 4);
+  EXPECT_EQ(r.message.role, Role::kLeader);
+  EXPECT_EQ(r.message.control, ControlLaw::kFormation);
+  EXPECT_EQ(0, std::memcmp(&r.message.position, &m.position, sizeof(Vec3)));
+  EXPECT_EQ(r.message.scale, 0.75);
+  ASSERT_EQ(r.message.heartbeats.size(), 3u);
+  EXPECT_EQ(r.message.heartbeats[2], -1e300);
+  StateRecord copy = r;
+  EXPECT_EQ(copy.message.heartbeats.data(), copy.heartbeats.data());  // owns its table
+}
+
+}  // namespace
+}  // namespace cohort::dds
