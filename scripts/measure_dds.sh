@@ -26,26 +26,34 @@ drift() {
            END { printf "%.3g", m + 0 }' "$1" "$2"
 }
 
-echo "| agents | mode | steps/s | step latency p50 / p99 (ms) | command latency p50 / p99 (ms) | staleness p99 (steps) | samples written/s | samples taken/s | max drift from run (m) |"
-echo "|---|---|---|---|---|---|---|---|---|"
+# final FILE BLOCK: the final_error of a summary.json block, 3 digits.
+final() { sed -n "/\"$2\": {/,/}/p" "$1" | grep -m1 '"final_error":' | sed -E 's/.*: ([^,]*),?/\1/' |
+  awk '{ if ($1 == "null") print "-"; else printf "%.3g", $1 }'; }
+
+echo "| agents | mode | steps/s | step latency p50 / p99 (ms) | command latency p50 / p99 (ms) | staleness p99 (steps) | samples written/s | samples taken/s | formation / containment final error (m) | max drift from run (m) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 domain=40
 for n in 15 100; do
   if [[ $n -eq 15 ]]; then sets=(--set generate.swarms=1 --set generate.followers=10)
   else sets=(--set generate.swarms=10); fi
   sets+=(--set duration="$DURATION")
   "$COHORT" run scale_swarms "${sets[@]}" --quiet --out "$OUT/run-$n"
+  printf '| %s | run | | | | | | | %s / %s | |\n' "$n" \
+    "$(final "$OUT/run-$n/summary.json" formation)" "$(final "$OUT/run-$n/summary.json" containment)"
   for mode in lockstep free; do
     flag=(); [[ $mode == lockstep ]] && flag=(--lockstep)
     domain=$((domain + 1))
     "$COHORT" launch scale_swarms "${sets[@]}" "${flag[@]}" --quiet --domain $domain \
       --startup-timeout 300 --out "$OUT/$mode-$n"
     j="$OUT/$mode-$n/dds.json"
-    printf '| %s | %s | %.0f | %s / %s | %s / %s | %s | %.0f | %.0f | %s |\n' "$n" "$mode" \
+    stale=$(field "$j" command_staleness_steps p99)
+    printf '| %s | %s | %.0f | %s / %s | %s / %s | %s | %.0f | %.0f | %s / %s | %s |\n' "$n" "$mode" \
       "$(field "$j" - steps_per_s)" \
       "$(ms "$(field "$j" step_latency_s p50)")" "$(ms "$(field "$j" step_latency_s p99)")" \
       "$(ms "$(field "$j" command_latency_s p50)")" "$(ms "$(field "$j" command_latency_s p99)")" \
-      "$(field "$j" command_staleness_steps p99 | sed 's/^$/-/')" \
+      "${stale:--}" \
       "$(field "$j" - samples_written_per_s)" "$(field "$j" - samples_received_per_s)" \
+      "$(final "$OUT/$mode-$n/summary.json" formation)" "$(final "$OUT/$mode-$n/summary.json" containment)" \
       "$(drift "$OUT/run-$n/trajectory.csv" "$OUT/$mode-$n/trajectory.csv")"
   done
 done

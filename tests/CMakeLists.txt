@@ -38,7 +38,8 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
       "lockstep_test\;reconfiguration\;15"
       "kill_test\;kill_reconfigure\;13"
       "cleanup_test\;formation_containment_sine\;14"
-      "netns_test\;formation_containment_sine\;16")
+      "netns_test\;formation_containment_sine\;16"
+      "topics_test\;formation_containment_sine\;17")
   foreach(entry IN LISTS COHORT_DDS_TESTS)
     list(GET entry 0 script)
     list(GET entry 1 scenario)

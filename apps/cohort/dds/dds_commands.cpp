@@ -14,6 +14,8 @@ struct DdsCommands {
   CLI::App* world = nullptr;
   CLI::App* agent = nullptr;
   CLI::App* launch = nullptr;
+  CLI::App* topics = nullptr;
+  dds::TopicsOptions topics_options;
   dds::WorldOptions world_options;
   dds::AgentOptions agent_options;
   dds::LaunchOptions launch_options;
@@ -84,6 +86,20 @@ DdsCommands* add_dds_commands(CLI::App& app) {
                         "SIGKILL an agent's process at a simulated time: ID@SECONDS (repeatable)");
   d->launch->add_flag("--quiet", d->launch_options.quiet, "Print nothing but errors");
   d->launch->add_flag("--check", d->launch_options.check, "Exit 1 unless every expectation holds");
+
+  d->topics = app.add_subcommand(
+      "topics", "Over DDS: list the topics and types published on a domain, with their ROS 2 names");
+  d->topics->add_option("--domain", d->topics_options.network.domain, "DDS domain id (0-232)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  d->topics->add_option("--iface", d->topics_options.network.iface, "Network interface")
+      ->capture_default_str();
+  d->topics->add_option("--peer", d->topics_options.network.peers, "Unicast discovery peer");
+  d->topics->add_option("--echo", d->topics_options.echo,
+                        "Also print the samples of this pose topic (ROS 2 default QoS)");
+  d->topics->add_option("--seconds", d->topics_options.seconds, "How long to listen")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   return d;
 }
 
@@ -91,6 +107,7 @@ int dispatch_dds(CLI::App& app, DdsCommands* d, const char* argv0) {
   (void)app;
   if (d->world->parsed()) return dds::run_world(d->world_options);
   if (d->agent->parsed()) return dds::run_agent(d->agent_options);
+  if (d->topics->parsed()) return dds::run_topics(d->topics_options);
   if (d->launch->parsed()) {
     d->launch_options.self = self_path(argv0);
     return dds::run_launch(d->launch_options);

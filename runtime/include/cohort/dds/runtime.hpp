@@ -58,7 +58,18 @@ struct LaunchOptions {
   std::string self;  // path of the cohort executable (argv[0] resolved)
 };
 
+// What a ROS 2 tool would see: the topics and types published on the domain.
+struct TopicsOptions {
+  NetworkOptions network;
+  double seconds = 3.0;  // how long to listen to discovery
+  // A pose topic (rt/cohort/<id>/pose) to print as well, read with ROS 2's default QoS as a
+  // `ros2 topic echo` would: one line per sample, "sec.nanosec frame x y z".
+  std::string echo;
+};
+
 int run_world(const WorldOptions& options);
+// Prints one line per topic seen: DDS topic, DDS type, and the ROS 2 names they map to.
+int run_topics(const TopicsOptions& options);
 int run_agent(const AgentOptions& options);
 int run_launch(const LaunchOptions& options);
 
