@@ -7,7 +7,7 @@ mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
 clang-format --dry-run -Werror "${files[@]}"
 echo "lint: clang-format clean (${#files[@]} files)"
 [[ "${1:-}" == --format-only ]] && exit 0
-mapfile -t sources < <(git ls-files 'src/*.cpp' 'apps/*.cpp')
+mapfile -t sources < <(git ls-files 'src/*.cpp' 'apps/*.cpp' 'runtime/*.cpp')
 # GCC-only warning flags in the compile commands are unknown to clang: not a finding.
 set +e
 printf '%s\n' "${sources[@]}" |

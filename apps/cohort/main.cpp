@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
   }
 
 #ifdef COHORT_HAVE_DDS
-  if (const int code = cohort::cli::dispatch_dds(app, dds_commands, argv[0]); code >= 0) return code;
+  if (const int code = cohort::cli::dispatch_dds(app, dds_commands, argv[0]); code >= 0)
+    return code;
 #endif
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);

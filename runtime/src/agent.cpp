@@ -183,8 +183,8 @@ int run_agent(const AgentOptions& options) {
     obs.agents = view->agents;
     obs.corridor = view->corridor;
     obs.heartbeats = std::span<const double>(table.data(), table.size());
-    const Command c =
-        decide_into(self, memory, obs, next, std::span<double>(table_next.data(), table_next.size()));
+    const Command c = decide_into(self, memory, obs, next,
+                                  std::span<double>(table_next.data(), table_next.size()));
 
     CommandMsg cmd{};
     cmd.step = view->step;

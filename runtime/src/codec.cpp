@@ -101,7 +101,8 @@ SensorViewMsg to_msg(const ViewRecord& v, ViewScratch& s) {
   m.position = pt(v.position);
   m.velocity = v3(v.velocity);
   s.obstacles.clear();
-  for (const SensedObstacle& o : v.obstacles) s.obstacles.push_back({o.obstacle, o.distance, v3(o.normal)});
+  for (const SensedObstacle& o : v.obstacles)
+    s.obstacles.push_back({o.obstacle, o.distance, v3(o.normal)});
   s.agents.clear();
   for (const SensedAgent& a : v.agents) s.agents.push_back({a.index, pt(a.position), a.radius});
   s.senders.assign(v.senders.begin(), v.senders.end());

@@ -22,7 +22,7 @@ using PoseStampedMsg = geometry_msgs_msg_dds__PoseStamped_;
 // A state message received and copied out of DDS's buffers.
 struct StateRecord {
   std::int64_t step = -1;
-  Message message;                  // its heartbeats span points into `heartbeats`
+  Message message;  // its heartbeats span points into `heartbeats`
   std::vector<double> heartbeats;
   StateRecord() = default;
   StateRecord(const StateRecord& o) { *this = o; }

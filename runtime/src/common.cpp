@@ -17,7 +17,8 @@ Model load(const CommonOptions& options) {
 int find_agent(const Model& model, const std::string& id) {
   const auto it = std::find(model.ids.begin(), model.ids.end(), id);
   if (it != model.ids.end()) return static_cast<int>(it - model.ids.begin());
-  if (!id.empty() && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+  if (!id.empty() &&
+      std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     const long i = std::stol(id);
     if (i < model.agent_count) return static_cast<int>(i);
   }

@@ -104,9 +104,9 @@ int run_launch(const LaunchOptions& options) {
     o << x;
     return o.str();
   };
-  shared.insert(shared.end(), {"--heartbeat-period", num(common.heartbeat_period),
-                               "--liveness-timeout", num(common.liveness_timeout),
-                               "--startup-timeout", num(common.startup_timeout)});
+  shared.insert(shared.end(),
+                {"--heartbeat-period", num(common.heartbeat_period), "--liveness-timeout",
+                 num(common.liveness_timeout), "--startup-timeout", num(common.startup_timeout)});
   if (common.lockstep) shared.emplace_back("--lockstep");
 
   std::vector<Child> children;

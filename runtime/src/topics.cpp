@@ -22,7 +22,8 @@ std::string ros_type(const std::string& dds) {
   const std::string mid = "::msg::dds_::";
   const auto at = dds.find(mid);
   if (at == std::string::npos || dds.empty() || dds.back() != '_') return "";
-  return dds.substr(0, at) + "/msg/" + dds.substr(at + mid.size(), dds.size() - at - mid.size() - 1);
+  return dds.substr(0, at) + "/msg/" +
+         dds.substr(at + mid.size(), dds.size() - at - mid.size() - 1);
 }
 
 }  // namespace
@@ -31,9 +32,10 @@ int run_topics(const TopicsOptions& options) {
   install_stop_handlers();
   try {
     Domain domain(options.network);
-    const dds_entity_t reader = check(
-        dds_create_reader(domain.participant(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
-        "dds_create_reader(DCPSPublication)");
+    const dds_entity_t reader =
+        check(dds_create_reader(domain.participant(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr,
+                                nullptr),
+              "dds_create_reader(DCPSPublication)");
     std::unique_ptr<Reader<PoseStampedMsg>> echo;
     if (!options.echo.empty()) {
       echo = std::make_unique<Reader<PoseStampedMsg>>(

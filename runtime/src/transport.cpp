@@ -110,8 +110,8 @@ dds_entity_t Domain::topic(const dds_topic_descriptor_t* desc, const std::string
   for (const auto& [n, t] : topics_) {
     if (n == name) return t;
   }
-  const dds_entity_t t =
-      check(dds_create_topic(participant_, desc, name.c_str(), nullptr, nullptr), "dds_create_topic");
+  const dds_entity_t t = check(dds_create_topic(participant_, desc, name.c_str(), nullptr, nullptr),
+                               "dds_create_topic");
   topics_.emplace_back(name, t);
   return t;
 }

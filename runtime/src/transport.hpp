@@ -156,8 +156,7 @@ inline std::int64_t now_ns() {
       .count();
 }
 inline double mono_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Set by SIGINT/SIGTERM (installed by install_stop_handlers).

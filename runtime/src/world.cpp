@@ -48,12 +48,9 @@ Json percentiles(std::vector<double> v) {
   };
   double sum = 0;
   for (double x : v) sum += x;
-  return {{"count", v.size()},
-          {"mean", sum / static_cast<double>(v.size())},
-          {"p50", at(0.5)},
-          {"p90", at(0.9)},
-          {"p99", at(0.99)},
-          {"max", v.back()}};
+  return {{"count", v.size()}, {"mean", sum / static_cast<double>(v.size())},
+          {"p50", at(0.5)},    {"p90", at(0.9)},
+          {"p99", at(0.99)},   {"max", v.back()}};
 }
 
 }  // namespace
@@ -80,14 +77,14 @@ int run_world(const WorldOptions& options) {
     WaitSet waitset(domain);
     for (std::size_t i = 0; i < un; ++i) {
       const std::string& id = model.ids[i];
-      links[i].view = std::make_unique<Writer<SensorViewMsg>>(
-          domain, &cohort_msgs_msg_dds__SensorView__desc, agent_topic(id, "sensors"),
-          Profile::kLatest);
+      links[i].view =
+          std::make_unique<Writer<SensorViewMsg>>(domain, &cohort_msgs_msg_dds__SensorView__desc,
+                                                  agent_topic(id, "sensors"), Profile::kLatest);
       links[i].command = std::make_unique<Reader<CommandMsg>>(
           domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"), step_profile);
-      links[i].heartbeat = std::make_unique<Reader<HeartbeatMsg>>(
-          domain, &cohort_msgs_msg_dds__Heartbeat__desc, agent_topic(id, "heartbeat"),
-          Profile::kHeartbeat);
+      links[i].heartbeat =
+          std::make_unique<Reader<HeartbeatMsg>>(domain, &cohort_msgs_msg_dds__Heartbeat__desc,
+                                                 agent_topic(id, "heartbeat"), Profile::kHeartbeat);
       waitset.attach(*links[i].command);
       waitset.attach(*links[i].heartbeat);
     }
@@ -177,8 +174,8 @@ int run_world(const WorldOptions& options) {
     Stats stats;
     struct Death {
       int agent;
-      double t;      // simulated time the world saw it
-      double wall;   // s since the run began
+      double t;     // simulated time the world saw it
+      double wall;  // s since the run began
     };
     std::vector<Death> deaths;
     const double run_start = mono_s();
@@ -249,8 +246,8 @@ int run_world(const WorldOptions& options) {
             sim.fail(static_cast<int>(i));
             deaths.push_back({static_cast<int>(i), sim.state().t, mono_s() - run_start});
             if (!options.quiet) {
-              std::cerr << "world: agent " << model.ids[i] << " missed its heartbeats at t = "
-                        << sim.state().t << " s: failed\n";
+              std::cerr << "world: agent " << model.ids[i]
+                        << " missed its heartbeats at t = " << sim.state().t << " s: failed\n";
             }
           }
         }
@@ -309,11 +306,11 @@ int run_world(const WorldOptions& options) {
     for (const Death& d : deaths) {
       const auto ui = static_cast<std::size_t>(d.agent);
       const auto& at = sim.record().detected_at;
-      deaths_json.push_back({{"agent", model.ids[ui]},
-                             {"world_saw_at_t", d.t},
-                             {"wall_s", d.wall},
-                             {"members_saw_at_t", at.empty() || at[ui] < 0.0 ? Json(nullptr)
-                                                                             : Json(at[ui])}});
+      deaths_json.push_back(
+          {{"agent", model.ids[ui]},
+           {"world_saw_at_t", d.t},
+           {"wall_s", d.wall},
+           {"members_saw_at_t", at.empty() || at[ui] < 0.0 ? Json(nullptr) : Json(at[ui])}});
     }
     const double steps = static_cast<double>(sim.state().step + 1);
     Json dds{{"mode", common.lockstep ? "lockstep" : "free-running"},

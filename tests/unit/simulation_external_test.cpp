@@ -54,8 +54,8 @@ struct Agents {
       }
       obs.inbox = heard;
       obs.heartbeats = table[ui];
-      const Command c =
-          decide_into(model.agents[ui], memory[ui], obs, next[ui], std::span<double>(table_next[ui]));
+      const Command c = decide_into(model.agents[ui], memory[ui], obs, next[ui],
+                                    std::span<double>(table_next[ui]));
       sim.supply(i, {c.u, norm_squared(c.xi), norm_squared(c.zeta), c.apf_clamped}, next[ui]);
     }
     sim.commit_supplied();

@@ -63,8 +63,9 @@ DdsCommands* add_dds_commands(CLI::App& app) {
       "world", "Over DDS: own time, physics and sensors of a scenario; write its record");
   add_common(d->world, d->world_options.common);
   d->world->add_option("--out", d->world_options.out_dir, "Output folder (default out/<name>)");
-  d->world->add_option("--rate", d->world_options.rate,
-                       "Free-running: simulated seconds per wall second")
+  d->world
+      ->add_option("--rate", d->world_options.rate,
+                   "Free-running: simulated seconds per wall second")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   d->world->add_flag("--quiet", d->world_options.quiet, "Print nothing but errors");
@@ -78,8 +79,9 @@ DdsCommands* add_dds_commands(CLI::App& app) {
       "launch", "Over DDS: start the world and one process per agent, collect the record");
   add_common(d->launch, d->launch_options.common);
   d->launch->add_option("--out", d->launch_options.out_dir, "Output folder (default out/<name>)");
-  d->launch->add_option("--rate", d->launch_options.rate,
-                        "Free-running: simulated seconds per wall second")
+  d->launch
+      ->add_option("--rate", d->launch_options.rate,
+                   "Free-running: simulated seconds per wall second")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   d->launch->add_option("--kill", d->launch_options.kills,
@@ -88,7 +90,8 @@ DdsCommands* add_dds_commands(CLI::App& app) {
   d->launch->add_flag("--check", d->launch_options.check, "Exit 1 unless every expectation holds");
 
   d->topics = app.add_subcommand(
-      "topics", "Over DDS: list the topics and types published on a domain, with their ROS 2 names");
+      "topics",
+      "Over DDS: list the topics and types published on a domain, with their ROS 2 names");
   d->topics->add_option("--domain", d->topics_options.network.domain, "DDS domain id (0-232)")
       ->capture_default_str()
       ->check(CLI::Range(0, 232));

@@ -28,9 +28,9 @@ struct CommonOptions {
   std::vector<std::string> overrides;  // --set KEY=VALUE
   bool lockstep = false;               // world steps only once every live agent's command is in
   NetworkOptions network;
-  double heartbeat_period = 0.1;   // s of wall time between process heartbeats
-  double liveness_timeout = 2.0;   // s of wall time without a heartbeat: the process is dead
-  double startup_timeout = 60.0;   // s to wait for every process to show up
+  double heartbeat_period = 0.1;  // s of wall time between process heartbeats
+  double liveness_timeout = 2.0;  // s of wall time without a heartbeat: the process is dead
+  double startup_timeout = 60.0;  // s to wait for every process to show up
 };
 
 struct WorldOptions {
