@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "cohort/error.hpp"
 #include "common.hpp"
 
 namespace cohort::dds {
@@ -40,8 +41,26 @@ struct Inbox {
 
 }  // namespace
 
+namespace {
+int agent_loop(const AgentOptions& options);
+}  // namespace
+
 int run_agent(const AgentOptions& options) {
   install_stop_handlers();
+  try {
+    return agent_loop(options);
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: agent " << options.id << ": " << e.what() << '\n';
+    return 1;
+  }
+}
+
+namespace {
+
+int agent_loop(const AgentOptions& options) {
   const CommonOptions& common = options.common;
   const Model model = load(common);
   const int i = find_agent(model, options.id);
@@ -103,7 +122,6 @@ int run_agent(const AgentOptions& options) {
   std::int64_t decided = -1, published = -1;
   std::vector<Message> inbox;
   const double started = mono_s();
-  std::uint64_t extra_written = 0;
   while (!g_stop.load()) {
     waitset.wait(0.2);
     bool done = false;
@@ -203,9 +221,11 @@ int run_agent(const AgentOptions& options) {
     decided = view->step;
     heartbeat.step.store(decided);
     heartbeat.written.store(state_writer.written() + pose_writer.written() +
-                            command_writer.written() + extra_written);
+                            command_writer.written());
   }
-  return 0;
+  return g_stop.load() ? 130 : 0;
 }
+
+}  // namespace
 
 }  // namespace cohort::dds

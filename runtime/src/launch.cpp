@@ -204,7 +204,11 @@ int run_launch(const LaunchOptions& options) {
     const Child& w = children.front();
     if (!w.running) {
       result = WIFEXITED(w.status) ? WEXITSTATUS(w.status) : 1;
-      if (result != 0) std::cerr << "launch: the world " << describe(w.status) << '\n';
+      if (result != 0) {
+        std::cerr << "launch: the world " << describe(w.status) << ": stopping every process\n";
+        shut_down(2.0);
+        return result;
+      }
       break;
     }
     const Child* died = nullptr;

@@ -6,7 +6,7 @@ SCENARIO=${4:-formation_containment_sine}
 
 expect_exit 0 "run $SCENARIO" -- "$COHORT" run "$SCENARIO" --quiet --out "$WORK/run"
 expect_exit 0 "launch $SCENARIO --lockstep" -- \
-  "$COHORT" launch "$SCENARIO" --lockstep --domain "$DOMAIN" --out "$WORK/dds"
+  "$COHORT" launch "$SCENARIO" --lockstep --domain "$DOMAIN" --liveness-timeout 20 --out "$WORK/dds"
 cp "$WORK/stderr" "$WORK/launch.log"
 for f in trajectory.csv metrics.csv summary.json dds.json; do
   expect_text . "$WORK/dds/$f" "launch wrote $f"

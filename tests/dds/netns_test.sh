@@ -41,7 +41,7 @@ expect_exit 0 "run $SCENARIO" -- "$COHORT" run "$SCENARIO" --quiet --out "$WORK/
 mapfile -t ids < <("$COHORT" validate "$SCENARIO" | awk '/^id /{on=1; next} on && !NF {exit} on {print $1}')
 [[ ${#ids[@]} -ge 2 ]] || { echo "FAIL: no agents listed for $SCENARIO"; exit 1; }
 
-common=(--lockstep --domain "$DOMAIN" --startup-timeout 60)
+common=(--lockstep --domain "$DOMAIN" --startup-timeout 60 --liveness-timeout 20)
 ip netns exec "$A" "$COHORT" world "$SCENARIO" "${common[@]}" --iface veth-a --out "$WORK/dds" \
   >"$WORK/world.log" 2>&1 &
 world=$!
