@@ -27,6 +27,7 @@ class Heartbeater {
   Heartbeater& operator=(const Heartbeater&) = delete;
   std::atomic<std::int64_t> step{-1};
   std::atomic<std::uint64_t> written{0}, received{0};
+  std::uint64_t sent() const { return writer_.written(); }  // heartbeats written so far
 
  private:
   void loop();

@@ -292,7 +292,7 @@ int run_world(const WorldOptions& options) {
     Json summary = summarize(sim, wall);
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
 
-    std::uint64_t written = heartbeat.written.load(), received = 0;
+    std::uint64_t written = heartbeat.sent() + status.written(), received = 0;
     for (const Link& l : links) {
       written += l.view->written();
       received += l.command->received() + l.heartbeat->received();
