@@ -16,6 +16,7 @@ export COHORT_DDS_TAG="measure-$$"
 field() {
   if [[ $2 == - ]]; then grep -m1 "\"$3\":" "$1" | sed -E 's/.*: ([^,]*),?/\1/'
   else sed -n "/\"$2\": {/,/}/p" "$1" | grep -m1 "\"$3\":" | sed -E 's/.*: ([^,]*),?/\1/'; fi
+  return 0  # a block that is null (no such measurement in this mode) gives ""
 }
 ms() { awk -v x="$1" 'BEGIN { if (x == "null" || x == "") print "-"; else printf "%.2f", x * 1000 }'; }
 # Largest distance between the same agent's positions in two trajectory.csv (x, y: columns 5, 6).
@@ -46,7 +47,7 @@ for n in 15 100; do
     "$COHORT" launch scale_swarms "${sets[@]}" "${flag[@]}" --quiet --domain $domain \
       --startup-timeout 300 --out "$OUT/$mode-$n"
     j="$OUT/$mode-$n/dds.json"
-    stale=$(field "$j" command_staleness_steps p99)
+    stale=$(field "$j" command_staleness_steps p99 || true)
     printf '| %s | %s | %.0f | %s / %s | %s / %s | %s | %.0f | %.0f | %s / %s | %s |\n' "$n" "$mode" \
       "$(field "$j" - steps_per_s)" \
       "$(ms "$(field "$j" step_latency_s p50)")" "$(ms "$(field "$j" step_latency_s p99)")" \
