@@ -7,7 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev
-  cyclonedds-dev cyclonedds-tools iproute2
+  cyclonedds-dev cyclonedds-tools iproute2 procps
 )
 if [[ "${COHORT_LINT:-0}" == 1 ]]; then packages+=(clang-format clang-tidy git); fi
 

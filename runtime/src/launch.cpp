@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <optional>
@@ -91,6 +92,16 @@ int run_launch(const LaunchOptions& options) {
       return 2;
     }
     kills.push_back({agent, t});
+  }
+
+  // Unicast discovery on loopback gives each process a participant index, 0-119.
+  const int processes = model.agent_count + 1 + (kills.empty() ? 0 : 1);
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (common.network.iface == "lo" && (uri == nullptr || *uri == '\0') && processes > 120) {
+    std::cerr << "error: " << model.spec.name << " needs " << processes
+              << " DDS participants; on loopback one machine and domain take at most 120 (run "
+                 "agents on more machines: docs/distributed.md)\n";
+    return 2;
   }
 
   std::vector<std::string> shared;

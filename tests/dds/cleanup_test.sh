@@ -42,6 +42,16 @@ expect_exit 2 "world fails to start" -- "$COHORT" launch "$SCENARIO" --domain "$
 cp "$WORK/stderr" "$WORK/nostart.log"
 no_group_left "world failed to start" "$WORK/nostart.log"
 
+# Bad input is refused before anything starts.
+expect_exit 2 "--kill of an agent that does not exist" -- \
+  "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --kill NOPE@3
+expect_text "expected AGENT_ID@SECONDS" "$WORK/stderr" "--kill says what it expects"
+expect_exit 2 "more processes than loopback discovery has room for" -- \
+  "$COHORT" launch scale_swarms --set generate.swarms=12 --domain "$DOMAIN"
+expect_text "at most 120" "$WORK/stderr" "the participant limit is named"
+expect_exit 2 "agent with an unknown id" -- "$COHORT" agent "$SCENARIO" --domain "$DOMAIN" --id NOPE
+expect_text "has no agent NOPE" "$WORK/stderr" "the unknown id is named"
+
 # launch itself is SIGKILLed: no handler runs, the children go by their parent-death signal.
 "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out "$WORK/k" >"$WORK/k.log" 2>&1 &
 launch=$!
