@@ -24,6 +24,9 @@ fi
 if ! ip netns add "$A" 2>"$WORK/netns.err"; then
   echo "SKIP: this kernel refuses network namespaces (ip netns add: $(cat "$WORK/netns.err"))"; exit 77
 fi
+if ! ip netns exec "$A" true 2>"$WORK/netns.err"; then
+  echo "SKIP: this sandbox refuses to enter a network namespace (ip netns exec: $(cat "$WORK/netns.err"))"; exit 77
+fi
 ip netns add "$B" || { echo "FAIL: a second namespace"; exit 1; }
 ip link add veth-a netns "$A" type veth peer name veth-b netns "$B" ||
   { echo "SKIP: this kernel refuses veth pairs between namespaces"; exit 77; }
