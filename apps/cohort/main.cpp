@@ -3,6 +3,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#ifdef COHORT_HAVE_DDS
+#include "dds/dds_commands.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"cohort: distributed formation-containment control of robot swarms"};
@@ -83,6 +86,10 @@ int main(int argc, char** argv) {
   bench_one->add_flag("--brute", bench_options.brute);
   bench_one->add_option("--set", bench_options.overrides);
 
+#ifdef COHORT_HAVE_DDS
+  auto* dds_commands = cohort::cli::add_dds_commands(app);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -95,6 +102,10 @@ int main(int argc, char** argv) {
   }
 
   if (no_replay) options.overrides.emplace_back("output.replay=false");
+#ifdef COHORT_HAVE_DDS
+  if (const int code = cohort::cli::dispatch_dds(app, dds_commands, argv[0]); code >= 0)
+    return code;
+#endif
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
   if (app.got_subcommand("plot")) return cohort::cli::plot_run(plot_options);
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
