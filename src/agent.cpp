@@ -6,11 +6,11 @@
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/avoidance/escape.hpp"
-#include "cohort/safety/barrier.hpp"
 #include "cohort/control/consensus.hpp"
 #include "cohort/control/path.hpp"
 #include "cohort/mission/explorer.hpp"
 #include "cohort/resilience/formation_group.hpp"
+#include "cohort/safety/barrier.hpp"
 
 namespace cohort {
 namespace {

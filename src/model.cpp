@@ -432,7 +432,8 @@ void prepare_safety_filter(Model& m) {
                         2.0 * fastest * m.spec.dt / safety.gamma + 2.0 * kBarrierMargin;
   for (std::size_t i = 0; i < n; ++i) {
     const AgentParams& a = m.agents[i];
-    if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range >= needed) continue;
+    if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range >= needed)
+      continue;
     SourceLocation where = m.where(static_cast<int>(i));
     where.key += ".sensor_range";
     throw ScenarioError(where, "the safety filter needs a sensor range of at least " +

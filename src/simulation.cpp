@@ -253,7 +253,8 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
       const double dx = p.x - c.x, dy = p.y - c.y, bound = reach + m.obstacle_xy_extent[uq];
       if (dx * dx + dy * dy > bound * bound) return;
       const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
-      if (a.senses_obstacles && s.distance <= range) obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
+      if (a.senses_obstacles && s.distance <= range)
+        obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
       if (safety != nullptr) {
         const double margin = obstacle_effective_distance(s.distance, a.radius, d_safe);  // (5)
         safety->min_obstacle = std::min(safety->min_obstacle, margin);
@@ -285,7 +286,8 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
       if (j == i || r_j < 0.0) return;
       const Vec3& q = state_.position[uj];
       const double d2 = norm_squared(q - p);
-      if (a.senses_agents && d2 <= r2) agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
+      if (a.senses_agents && d2 <= r2)
+        agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
       if (safety != nullptr && j > i) {  // each pair once, (6)
         // The square root only for pairs that can lower the minimum or break (6).
         const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;

@@ -17,10 +17,10 @@ namespace cohort {
 // Gains and field shared by a group of agents (today: the whole scenario). One table in the
 // Model; each agent points at its entry, so the per-agent record stays small.
 struct ControlProfile {
-  ControllerSpec gains;  // k_f, gamma, k_c, mu, switching, adaptive gains
-  ApfSpec apf;           // (19)-(27)
-  double dt = 0.01;      // control period, s
-  SafetySpec safety;     // the safety filter after the controller
+  ControllerSpec gains;       // k_f, gamma, k_c, mu, switching, adaptive gains
+  ApfSpec apf;                // (19)-(27)
+  double dt = 0.01;           // control period, s
+  SafetySpec safety;          // the safety filter after the controller
   ResilienceSpec resilience;  // heartbeats, reconfiguration, election (formations point here)
   ScalingSpec scaling;        // formation scaling (10)-(11)
 };
@@ -76,7 +76,7 @@ struct AgentParams {
   bool planar = true;
   bool has_goal = false;
   bool barrier = false;  // runs the safety filter (safety.filter: cbf) on its command
-  double u_max = 1.0;                                  // (1), m/s
+  double u_max = 1.0;    // (1), m/s
   const DynamicsSpec* dynamics = nullptr;              // null = single integrator (1)
   Vec3 offset;                                         // h_i (2), m
   double radius = 0.2;                                 // r_i, m
@@ -166,8 +166,8 @@ struct AgentMemory {
   // apf.escape (avoidance/escape.hpp): the stall watch's clock (< 0 while escaping), the size of
   // the controller's pull and where the agent was when the watch began. Floats: the watch only
   // compares them with tolerances of centimetres.
-  float stall = 0.0F;       // s
-  float stall_pull = 0.0F;  // m/s
+  float stall = 0.0F;                    // s
+  float stall_pull = 0.0F;               // m/s
   float stall_x = 0.0F, stall_y = 0.0F;  // m
   std::uint64_t rescued = 0;
   double hold = 0.0;  // s

@@ -72,8 +72,8 @@ Vec3 escape_term(const AgentParams& self, const Observation& obs, const Vec3& pu
   }
   next.stall = memory.stall + static_cast<float>(dt);
   if (next.stall < static_cast<float>(apf.stall_time)) return {};
-  const double moved = std::hypot(p.x - static_cast<double>(next.stall_x),
-                                  p.y - static_cast<double>(next.stall_y));
+  const double moved =
+      std::hypot(p.x - static_cast<double>(next.stall_x), p.y - static_cast<double>(next.stall_y));
   if (moved >= apf.stall_speed * apf.stall_time || !nearest_normal(self, obs, normal)) {
     next.stall = 0.0F;  // it got somewhere (or nothing is there to walk round): watch afresh
     return {};

@@ -24,10 +24,9 @@ using io::read_field;
 using io::Value;
 
 constexpr std::string_view kTopKeys[] = {
-    "name",       "description", "seed",   "dt",        "duration", "stop",    "controller",
-    "apf",        "kinds",       "agents", "obstacles", "generate", "scaling", "faults",
-    "resilience", "mission",     "graph",  "metrics",   "output",   "expect",  "network",
-    "safety"};
+    "name",  "description", "seed",      "dt",       "duration", "stop",   "controller", "apf",
+    "kinds", "agents",      "obstacles", "generate", "scaling",  "faults", "resilience", "mission",
+    "graph", "metrics",     "output",    "expect",   "network",  "safety"};
 constexpr std::string_view kSafetyKeys[] = {"filter", "gamma"};
 constexpr std::string_view kNetworkKeys[] = {"delay", "drop", "outages"};
 constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
@@ -43,8 +42,8 @@ constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "adaptation_rate",
                                                 "adaptation_leak",
                                                 "k_max"};
-constexpr std::string_view kApfKeys[] = {"enabled", "k_rep",       "d_safe",     "d_max",
-                                         "d_min",   "escape",      "stall_speed", "stall_time",
+constexpr std::string_view kApfKeys[] = {"enabled",     "k_rep",     "d_safe",      "d_max",
+                                         "d_min",       "escape",    "stall_speed", "stall_time",
                                          "escape_gain", "stall_pull"};
 constexpr std::string_view kDynamicsKeys[] = {"type", "accel_max", "velocity_gain", "lookahead",
                                               "omega_max"};

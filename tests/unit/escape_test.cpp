@@ -73,7 +73,8 @@ TEST(Escape, AnAgentThatGetsSomewhereIsNotStalled) {
   for (int k = 0; k < 100; ++k) {
     next = memory;
     // 1 cm a step at dt 0.1 s: 0.1 m/s, twice the stall speed.
-    const Vec3 term = escape_term(f.self, f.at({0.01 * k, 0, 0}, {0.1, 0, 0}), pull, repulsion, memory, next);
+    const Vec3 term =
+        escape_term(f.self, f.at({0.01 * k, 0, 0}, {0.1, 0, 0}), pull, repulsion, memory, next);
     EXPECT_EQ(term, Vec3{});
     memory = next;
     ASSERT_GE(memory.stall, 0.0F);

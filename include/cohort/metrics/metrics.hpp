@@ -28,8 +28,8 @@ struct StepMetrics {
   double xi_norm = 0.0;    // sqrt(sum |xi_i|^2), the distributed error (7)/(15), m
   double zeta_norm = 0.0;  // sqrt(sum |zeta_i|^2), (13)/(16), m
   int followers_inside = 0;
-  int apf_clamped = 0;  // APF terms at d <= d_min this step (singular cases, SPEC)
-  double scale = 1.0;   // smallest scaling factor (10)-(11) in use by a formation member
+  int apf_clamped = 0;    // APF terms at d <= d_min this step (singular cases, SPEC)
+  double scale = 1.0;     // smallest scaling factor (10)-(11) in use by a formation member
   int filter_active = 0;  // agents whose command the safety filter changed this step
 };
 
