@@ -270,6 +270,7 @@ struct ResilienceSpec {
   // `formations`: the redundancy set H_r; entry k holds the k + 1 offsets h_sub(k+1) (m) of the
   // formation for k + 1 followers.
   std::vector<std::vector<Vec3>> formations;
+  SourceLocation where;  // of `formations` (for compile errors)
 };
 
 // The rescue mission (report §4): explorers (virtual targets, the ground projections of UAVs)

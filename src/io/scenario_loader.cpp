@@ -645,6 +645,7 @@ void read_resilience(const Value& value, ResilienceSpec& r) {
   read_field(map, "elect_leader", r.elect_leader);
   const auto formations = map.get("formations");
   if (!formations) return;
+  r.where = formations->where();
   const std::vector<Value> entries =
       io::read_list(*formations, "formations (entry k a list of k + 1 points)");
   for (std::size_t k = 0; k < entries.size(); ++k) {

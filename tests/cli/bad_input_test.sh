@@ -57,6 +57,46 @@ agents:
 case_of unknown_neighbour 3 "hears" 'name: t
 agents:
   - {id: A, role: follower, start: [0, 0], hears: [Z]}'
+case_of zero_d_max 2 "apf.d_max" 'name: t
+apf: {d_max: 0}
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [1, 0]}'
+case_of negative_u_max 3 "u_max" 'name: t
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [1, 0], u_max: -2}'
+case_of infinite_start 3 "start" 'name: t
+agents:
+  - {id: A, role: leader, control: goal, start: [.inf, 0], goal: [1, 0]}'
+case_of empty_agents 2 "agents" 'name: t
+agents: []'
+case_of unknown_filter 2 "safety.filter" 'name: t
+safety: {filter: qp}
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [1, 0]}'
+case_of gamma_out_of_range 2 "safety.gamma" 'name: t
+safety: {filter: cbf, gamma: 1.5}
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [1, 0]}'
+case_of filter_short_sensor 4 "sensor_range" 'name: t
+safety: {filter: cbf, gamma: 0.01}
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [1, 0], sensor_range: 0.3}'
+# Assumption 4: a follower no leader reaches.
+case_of unreachable_follower 5 "leader" 'name: t
+agents:
+  - {id: L1, role: leader, control: none, start: [0, 0]}
+  - {id: L2, role: leader, control: none, start: [2, 0]}
+  - {id: F, role: follower, start: [1, 1]}'
+case_of too_few_formations 4 "resilience.formations" 'name: t
+resilience:
+  reconfigure: true
+  formations:
+    - [[-1, 0]]
+agents:
+  - {id: L, role: leader, control: none, start: [0, 0]}
+  - {id: F1, role: follower, control: formation, start: [-1, 1], offset: [-1, 1], hears: [L]}
+  - {id: F2, role: follower, control: formation, start: [-1, -1], offset: [-1, -1], hears: [L]}
+  - {id: F3, role: follower, control: formation, start: [-2, 0], offset: [-2, 0], hears: [L]}'
 
 # A graph that breaks Assumption 2 names it; graph.allow accepts it.
 printf '%s\n' 'name: t
