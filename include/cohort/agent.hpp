@@ -65,7 +65,7 @@ struct FormationGroup {
 };
 
 // What agent i knows about itself; fixed for a run (built by compile() from the scenario).
-// Hot data of the step: 136 bytes; shared parts live behind the pointers.
+// Hot data of the step: 160 bytes; shared parts live behind the pointers.
 struct AgentParams {
   // The fields the act and measure phases read come first, so they share a cache line.
   std::int32_t index = 0;  // position in the Model's agent arrays (also the message sender id)
