@@ -443,12 +443,8 @@ void Simulation::measure() {
       // (2): formation error against the reference each slot is defined from: the acting
       // leader in this agent's view and the offset it holds now (reconfigured, scaled). Failed
       // agents and elected leaders hold no slot.
-      int ref = m.reference[ui];
-      if (a.group != nullptr && ref >= 0) {
-        const int leader = memory_next_[ui].leader;
-        ref = leader == a.member ? -1 : a.group->members[static_cast<std::size_t>(leader)];
-      }
-      if (ref >= 0 && state_.failed[ui] == 0) {
+      const int ref = slot_reference(m, state_, memory_next_, i);
+      if (ref >= 0) {
         t.formation_sq += norm_squared(p - state_.position[static_cast<std::size_t>(ref)] -
                                        memory_next_[ui].offset);
       }
@@ -457,15 +453,7 @@ void Simulation::measure() {
 
       // (4)/(12): distance to the hull of the leaders that reach the follower.
       if (a.control == ControlLaw::kContainment) {
-        s.hull.clear();
-        if (m.has_range_links) {
-          s.candidates.clear();
-          leaders_reaching(m, links(), i, s.candidates, s.queue);
-          for (int k : s.candidates) s.hull.push_back(state_.position[static_cast<std::size_t>(k)]);
-        } else {
-          for (int k : m.upstream(i))
-            s.hull.push_back(state_.position[static_cast<std::size_t>(k)]);
-        }
+        containment_hull(m, state_, links(), i, s.hull, s.candidates, s.queue);
         if (!s.hull.empty()) {
           const double h = distance_to_hull(p, s.hull);
           t.containment_sq += h * h;

@@ -45,32 +45,20 @@ void SceneWriter::record(const Simulation& sim, bool sampled) {
   }
   if (!sampled) return;
 
-  // Each agent's terms of the group norms, as Simulation::measure() sums them: (2) against the
-  // reference in the agent's own view with the offset it holds now; (4) the distance to the hull
-  // of the leaders that reach it (tests/cli/figures_test.py checks they add up to metrics.csv).
+  // Each agent's terms of the group norms, from the same functions Simulation::measure() sums:
+  // (2) against slot_reference with the offset it holds now; (4) the distance to its
+  // containment_hull (tests/figures/figures_test.py checks they add up to metrics.csv).
   const std::vector<AgentMemory>& memory = sim.next_memory();
   for (int i = 0; i < m.agent_count; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const AgentParams& a = m.agents[ui];
     const Vec3& p = s.position[ui];
-    int ref = m.reference[ui];
-    if (a.group != nullptr && ref >= 0) {
-      const int leader = memory[ui].leader;
-      ref = leader == a.member || leader < 0 ? -1
-                                             : a.group->members[static_cast<std::size_t>(leader)];
-    }
-    const bool slot = ref >= 0 && s.failed[ui] == 0;
+    const int ref = slot_reference(m, s, memory, i);
+    const bool slot = ref >= 0;
     bool contained = false;
     double hull_distance = 0.0;
     if (a.control == ControlLaw::kContainment) {
-      hull_points_.clear();
-      if (m.has_range_links) {
-        hull_.clear();
-        leaders_reaching(m, sim.links(), i, hull_, queue_);
-        for (int k : hull_) hull_points_.push_back(s.position[static_cast<std::size_t>(k)]);
-      } else {
-        for (int k : m.upstream(i)) hull_points_.push_back(s.position[static_cast<std::size_t>(k)]);
-      }
+      containment_hull(m, s, sim.links(), i, hull_points_, hull_, queue_);
       if (!hull_points_.empty()) {
         contained = true;
         hull_distance = distance_to_hull(p, hull_points_);

@@ -31,6 +31,29 @@ void leaders_reaching(const Model& model, const Digraph& graph, int follower, st
   std::sort(out.begin(), out.end());
 }
 
+void containment_hull(const Model& model, const State& state, const Digraph& graph, int follower,
+                      std::vector<Vec3>& hull, std::vector<int>& leaders, std::vector<int>& queue) {
+  if (model.has_range_links) {
+    leaders_reaching(model, graph, follower, leaders, queue);
+  } else {
+    const auto up = model.upstream(follower);
+    leaders.assign(up.begin(), up.end());
+  }
+  hull.clear();
+  for (int k : leaders) hull.push_back(state.position[static_cast<std::size_t>(k)]);
+}
+
+int slot_reference(const Model& model, const State& state, std::span<const AgentMemory> memory,
+                   int i) {
+  const auto ui = static_cast<std::size_t>(i);
+  if (state.failed[ui] != 0) return -1;
+  const int ref = model.reference[ui];
+  const AgentParams& a = model.agents[ui];
+  if (a.group == nullptr || ref < 0) return ref;
+  const int leader = memory[ui].leader;
+  return leader == a.member || leader < 0 ? -1 : a.group->members[static_cast<std::size_t>(leader)];
+}
+
 std::vector<FollowerContainment> measure_containment(const Model& model, const State& state,
                                                      const Digraph& graph) {
   std::vector<FollowerContainment> out;
@@ -40,16 +63,9 @@ std::vector<FollowerContainment> measure_containment(const Model& model, const S
     if (f.control != ControlLaw::kContainment) continue;
     FollowerContainment c;
     c.index = f.index;
-    if (model.has_range_links) {
-      leaders_reaching(model, graph, f.index, c.leaders, queue);
-    } else {
-      const auto up = model.upstream(f.index);
-      c.leaders.assign(up.begin(), up.end());
-    }
+    containment_hull(model, state, graph, f.index, hull, c.leaders, queue);
     c.linked = !c.leaders.empty();
     if (c.linked) {
-      hull.clear();
-      for (int k : c.leaders) hull.push_back(state.position[static_cast<std::size_t>(k)]);
       const Vec3& p = state.position[static_cast<std::size_t>(f.index)];
       c.hull_distance = distance_to_hull(p, hull);
       c.inside = c.hull_distance <= kInsideTolerance;

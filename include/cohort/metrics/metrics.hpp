@@ -61,6 +61,18 @@ struct SafetyRecord {
 void leaders_reaching(const Model& model, const Digraph& graph, int follower, std::vector<int>& out,
                       std::vector<int>& queue);
 
+// (4)/(12): the positions of the leaders whose state reaches `follower` over `graph`, into
+// `hull`; their indices end up in `leaders` (`queue` is scratch). With fixed links the Model's
+// precomputed upstream lists, with range links a search of `graph`.
+void containment_hull(const Model& model, const State& state, const Digraph& graph, int follower,
+                      std::vector<Vec3>& hull, std::vector<int>& leaders, std::vector<int>& queue);
+
+// (2): the agent whose position agent i's slot is measured from, given the memories decided at
+// this step: its reference, or in a formation group the leader acting in its own view; -1 when
+// it holds no slot (failed, itself the acting leader, not in a formation).
+int slot_reference(const Model& model, const State& state, std::span<const AgentMemory> memory,
+                   int i);
+
 // Containment of every follower with control containment, over the links `graph`.
 std::vector<FollowerContainment> measure_containment(const Model& model, const State& state,
                                                      const Digraph& graph);
