@@ -371,12 +371,13 @@ void build_groups(Model& m) {
     const std::size_t holders = g.members.size() - 1;
     if (s.resilience.reconfigure && !s.resilience.formations.empty() &&
         s.resilience.formations.size() + 1 < holders) {
-      throw ScenarioError(s.resilience.where,
-                          "the formation around '" + m.ids[static_cast<std::size_t>(ref)] +
-                              "' has " + std::to_string(holders) +
-                              " followers, so formations needs an entry for every count from 1 to " +
-                              std::to_string(holders - 1) + ", got " +
-                              std::to_string(s.resilience.formations.size()));
+      throw ScenarioError(
+          s.resilience.where,
+          "the formation around '" + m.ids[static_cast<std::size_t>(ref)] + "' has " +
+              std::to_string(holders) +
+              " followers, so formations needs an entry for every count from 1 to " +
+              std::to_string(holders - 1) + ", got " +
+              std::to_string(s.resilience.formations.size()));
     }
     // Into the profile table, not into m.spec: a vector's elements stay put when the Model moves.
     g.resilience = &m.profiles.front().resilience;
