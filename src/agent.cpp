@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/avoidance/escape.hpp"
@@ -53,6 +54,26 @@ AgentMemory initial_memory(const AgentParams& self) {
 
 namespace {
 
+// The slots for (alive, leader) in a buffer on the caller's stack: the step does not allocate
+// when a fault changes the live set. Only a group that gossips heartbeats (at most
+// kMaxGossipMembers members) ever sees its live set change; the slots of a larger one are never
+// recomputed.
+std::span<const Vec3> live_slots(const FormationGroup& group, std::uint64_t alive, int leader,
+                                 std::array<Vec3, kMaxGossipMembers>& buffer) {
+  const std::size_t n = group.members.size();
+  if (n > buffer.size()) {
+    throw std::logic_error("live_slots: a group of more than 64 members has no heartbeats");
+  }
+  const std::span<Vec3> slots(buffer.data(), n);
+  assign_slots(group, alive, leader, slots);
+  return slots;
+}
+
+Vec3 slot_of(const FormationGroup& group, std::uint64_t alive, int leader, std::size_t member) {
+  std::array<Vec3, kMaxGossipMembers> buffer;
+  return live_slots(group, alive, leader, buffer)[member];
+}
+
 // Heartbeats, election, slot and scaling for a member of a formation group; returns the offset
 // to hold (the formation vector h_i of (7)/(15) in use) and sets the law in use.
 Vec3 group_step(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
@@ -89,9 +110,7 @@ Vec3 group_step(const AgentParams& self, const AgentMemory& memory, const Observ
   // The slot, recomputed only when the live set changes.
   Vec3 slot = memory.slot;
   if (alive != memory.assigned || memory.leader != leader) {
-    std::vector<Vec3> slots;
-    assign_slots(group, alive, leader, slots);
-    slot = slots[me];
+    slot = slot_of(group, alive, leader, me);
     next.assigned = alive;
   }
   next.slot = slot;
@@ -128,9 +147,8 @@ void lead_scaling(const AgentParams& self, const AgentMemory& memory, const Obse
   if (next.alive == everyone && next.leader == 0) {
     width = half_width_across(group.original, heading);
   } else {
-    std::vector<Vec3> slots;
-    assign_slots(group, next.alive, next.leader, slots);
-    width = half_width_across(slots, heading);
+    std::array<Vec3, kMaxGossipMembers> slots;
+    width = half_width_across(live_slots(group, next.alive, next.leader, slots), heading);
   }
   double target = 1.0;
   if (obs.corridor.constrained && width > 0.0) {

@@ -30,6 +30,32 @@ constexpr int kChunk = 2048;
 // Below this many agents a step is too short to share: the threads would mostly wait.
 constexpr int kParallelAgents = 4096;
 
+// Safety pairs (violations, collisions) a thread's tally holds in a step and the run's record
+// holds in all, before either grows (once per doubling).
+constexpr std::size_t kSafetyPairs = 1024;
+
+// Adds the entries of `fresh` (scratch, sorted here) that `set` (sorted, distinct) lacks, by a
+// merge from the back: no allocation while `set` has the capacity, O(|set| + |fresh| log) only
+// in a step that brings something new.
+template <class T>
+void merge_into(std::vector<T>& set, std::vector<T>& fresh) {
+  if (fresh.empty()) return;
+  std::sort(fresh.begin(), fresh.end());
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < fresh.size(); ++k) {
+    if (kept > 0 && fresh[kept - 1] == fresh[k]) continue;
+    if (std::binary_search(set.begin(), set.end(), fresh[k])) continue;
+    fresh[kept++] = fresh[k];
+  }
+  if (kept == 0) return;
+  std::size_t i = set.size();
+  std::size_t j = kept;
+  set.resize(i + kept);
+  for (std::size_t out = set.size(); j > 0;) {
+    set[--out] = i > 0 && fresh[j - 1] < set[i - 1] ? set[--i] : fresh[--j];
+  }
+}
+
 const DynamicsSpec& single_integrator() {
   static const DynamicsSpec kSingle{};
   return kSingle;
@@ -130,10 +156,26 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
     s.candidates.reserve(std::max(obstacles, bodies));
     s.queue.reserve(std::min(n, cap));
     s.hull.reserve(std::min(n, cap));
-    s.tally.agent_violations.reserve(64);
-    s.tally.obstacle_violations.reserve(64);
-    s.tally.collisions.reserve(64);
+    s.tally.agent_violations.reserve(kSafetyPairs);
+    s.tally.obstacle_violations.reserve(kSafetyPairs);
+    s.tally.collisions.reserve(kSafetyPairs);
   }
+  // The run's records, so that new entries (a first violation, a reconfiguration after a fault)
+  // do not allocate inside the step: the safety pairs up to a fixed count, the alive sets as many
+  // as the scheduled faults can produce (every live member of a group may see each of its faults
+  // at its own moment).
+  record_.safety.obstacle_violations.reserve(kSafetyPairs);
+  record_.safety.agent_violations.reserve(kSafetyPairs);
+  record_.safety.collisions.reserve(kSafetyPairs);
+  std::size_t alive_sets = 0;
+  for (const FormationGroup& g : model.groups) {
+    if (!g.heartbeats) continue;
+    std::size_t faults = 0;
+    for (int i : g.members)
+      faults += std::isfinite(model.fault_at[static_cast<std::size_t>(i)]) ? 1 : 0;
+    alive_sets += g.members.size() * (faults + 1);
+  }
+  record_.reconfigurations.reserve(alive_sets);
   chunks_.resize((n + kChunk - 1) / kChunk);
   // One cell covers the widest query: a sensor range, or a pair that can break (6).
   cell_ = std::max(
@@ -485,13 +527,13 @@ void Simulation::measure() {
     }
   }
   // The safety tallies of the decide pass: a minimum and sets, so thread order cannot matter.
-  for (const Scratch& sc : scratch_) {
-    const SafetyTally& t = sc.tally;
+  for (Scratch& sc : scratch_) {
+    SafetyTally& t = sc.tally;
     min_agent = std::min(min_agent, t.min_agent);
     min_obstacle = std::min(min_obstacle, t.min_obstacle);
-    safety.obstacle_violations.insert(t.obstacle_violations.begin(), t.obstacle_violations.end());
-    safety.agent_violations.insert(t.agent_violations.begin(), t.agent_violations.end());
-    safety.collisions.insert(t.collisions.begin(), t.collisions.end());
+    merge_into(safety.obstacle_violations, t.obstacle_violations);
+    merge_into(safety.agent_violations, t.agent_violations);
+    merge_into(safety.collisions, t.collisions);
   }
   row.formation_error = std::sqrt(formation_sq);
   row.xi_norm = std::sqrt(xi_sq);
@@ -567,8 +609,13 @@ void Simulation::measure_resilience() {
       if (state_.failed[i] != 0) continue;
       const AgentMemory& view = memory_next_[i];
       if (view.leader == static_cast<int>(k)) ++leaders;
-      if (view.assigned != everyone)
-        record_.reconfigurations.emplace(static_cast<int>(g), view.assigned);
+      if (view.assigned != everyone) {
+        // A set kept flat (reserved in the constructor): a lookup, and an insert only when new.
+        auto& seen = record_.reconfigurations;
+        const std::pair<int, std::uint64_t> entry{static_cast<int>(g), view.assigned};
+        const auto at = std::lower_bound(seen.begin(), seen.end(), entry);
+        if (at == seen.end() || *at != entry) seen.insert(at, entry);
+      }
       for (std::size_t j = 0; j < size; ++j) {
         const auto other = static_cast<std::size_t>(group.members[j]);
         if ((view.alive >> j & 1u) != 0) continue;

@@ -5,8 +5,8 @@
 
 #include <array>
 #include <cstdint>
-#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cohort/agent.hpp"
@@ -62,7 +62,9 @@ struct RunRecord {
   // the most agents acting as one formation's leader at once after the elections settled.
   std::vector<double> detected_at;  // [agents]
   std::int64_t false_alarms = 0;
-  std::set<std::pair<int, std::uint64_t>> reconfigurations;  // (group, alive set)
+  // (group, alive set) pairs, sorted, each once; flat so that a new one needs no allocation
+  // within the capacity reserved from the Model.
+  std::vector<std::pair<int, std::uint64_t>> reconfigurations;
   int max_leaders_after_settle = 0;
   // The rescue mission: when the first explorer entered each phase (-1 = never), by MissionPhase.
   std::array<double, 5> phase_at{-1.0, -1.0, -1.0, -1.0, -1.0};

@@ -8,15 +8,10 @@
 #include <string>
 
 namespace cohort {
+namespace {
 
-// Reconfiguration (Algorithm 1, SPEC "Resilience"): the M - n surviving followers take the slots
-// of h_sub(M-n). The report pairs them by index, which can make their paths cross; here each row
-// (agent) gets a column (slot) so that the summed cost (e.g. travel distance) is least.
-//
-// Shortest augmenting paths with row potentials u and column potentials v (Kuhn-Munkres in the
-// O(n^2 m) form): rows are added one at a time, each by a Dijkstra-like search over reduced costs
-// c(i, j) - u(i) - v(j) >= 0, and the potentials are updated so the matched edges stay tight.
-std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int cols) {
+// Checks the problem and returns the power-of-two factor the costs are scaled by.
+double checked_scale(std::span<const double> cost, int rows, int cols) {
   if (rows < 0 || cols < 0) {
     throw std::invalid_argument("min_cost_assignment: negative matrix size");
   }
@@ -35,29 +30,38 @@ std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int
     if (!std::isfinite(c)) throw std::invalid_argument("min_cost_assignment: cost not finite");
     max_abs = std::max(max_abs, std::abs(c));
   }
-  if (n == 0) return {};
-
   // Reduced costs subtract potentials that can reach a few times the largest cost; for costs near
   // DBL_MAX that would overflow. Scaling by a power of two is exact (barring underflow of entries
   // negligible next to the largest), so the optimum, and the tie-breaking, are unchanged.
-  double scale = 1.0;
-  if (max_abs > 0x1p500) scale = std::ldexp(1.0, -std::ilogb(max_abs) - 1);
+  return max_abs > 0x1p500 ? std::ldexp(1.0, -std::ilogb(max_abs) - 1) : 1.0;
+}
+
+// Reconfiguration (Algorithm 1, SPEC "Resilience"): the M - n surviving followers take the slots
+// of h_sub(M-n). The report pairs them by index, which can make their paths cross; here each row
+// (agent) gets a column (slot) so that the summed cost (e.g. travel distance) is least.
+//
+// Shortest augmenting paths with row potentials u and column potentials v (Kuhn-Munkres in the
+// O(n^2 m) form): rows are added one at a time, each by a Dijkstra-like search over reduced costs
+// c(i, j) - u(i) - v(j) >= 0, and the potentials are updated so the matched edges stay tight.
+// The working arrays come from the caller ([n + 1] for u, [m + 1] for the rest), so the same code
+// serves the heap and the stack.
+void solve(std::span<const double> cost, std::size_t n, std::size_t m, double scale, double* u,
+           double* v, std::size_t* row_of, std::size_t* way, double* min_v, char* used,
+           std::span<int> column_of) {
   auto a = [&](std::size_t i, std::size_t j) { return cost[(i - 1) * m + (j - 1)] * scale; };
 
   // 1-based: column 0 is a virtual column holding the row being inserted.
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(n + 1, 0.0);
-  std::vector<double> v(m + 1, 0.0);
-  std::vector<std::size_t> row_of(m + 1, 0);  // row matched to each column, 0 = free
-  std::vector<std::size_t> way(m + 1, 0);     // previous column on the shortest path
-  std::vector<double> min_v(m + 1);
-  std::vector<char> used(m + 1);
+  std::fill(u, u + n + 1, 0.0);
+  std::fill(v, v + m + 1, 0.0);
+  std::fill(row_of, row_of + m + 1, std::size_t{0});  // row matched to each column, 0 = free
+  std::fill(way, way + m + 1, std::size_t{0});        // previous column on the shortest path
 
   for (std::size_t i = 1; i <= n; ++i) {
     row_of[0] = i;
     std::size_t j0 = 0;
-    std::fill(min_v.begin(), min_v.end(), kInf);
-    std::fill(used.begin(), used.end(), char{0});
+    std::fill(min_v, min_v + m + 1, kInf);
+    std::fill(used, used + m + 1, char{0});
     do {
       used[j0] = 1;
       const std::size_t i0 = row_of[j0];
@@ -94,11 +98,44 @@ std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int
     } while (j0 != 0);
   }
 
-  std::vector<int> column_of(n, -1);
+  std::fill(column_of.begin(), column_of.begin() + static_cast<std::ptrdiff_t>(n), -1);
   for (std::size_t j = 1; j <= m; ++j) {
     if (row_of[j] != 0) column_of[row_of[j] - 1] = static_cast<int>(j - 1);
   }
+}
+
+}  // namespace
+
+std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int cols) {
+  const double scale = checked_scale(cost, rows, cols);
+  const auto n = static_cast<std::size_t>(rows);
+  const auto m = static_cast<std::size_t>(cols);
+  if (n == 0) return {};
+  std::vector<double> u(n + 1), v(m + 1), min_v(m + 1);
+  std::vector<std::size_t> row_of(m + 1), way(m + 1);
+  std::vector<char> used(m + 1);
+  std::vector<int> column_of(n, -1);
+  solve(cost, n, m, scale, u.data(), v.data(), row_of.data(), way.data(), min_v.data(), used.data(),
+        column_of);
   return column_of;
+}
+
+void min_cost_assignment(std::span<const double> cost, int rows, int cols,
+                         AssignmentScratch& scratch, std::span<int> column_of) {
+  const double scale = checked_scale(cost, rows, cols);
+  if (cols > kMaxFixedAssignment) {
+    throw std::invalid_argument("min_cost_assignment: " + std::to_string(cols) +
+                                " columns, the heap-free form takes at most " +
+                                std::to_string(kMaxFixedAssignment));
+  }
+  const auto n = static_cast<std::size_t>(rows);
+  if (column_of.size() < n) {
+    throw std::invalid_argument("min_cost_assignment: column_of holds fewer than rows entries");
+  }
+  if (n == 0) return;
+  solve(cost, n, static_cast<std::size_t>(cols), scale, scratch.u.data(), scratch.v.data(),
+        scratch.row_of.data(), scratch.way.data(), scratch.min_v.data(), scratch.used.data(),
+        column_of);
 }
 
 }  // namespace cohort

@@ -1,8 +1,11 @@
 #include "cohort/resilience/formation_group.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "cohort/resilience/assignment.hpp"
 
@@ -28,37 +31,71 @@ int acting_leader(std::uint64_t alive, bool elect) {
 
 bool assign_slots(const FormationGroup& group, std::uint64_t alive, int leader,
                   std::vector<Vec3>& slots) {
+  slots.assign(group.members.size(), Vec3{});
+  return assign_slots(group, alive, leader, std::span<Vec3>(slots));
+}
+
+bool assign_slots(const FormationGroup& group, std::uint64_t alive, int leader,
+                  std::span<Vec3> slots) {
   const std::size_t n = group.members.size();
-  slots.assign(n, Vec3{});
-  std::vector<int> rows;
+  if (slots.size() < n) throw std::invalid_argument("assign_slots: fewer slots than members");
+  // The live followers (rows); beyond 64 members there are no heartbeats, so all are live.
+  std::array<int, kMaxGossipMembers> row_buffer{};
+  std::vector<int> row_heap;  // only for a group larger than the buffer (never in the step)
+  std::span<int> rows;
+  std::size_t live = 0;
+  if (n > row_buffer.size()) {
+    row_heap.resize(n);
+    rows = row_heap;
+  } else {
+    rows = row_buffer;
+  }
   for (std::size_t k = 0; k < n; ++k) {
-    const bool live = k >= 64 || (alive >> k & 1u) != 0;  // beyond 64 members: no heartbeats
-    if (static_cast<int>(k) != leader && live) rows.push_back(static_cast<int>(k));
+    slots[k] = Vec3{};
+    const bool up = k >= 64 || (alive >> k & 1u) != 0;
+    if (static_cast<int>(k) != leader && up) rows[live++] = static_cast<int>(k);
   }
   const Vec3 origin = group.original[static_cast<std::size_t>(leader)];
   const std::size_t configured = n - 1;  // followers as configured
   const auto& formations = group.resilience->formations;
-  const std::size_t live = rows.size();
   const bool reconfigure =
       group.resilience->reconfigure && live > 0 && live < configured && live <= formations.size();
   if (!reconfigure) {
-    for (int k : rows)
-      slots[static_cast<std::size_t>(k)] = group.original[static_cast<std::size_t>(k)] - origin;
+    for (std::size_t r = 0; r < live; ++r) {
+      const auto k = static_cast<std::size_t>(rows[r]);
+      slots[k] = group.original[k] - origin;
+    }
     return false;
   }
   // Algorithm 1 with SPEC's change: h_sub(n) for the n that remain, each slot to the follower
-  // whose configured slot is nearest in total (no crossings), not by index.
+  // whose configured slot is nearest in total (no crossings), not by index. Entry n - 1 of the
+  // redundancy set holds n slots (the loader checks), so the cost matrix is n x n.
   const std::vector<Vec3>& target = formations[live - 1];
-  std::vector<double> cost(live * target.size());
-  for (std::size_t r = 0; r < live; ++r) {
-    const Vec3 from = group.original[static_cast<std::size_t>(rows[r])] - origin;
-    for (std::size_t c = 0; c < target.size(); ++c)
-      cost[r * target.size() + c] = norm(target[c] - from);
-  }
-  const std::vector<int> column =
-      min_cost_assignment(cost, static_cast<int>(live), static_cast<int>(target.size()));
-  for (std::size_t r = 0; r < live; ++r) {
-    slots[static_cast<std::size_t>(rows[r])] = target[static_cast<std::size_t>(column[r])];
+  const std::size_t cols = target.size();
+  const auto fill_cost = [&](std::span<double> cost) {
+    for (std::size_t r = 0; r < live; ++r) {
+      const Vec3 from = group.original[static_cast<std::size_t>(rows[r])] - origin;
+      for (std::size_t c = 0; c < cols; ++c) cost[r * cols + c] = norm(target[c] - from);
+    }
+  };
+  if (cols <= static_cast<std::size_t>(kMaxFixedAssignment)) {
+    std::array<double, static_cast<std::size_t>(kMaxFixedAssignment) * kMaxFixedAssignment> cost;
+    std::array<int, kMaxFixedAssignment> column{};
+    AssignmentScratch scratch;
+    const std::span<double> c(cost.data(), live * cols);
+    fill_cost(c);
+    min_cost_assignment(c, static_cast<int>(live), static_cast<int>(cols), scratch, column);
+    for (std::size_t r = 0; r < live; ++r) {
+      slots[static_cast<std::size_t>(rows[r])] = target[static_cast<std::size_t>(column[r])];
+    }
+  } else {
+    std::vector<double> cost(live * cols);
+    fill_cost(cost);
+    const std::vector<int> column =
+        min_cost_assignment(cost, static_cast<int>(live), static_cast<int>(cols));
+    for (std::size_t r = 0; r < live; ++r) {
+      slots[static_cast<std::size_t>(rows[r])] = target[static_cast<std::size_t>(column[r])];
+    }
   }
   return true;
 }

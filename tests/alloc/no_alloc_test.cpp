@@ -3,6 +3,7 @@
 // so the replacement touches no other test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -59,6 +60,27 @@ TEST(NoAllocation, BuiltinScenariosStepWithoutTheHeap) {
     const Model m = compile(load_scenario(b.name));
     Simulation sim(m, {1});
     EXPECT_EQ(allocations_over(sim, 20, 300), 0) << b.name;
+  }
+}
+
+// A fault, its detection from the heartbeats, the election and the reconfiguration all happen
+// inside the counted steps (the faults are at t = 15 s, step 750): the moment itself and every
+// step after it must leave the heap alone too.
+TEST(NoAllocation, FaultScenariosStepWithoutTheHeapAcrossTheFault) {
+  for (const char* name : {"leader_failure", "reconfiguration"}) {
+    const Model m = compile(load_scenario(name));
+    double first_fault = 1e300;
+    for (double at : m.fault_at) first_fault = std::min(first_fault, at);
+    const int warmup = 20;
+    const int steps = 1000;
+    ASSERT_GT(first_fault, warmup * m.spec.dt) << name;                  // the fault is counted
+    ASSERT_LT(first_fault + 2.0, (warmup + steps) * m.spec.dt) << name;  // and what follows it
+    for (int threads : {1, 2}) {
+      Simulation sim(m, {threads});
+      EXPECT_EQ(allocations_over(sim, warmup, steps), 0) << name << ", " << threads << " threads";
+      EXPECT_EQ(sim.state().step, warmup + steps) << name;
+      EXPECT_FALSE(sim.record().reconfigurations.empty()) << name;  // the fault did happen
+    }
   }
 }
 

@@ -249,3 +249,37 @@ TEST(Assignment, InvalidInputThrows) {
 
 }  // namespace
 }  // namespace cohort
+
+namespace cohort {
+namespace {
+
+TEST(Assignment, HeapFreeFormGivesTheSameColumnsUpToSixtyFour) {
+  // The step's form (stack scratch) against the vector form: the same columns, ties included,
+  // from 1 x 1 up to the 64-column limit; beyond it, a clear refusal.
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> tie(0, 3);
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  AssignmentScratch scratch;
+  for (int cols : {1, 2, 5, 17, 63, 64}) {
+    for (int rows : {1, cols / 2, cols}) {
+      if (rows < 1) continue;
+      for (int k = 0; k < 4; ++k) {
+        std::vector<double> cost(static_cast<std::size_t>(rows * cols));
+        for (double& c : cost) c = k % 2 == 0 ? tie(rng) : value(rng);
+        std::vector<int> got(static_cast<std::size_t>(rows), -2);
+        min_cost_assignment(cost, rows, cols, scratch, got);
+        EXPECT_EQ(got, min_cost_assignment(cost, rows, cols)) << rows << "x" << cols;
+        expect_injective(got, rows, cols);
+      }
+    }
+  }
+  std::vector<double> wide(65, 1.0);
+  std::vector<int> out(1);
+  EXPECT_THROW(min_cost_assignment(wide, 1, 65, scratch, out), std::invalid_argument);
+  std::vector<int> none;
+  EXPECT_THROW(min_cost_assignment(std::vector<double>(4, 1.0), 2, 2, scratch, none),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cohort

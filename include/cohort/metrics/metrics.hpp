@@ -5,7 +5,6 @@
 
 #include <cstdint>
 #include <optional>
-#include <set>
 #include <span>
 #include <utility>
 #include <vector>
@@ -46,11 +45,13 @@ struct FollowerContainment {
 
 inline constexpr double kInsideTolerance = 1e-6;  // m
 
-// Pairs that ever broke (5)/(6), and pairs whose bodies ever overlapped.
+// Pairs that ever broke (5)/(6), and pairs whose bodies ever overlapped. Each list is sorted and
+// holds every pair once (a set kept flat: a new pair enters without the heap while the capacity
+// the simulation reserved lasts, where a node-based set would allocate for it).
 struct SafetyRecord {
-  std::set<std::pair<int, int>> obstacle_violations;  // (agent, obstacle)
-  std::set<std::pair<int, int>> agent_violations;     // (i, j), i < j
-  std::set<std::pair<int, int>> collisions;           // agent pairs and (agent, -1 - obstacle)
+  std::vector<std::pair<int, int>> obstacle_violations;  // (agent, obstacle)
+  std::vector<std::pair<int, int>> agent_violations;     // (i, j), i < j
+  std::vector<std::pair<int, int>> collisions;           // agent pairs and (agent, -1 - obstacle)
   std::optional<double> min_obstacle_margin;
   std::optional<double> min_agent_margin;
 };

@@ -4,6 +4,7 @@
 // holds, and the slot scaled for a narrow passage (10)-(11). Every member computes the same answer
 // from the same table, so no one has to be told.
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,6 +27,16 @@ int acting_leader(std::uint64_t alive, bool elect);
 // members and the leader get 0. Returns true when the redundancy formation is in use.
 bool assign_slots(const FormationGroup& group, std::uint64_t alive, int leader,
                   std::vector<Vec3>& slots);
+
+// The most members a group that gossips heartbeats has (compile): only such a group's live set
+// changes, so only it is ever reassigned inside the step.
+inline constexpr std::size_t kMaxGossipMembers = 64;
+
+// The same into `slots` (at least members.size() entries; the rest untouched) without the heap
+// when at most kMaxGossipMembers followers remain (the step's case: its working memory, ~36 KiB,
+// is on the stack); a larger group falls back to the heap.
+bool assign_slots(const FormationGroup& group, std::uint64_t alive, int leader,
+                  std::span<Vec3> slots);
 
 // (10)-(11) in the heading frame: the component of h across `heading` (rad, in x-y) scaled by s.
 Vec3 scale_across(const Vec3& h, double s, double heading);
