@@ -1,5 +1,6 @@
-// cohort bench: the generated swarm field (scenarios/scale_swarms.yaml) at growing N. Each
-// (N, threads) runs in a child process of its own, so its peak resident memory is its own.
+// cohort bench: the generated swarm field (scenarios/scale_swarms.yaml) at growing N, or any
+// other scenario as written (the small end, timed the same way). Each (N, threads) runs in a
+// child process of its own, so its peak resident memory is its own.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -52,6 +53,9 @@ std::string run_child(const std::string& command) {
   return out;
 }
 
+// A scenario with a `generate:` section is scaled to the requested N; any other runs as written.
+bool generated(const ScenarioSpec& spec) { return spec.generate.swarms > 0; }
+
 }  // namespace
 
 int bench_one(const BenchOptions& o, long agents, int threads) {
@@ -60,40 +64,57 @@ int bench_one(const BenchOptions& o, long agents, int threads) {
     // N agents = swarms * (1 + leaders + followers) of the generated field.
     std::vector<Override> overrides;
     for (const std::string& text : o.overrides) overrides.push_back(parse_override(text));
-    const ScenarioSpec probe = load_scenario(o.scenario, overrides);
-    const long per_swarm = 1 + probe.generate.leaders + probe.generate.followers;
-    const long swarms = std::max(1L, (agents + per_swarm / 2) / per_swarm);
-    overrides.push_back({"generate.swarms", std::to_string(swarms)});
-    const Model model = compile(load_scenario(o.scenario, overrides));
+    ScenarioSpec spec = load_scenario(o.scenario, overrides);
+    if (generated(spec)) {
+      const long per_swarm = 1 + spec.generate.leaders + spec.generate.followers;
+      const long swarms = std::max(1L, (agents + per_swarm / 2) / per_swarm);
+      overrides.push_back({"generate.swarms", std::to_string(swarms)});
+      spec = load_scenario(o.scenario, overrides);
+    }
+    const Model model = compile(spec);
     Simulation sim(model, {threads, o.brute ? NeighbourSearch::kBrute : NeighbourSearch::kGrid});
     for (int k = 0; k < o.warmup; ++k) sim.step();
     const StepProfile before_profile = sim.profile();
+    // A scenario as written ends at its duration: only the steps it still has are timed.
     std::vector<double> step_ns;
-    for (int k = 0; k < o.steps; ++k) {
+    step_ns.reserve(static_cast<std::size_t>(std::max(o.steps, 0)));
+    for (int k = 0; k < o.steps && !sim.finished(); ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       sim.step();
       step_ns.push_back(
           std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
     }
+    if (step_ns.empty()) {
+      std::cerr << "error: " << o.scenario << " ends within the " << o.warmup
+                << " warm-up steps: nothing left to time (lower --warmup)\n";
+      return 2;
+    }
     std::sort(step_ns.begin(), step_ns.end());
     const double n = model.agent_count;
-    const double median = step_ns[step_ns.size() / 2] / n;
+    const double timed = static_cast<double>(step_ns.size());
+    const double median_step = step_ns[step_ns.size() / 2];
+    const double median = median_step / n;
     const StepProfile& p = sim.profile();
-    const double per = 1e9 / (n * o.steps);
+    const double per = 1e9 / (n * timed);
     const long peak = peak_resident_bytes();
-    Json j = {{"agents", model.agent_count},
+    const auto phases = [&](double scale) {
+      return Json{{"index", (p.index - before_profile.index) * scale},
+                  {"decide", (p.decide - before_profile.decide) * scale},
+                  {"act", (p.act - before_profile.act) * scale},
+                  {"measure", (p.measure - before_profile.measure) * scale}};
+    };
+    Json j = {{"scenario", model.spec.name},
+              {"agents", model.agent_count},
               {"threads", sim.threads()},
-              {"steps", o.steps},
+              {"steps", step_ns.size()},
               {"brute", o.brute},
               {"ns_per_agent_step", median},
               {"agent_steps_per_s", 1e9 / median},
+              {"ns_per_step", median_step},
               {"peak_rss_bytes", peak},
               {"bytes_per_agent", static_cast<double>(peak - before) / n},
-              {"phase_ns_per_agent_step",
-               {{"index", (p.index - before_profile.index) * per},
-                {"decide", (p.decide - before_profile.decide) * per},
-                {"act", (p.act - before_profile.act) * per},
-                {"measure", (p.measure - before_profile.measure) * per}}},
+              {"phase_ns_per_agent_step", phases(per)},
+              {"phase_ns_per_step", phases(per * n)},
               {"obstacles", model.obstacle_geometry.size()},
               {"collisions", sim.record().safety.collisions.size()}};
     std::cout << j.dump() << '\n';
@@ -107,13 +128,24 @@ int bench_one(const BenchOptions& o, long agents, int threads) {
 int bench(const BenchOptions& o) {
   Json results = Json::array();
   const std::string exe = self_path();
+  // A scenario as written has its own N: one row per thread count, whatever --agents says.
+  std::vector<long> counts = o.agents;
+  try {
+    std::vector<Override> overrides;
+    for (const std::string& text : o.overrides) overrides.push_back(parse_override(text));
+    const ScenarioSpec spec = load_scenario(o.scenario, overrides);
+    if (!generated(spec)) counts = {static_cast<long>(compile(spec).agent_count)};
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  }
   if (!o.json) {
     std::cout << std::left << std::setw(10) << "agents" << std::setw(8) << "threads" << std::setw(7)
               << "brute" << std::setw(14) << "ns/agent-step" << std::setw(18) << "agent-steps/s"
-              << std::setw(12) << "peak RSS"
-              << "bytes/agent\n";
+              << std::setw(12) << "peak RSS" << std::setw(13) << "bytes/agent"
+              << "ns/step\n";
   }
-  for (long n : o.agents) {
+  for (long n : counts) {
     for (int t : o.threads) {
       std::ostringstream cmd;
       cmd << '\'' << exe << "' bench-one --agents " << n << " --threads " << t << " --steps "
@@ -133,8 +165,9 @@ int bench(const BenchOptions& o) {
                   << std::setw(14) << std::setprecision(4) << j["ns_per_agent_step"].get<double>()
                   << std::setw(18) << std::setprecision(4) << j["agent_steps_per_s"].get<double>()
                   << std::setw(12) << std::setprecision(4)
-                  << j["peak_rss_bytes"].get<double>() / (1024.0 * 1024.0) << std::setprecision(4)
-                  << j["bytes_per_agent"].get<double>() << '\n';
+                  << j["peak_rss_bytes"].get<double>() / (1024.0 * 1024.0) << std::setw(13)
+                  << std::setprecision(4) << j["bytes_per_agent"].get<double>()
+                  << std::setprecision(4) << j["ns_per_step"].get<double>() << '\n';
         std::cout.flush();
       }
     }

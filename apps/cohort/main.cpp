@@ -46,15 +46,18 @@ int main(int argc, char** argv) {
       ->excludes(links);
   plot->add_flag("--quiet", plot_options.quiet, "Do not list the files written");
 
-  auto* bench =
-      app.add_subcommand("bench", "Time the step on the generated swarm field at growing N");
+  auto* bench = app.add_subcommand(
+      "bench", "Time the step: the generated swarm field at growing N, or any scenario as written");
   cohort::cli::BenchOptions bench_options;
   bench->add_option("--agents", bench_options.agents, "Agent counts")->capture_default_str();
   bench->add_option("--threads", bench_options.threads, "Thread counts (0 = every core)")
       ->capture_default_str();
   bench->add_option("--steps", bench_options.steps, "Timed steps")->capture_default_str();
   bench->add_option("--warmup", bench_options.warmup, "Untimed steps first")->capture_default_str();
-  bench->add_option("--scenario", bench_options.scenario, "A scenario with a generate: section")
+  bench
+      ->add_option("--scenario", bench_options.scenario,
+                   "Scenario: one with a generate: section is scaled to each --agents N, any other "
+                   "timed as written")
       ->capture_default_str();
   bench->add_flag("--brute", bench_options.brute, "All-pairs neighbour search instead of the grid");
   bench->add_option("--set", bench_options.overrides, "Override a scenario value: KEY=VALUE");
