@@ -425,18 +425,16 @@ void Simulation::observe() {
   // Sense, communicate and decide, agent by agent from the snapshot at t.
   t0 = Clock::now();
   for (Scratch& s : scratch_) s.tally.clear();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_)
-  for (int i = 0; i < n; ++i) {
-    Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+  const auto decide_agent = [&](int i, Scratch& s) {
     const auto ui = static_cast<std::size_t>(i);
     if (state_.failed[ui] != 0) {
       // A failed agent decides nothing; what it does is its fault's (act).
       decisions_[ui] = {Vec3{}, 0.0, 0.0, 0, FilterOutcome::kUnchanged};
       memory_next_[ui] = state_.memory[ui];
-      continue;
+      return;
     }
     const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
-    if (options_.external_decisions) continue;  // supply() brings the decision
+    if (options_.external_decisions) return;  // supply() brings the decision
     const AgentParams& a = m.agents[ui];
     std::span<double> table;
     if (a.group != nullptr && a.group->heartbeats) {
@@ -446,6 +444,16 @@ void Simulation::observe() {
     }
     const Command d = decide_into(a, state_.memory[ui], obs, memory_next_[ui], table);
     decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
+  };
+  // A parallel region costs microseconds to open even with `if (false)` (libgomp builds a team
+  // and allocates it): a small step runs the plain loop instead.
+  if (parallel_) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int i = 0; i < n; ++i) {
+      decide_agent(i, scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    }
+  } else {
+    for (int i = 0; i < n; ++i) decide_agent(i, scratch_.front());
   }
   profile_.decide += seconds_since(t0);
   if (options_.external_decisions) return;  // commit_supplied() measures
@@ -462,10 +470,8 @@ void Simulation::measure() {
   const bool brute = options_.search == NeighbourSearch::kBrute;
   const int chunk_count = static_cast<int>(chunks_.size());
 
-#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_)
-  for (int c = 0; c < chunk_count; ++c) {
+  const auto measure_chunk = [&](int c, Scratch& s) {
     ChunkTotals& t = chunks_[static_cast<std::size_t>(c)];
-    Scratch& s = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
     t.min_scale = 1.0;
     t.followers_inside = t.apf_clamped = t.filter_active = 0;
@@ -503,6 +509,14 @@ void Simulation::measure() {
         }
       }
     }
+  };
+  if (parallel_) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int c = 0; c < chunk_count; ++c) {
+      measure_chunk(c, scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    }
+  } else {
+    for (int c = 0; c < chunk_count; ++c) measure_chunk(c, scratch_.front());
   }
 
   // Add the blocks up in block order.
@@ -678,38 +692,43 @@ double Simulation::exact_min_obstacle_margin(double at_most) const {
   const Model& m = model_;
   const double d_safe = m.spec.apf.d_safe;
   const int count = static_cast<int>(m.obstacle_geometry.size());
+  const auto nearest_body = [&](int qi, double& best) {
+    const auto q = static_cast<std::size_t>(qi);
+    double box[4];
+    obstacle_xy_bounds(m.obstacle_geometry[q], state_.obstacle_center[q], box);
+    const Vec3 center{0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.0};
+    const double reach = 0.5 * std::hypot(box[1] - box[0], box[3] - box[2]);
+    for (int ring = 0;; ++ring) {
+      const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size() - reach);
+      if (obstacle_effective_distance(nearest, m.max_radius, d_safe) >= best) break;
+      const bool inside = agent_grid_.for_each_in_ring(center, ring, [&](int j) {
+        const auto uj = static_cast<std::size_t>(j);
+        const double r_j = m.body_radius[uj];
+        if (r_j < 0.0) return;
+        // A cheap lower bound first: the body is no closer than its distance to the box centre
+        // minus the box's half diagonal.
+        const Vec3 d = state_.position[uj] - center;
+        const double xy = std::sqrt(d.x * d.x + d.y * d.y);
+        if (obstacle_effective_distance(xy - reach, r_j, d_safe) >= best) return;
+        const double sd =
+            surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q], state_.position[uj])
+                .distance;
+        best = std::min(best, obstacle_effective_distance(sd, r_j, d_safe));
+      });
+      if (!inside) break;
+    }
+  };
   double overall = at_most;
+  if (!parallel_) {
+    for (int qi = 0; qi < count; ++qi) nearest_body(qi, overall);
+    return overall;
+  }
   // Each thread prunes with its own best: the minimum is exact either way.
-#pragma omp parallel num_threads(threads_) if (parallel_) reduction(min : overall)
+#pragma omp parallel num_threads(threads_) reduction(min : overall)
   {
     double best = at_most;
 #pragma omp for schedule(static)
-    for (int qi = 0; qi < count; ++qi) {
-      const auto q = static_cast<std::size_t>(qi);
-      double box[4];
-      obstacle_xy_bounds(m.obstacle_geometry[q], state_.obstacle_center[q], box);
-      const Vec3 center{0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.0};
-      const double reach = 0.5 * std::hypot(box[1] - box[0], box[3] - box[2]);
-      for (int ring = 0;; ++ring) {
-        const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size() - reach);
-        if (obstacle_effective_distance(nearest, m.max_radius, d_safe) >= best) break;
-        const bool inside = agent_grid_.for_each_in_ring(center, ring, [&](int j) {
-          const auto uj = static_cast<std::size_t>(j);
-          const double r_j = m.body_radius[uj];
-          if (r_j < 0.0) return;
-          // A cheap lower bound first: the body is no closer than its distance to the box centre
-          // minus the box's half diagonal.
-          const Vec3 d = state_.position[uj] - center;
-          const double xy = std::sqrt(d.x * d.x + d.y * d.y);
-          if (obstacle_effective_distance(xy - reach, r_j, d_safe) >= best) return;
-          const double sd = surface_distance(m.obstacle_geometry[q], state_.obstacle_center[q],
-                                             state_.position[uj])
-                                .distance;
-          best = std::min(best, obstacle_effective_distance(sd, r_j, d_safe));
-        });
-        if (!inside) break;
-      }
-    }
+    for (int qi = 0; qi < count; ++qi) nearest_body(qi, best);
     overall = std::min(overall, best);
   }
   return overall;
@@ -723,11 +742,7 @@ void Simulation::step() {
   // Act: apply every decision taken at t, move obstacles, advance time.
   const auto t0 = Clock::now();
   const double dt = m.spec.dt;
-  bool any_bad = false;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel_) \
-    reduction(||                                                               \
-              : any_bad)
-  for (int i = 0; i < n; ++i) {
+  const auto act_agent = [&](int i) {  // true when agent i's state turned non-finite
     const auto ui = static_cast<std::size_t>(i);
     const AgentParams& a = m.agents[ui];
     if (state_.failed[ui] == 0 && state_.t >= m.fault_at[ui]) state_.failed[ui] = 1;
@@ -737,7 +752,7 @@ void Simulation::step() {
       state_.position[ui] += v * dt;
       state_.velocity[ui] = v;
       bad_state_[ui] = 0;
-      continue;
+      return false;
     }
     const DynamicsSpec& dynamics = a.dynamics != nullptr ? *a.dynamics : single_integrator();
     const BodyState next = integrate(dynamics, a.u_max, a.planar,
@@ -745,11 +760,18 @@ void Simulation::step() {
                                      decisions_[ui].u, dt);
     const bool bad = !is_finite(next.position) || !is_finite(next.velocity);
     bad_state_[ui] = bad ? 1 : 0;
-    any_bad = any_bad || bad;
-    if (bad) continue;
+    if (bad) return true;
     state_.position[ui] = next.position;
     state_.velocity[ui] = next.velocity;
     state_.heading[ui] = next.heading;
+    return false;
+  };
+  bool any_bad = false;
+  if (parallel_) {
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(|| : any_bad)
+    for (int i = 0; i < n; ++i) any_bad = act_agent(i) || any_bad;
+  } else {
+    for (int i = 0; i < n; ++i) any_bad = act_agent(i) || any_bad;
   }
   if (any_bad) {
     const auto first = std::find(bad_state_.begin(), bad_state_.end(), 1) - bad_state_.begin();
