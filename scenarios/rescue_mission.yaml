@@ -11,6 +11,9 @@ description: "§4: two UAV explorers and ten rescuers find three lost robots and
 seed: 1
 dt: 0.05
 duration: 600
+# The run ends when both explorers are done (else it idles in the safe zone until 600 s).
+stop:
+  mission_done: true
 controller:
   k_f: 1.5
   gamma: 0.3

@@ -760,6 +760,7 @@ bool Simulation::goals_reached() const {
 
 bool Simulation::finished() const {
   if (failed() || state_.step >= model_.steps) return true;
+  if (model_.spec.stop.mission_done && record_.done_at >= 0.0) return true;
   return model_.spec.stop.goals_reached && goals_reached();
 }
 

@@ -7,14 +7,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <system_error>
 
+#include "cohort/io/output_dir.hpp"
 #include "commands.hpp"
 
 extern char** environ;
@@ -93,12 +96,22 @@ int plot_run(const PlotOptions& options) {
     for (const fs::path& p : tried) std::cerr << "  " << p.string() << '\n';
     return 2;
   }
+  // The figures are made in a staging folder of this process and moved into the run folder (or
+  // --out) by the output rules: added to a run's manifest, never over files cohort did not write.
+  const fs::path target = options.out_dir.empty() ? run_dir : fs::path(options.out_dir);
+  std::unique_ptr<OutputStaging> output;
+  try {
+    output = std::make_unique<OutputStaging>(target);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  }
   const char* python_env = std::getenv("COHORT_PYTHON");
   const std::string python =
       python_env != nullptr && *python_env != '\0' ? python_env : "/usr/bin/python3";
 
-  std::vector<std::string> args{python, script.string(), options.run_dir};
-  if (!options.out_dir.empty()) args.insert(args.end(), {"--out", options.out_dir});
+  std::vector<std::string> args{python, script.string(), options.run_dir, "--out",
+                                output->dir().string()};
   if (!options.times.empty()) {
     std::ostringstream times;
     for (std::size_t k = 0; k < options.times.size(); ++k) {
@@ -110,14 +123,33 @@ int plot_run(const PlotOptions& options) {
   if (options.no_links) args.emplace_back("--no-links");
 
   std::string error;
-  const int code = run_process(args, options.quiet, error);
+  const int code = run_process(args, true, error);  // it would list the staging folder's paths
   if (code == -1) {
     std::cerr << "error: cannot run " << python << ": " << error
               << " (the figures need Python 3 with matplotlib: sudo apt-get install "
                  "python3-matplotlib python3-numpy, or set COHORT_PYTHON)\n";
     return 2;
   }
-  if (code == 0 || code == 2) return code;  // 2: the script said what was wrong
+  if (code == 0) {
+    std::vector<std::string> made;
+    for (const fs::directory_entry& e : fs::directory_iterator(output->dir())) {
+      made.push_back(e.path().filename().string());
+    }
+    std::sort(made.begin(), made.end());
+    try {
+      OutputManifest manifest;
+      manifest.command = "plot";
+      output->publish(manifest, true);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "error: " << e.what() << '\n';
+      return 2;
+    }
+    if (!options.quiet) {
+      for (const std::string& name : made) std::cout << (target / name).string() << '\n';
+    }
+    return 0;
+  }
+  if (code == 2) return code;  // the script said what was wrong
   std::cerr << "error: the figure script failed (" << python << " " << script.string()
             << " exited with " << code << ")\n";
   return 1;

@@ -5,6 +5,7 @@
 #include "cohort/io/run_writer.hpp"
 #include "cohort/io/summary.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "load.hpp"
 #include "progress.hpp"
 
@@ -53,12 +54,15 @@ int run_scenario(const RunOptions& options) {
     const std::filesystem::path out = options.out_dir.empty()
                                           ? std::filesystem::path("out") / model.spec.name
                                           : std::filesystem::path(options.out_dir);
+    // Refuses an --out it may not write before anything runs (output_dir.hpp).
     RunWriter writer(out, model);
+    install_interrupt_handlers();
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model);
     writer.record(sim);
     Progress progress(model.steps, model.spec.duration, options.quiet);
-    while (!sim.finished()) {
+    // A signal is looked at between steps: the step in progress finishes and is written.
+    while (!sim.finished() && interrupt_signal() == 0) {
       sim.step();
       if (sim.failed()) break;
       writer.record(sim);
@@ -67,14 +71,21 @@ int run_scenario(const RunOptions& options) {
     progress.finish();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (sim.failed()) {
-      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
-                << '\n';
-      return 1;
-    }
-    Json summary = summarize(sim, wall);
+    // Whatever the end, the folder is written; its summary's status says which end it was.
+    Json summary = summarize(sim, wall, interrupt_name());
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
     writer.commit(summary, to_resolved_yaml(model.spec));
+    const std::string status = summary["status"].get<std::string>();
+    if (status == "failed") {
+      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
+                << " (what it did is in " << out.string() << ")\n";
+      return 1;
+    }
+    if (status == "interrupted") {
+      std::cerr << "interrupted (" << interrupt_name() << ") at t = " << sim.state().t
+                << " s: what was simulated is in " << out.string() << '\n';
+      return kInterruptedExit;
+    }
     if (!options.quiet) {
       print_summary(summary);
       std::cout << "  results in " << out.string() << '\n';

@@ -8,7 +8,9 @@
 #include <thread>
 
 #include "cohort/io/summary.hpp"
+#include "cohort/io/output_dir.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "load.hpp"
 
 namespace cohort::cli {
@@ -46,10 +48,10 @@ Outcome run_seed(const SweepOptions& o, std::uint64_t seed) {
     const Model model = load_model(o.scenario, sets);
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model, {1});
-    sim.run();
+    while (!sim.finished() && interrupt_signal() == 0) sim.step();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    out.summary = summarize(sim, wall);
+    out.summary = summarize(sim, wall, interrupt_name());
     check_expectations(model.spec, out.summary);
   } catch (const std::exception& e) {
     out.error = e.what();
@@ -66,6 +68,8 @@ int sweep(const SweepOptions& o) {
     const std::filesystem::path dir =
         o.out_dir.empty() ? std::filesystem::path("out") / (probe.spec.name + "-sweep")
                           : std::filesystem::path(o.out_dir);
+    OutputStaging output(dir);  // refuses an --out it may not write (output_dir.hpp)
+    install_interrupt_handlers();
 
     std::vector<Outcome> outcomes(static_cast<std::size_t>(o.seeds));
     std::atomic<int> next{0};
@@ -75,7 +79,7 @@ int sweep(const SweepOptions& o) {
     pool.reserve(static_cast<std::size_t>(jobs));
     for (int w = 0; w < jobs; ++w) {
       pool.emplace_back([&] {
-        for (int k = next++; k < o.seeds; k = next++) {
+        for (int k = next++; k < o.seeds && interrupt_signal() == 0; k = next++) {
           outcomes[static_cast<std::size_t>(k)] =
               run_seed(o, o.first_seed + static_cast<std::uint64_t>(k));
         }
@@ -93,17 +97,18 @@ int sweep(const SweepOptions& o) {
         break;
       }
     }
-    std::filesystem::create_directories(dir);
-    std::ofstream csv(dir / "sweep.csv");
+    std::ofstream csv(output.dir() / "sweep.csv");
     csv << "seed";
     for (const std::string& c : columns) {
       if (c != "seed") csv << ',' << c;
     }
     csv << ",sweep_error\n";
     long failed = 0, errors = 0, obstacle_violations = 0, agent_violations = 0, collisions = 0;
-    long violating_runs = 0, colliding_runs = 0;
+    long violating_runs = 0, colliding_runs = 0, done = 0;
     for (std::size_t k = 0; k < outcomes.size(); ++k) {
       const Outcome& r = outcomes[k];
+      if (r.summary.is_null() && r.error.empty()) continue;  // an interrupt kept it from starting
+      ++done;
       csv << o.first_seed + k;
       std::vector<std::pair<std::string, Json>> flat;
       if (r.error.empty()) flatten(r.summary, "", flat);
@@ -141,7 +146,25 @@ int sweep(const SweepOptions& o) {
                          {"runs_with_violations", violating_runs},
                          {"collisions", collisions},
                          {"runs_with_collisions", colliding_runs}};
-    std::ofstream(dir / "totals.json") << totals.dump(2) << '\n';
+    Json totals_out = totals;
+    if (interrupt_signal() != 0) {
+      totals_out["status"] = "interrupted";
+      totals_out["reason"] = std::string("interrupted by ") + interrupt_name();
+      totals_out["runs"] = done;
+    }
+    std::ofstream(output.dir() / "totals.json") << totals_out.dump(2) << '\n';
+    csv.close();
+    OutputManifest manifest;
+    manifest.command = "sweep";
+    manifest.scenario = probe.spec.name;
+    manifest.seed = o.first_seed;
+    manifest.status = interrupt_signal() != 0 ? "interrupted" : "completed";
+    output.publish(manifest);
+    if (interrupt_signal() != 0) {
+      std::cerr << "interrupted (" << interrupt_name() << "): " << done << " of "
+                << o.seeds << " runs in " << (dir / "sweep.csv").string() << '\n';
+      return kInterruptedExit;
+    }
     std::cout << probe.spec.name << ": " << o.seeds << " runs, " << o.seeds - failed - errors
               << " met every expectation, " << failed << " did not, " << errors << " errors; "
               << violating_runs << " runs with violations, " << colliding_runs

@@ -209,6 +209,7 @@ struct ExpectCheck {
 // What `stop:` says: end before `duration` when a condition holds.
 struct StopSpec {
   bool goals_reached = false;  // `goals_reached`: every agent with a goal is within tolerance
+  bool mission_done = false;   // `mission_done`: every rescue explorer is done (RunRecord::done_at)
 };
 
 // A generated field of swarms, for runs at scale (`cohort bench`): `swarms` swarms on a square

@@ -1,7 +1,9 @@
 // ScenarioError: the C++ exception arrives in Python as cohort.ScenarioError with the same message
-// ("file:line:col: key: message") and its location as attributes.
+// ("file:line:col: key: message") and its location as attributes; OutputError as
+// cohort.OutputError.
 #include "bindings.hpp"
 #include "cohort/error.hpp"
+#include "cohort/io/output_dir.hpp"
 
 namespace cohort::python {
 
@@ -14,6 +16,12 @@ void bind_errors(py::module_& m) {
       "the attributes file, line, column (1-based, 0 when the value has no file position), key\n"
       "(the dotted key path) and message (the text after the key) give its parts.\n"
       "A subclass of ValueError.";
+  static py::exception<OutputError> output_error(m, "OutputError", PyExc_FileExistsError);
+  output_error.attr("__doc__") =
+      "A folder that may not take an output (raised by Simulation.write and cohort.plot before\n"
+      "anything is written): a file, a device, a symbolic link, a folder with other content and no\n"
+      "cohort manifest, the current folder. str(e) names the path and what would do instead.\n"
+      "A subclass of FileExistsError.";
   // pybind11 takes a plain function pointer of exactly this signature.
   // NOLINTNEXTLINE(performance-unnecessary-value-param)
   py::register_exception_translator([](std::exception_ptr p) {
@@ -27,6 +35,8 @@ void bind_errors(py::module_& m) {
       error.attr("key") = e.where().key;
       error.attr("message") = e.message();
       PyErr_SetObject(scenario_error.ptr(), error.ptr());
+    } catch (const OutputError& e) {
+      PyErr_SetString(output_error.ptr(), e.what());
     }
   });
 }

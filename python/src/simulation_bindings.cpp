@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "cohort/io/output_dir.hpp"
 #include "cohort/io/run_writer.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/io/summary.hpp"
@@ -47,6 +48,7 @@ class PySimulation {
         py::gil_scoped_acquire acquire;
         if (PyErr_CheckSignals() != 0) {
           wall_ += std::chrono::duration<double>(Clock::now() - start).count();
+          interrupted_by_ = "KeyboardInterrupt";
           throw py::error_already_set();
         }
       }
@@ -61,7 +63,7 @@ class PySimulation {
 
   // summary.json: the library's summary with the scenario's expectations checked.
   py::object summary() const {
-    Json s = summarize(*sim_, wall_);
+    Json s = summarize(*sim_, wall_, interrupted_by_);
     check_expectations(scenario_.model->spec, s);
     return to_python(s);
   }
@@ -71,7 +73,7 @@ class PySimulation {
   void write(const std::string& out_dir) const {
     py::gil_scoped_release release;
     const Model& model = *scenario_.model;
-    RunWriter writer(out_dir, model);
+    RunWriter writer(out_dir, model, "python");
     Simulation replay(model, options_);
     writer.record(replay);
     while (!replay.finished() && replay.state().step < sim_->state().step) {
@@ -79,7 +81,7 @@ class PySimulation {
       if (replay.failed()) break;
       writer.record(replay);
     }
-    Json s = summarize(replay, wall_);
+    Json s = summarize(replay, wall_, interrupted_by_);
     check_expectations(model.spec, s);
     writer.commit(s, to_resolved_yaml(model.spec));
   }
@@ -186,6 +188,21 @@ class PySimulation {
 }  // namespace
 
 void bind_simulation(py::module_& m) {
+  // The output rules for the figures of cohort.plot (python/cohort/_plot.py).
+  py::class_<OutputStaging>(m, "_OutputStaging", "A staging folder beside an output target.")
+      .def(py::init([](const std::string& target) { return std::make_unique<OutputStaging>(target); }),
+           py::arg("target"))
+      .def_property_readonly(
+          "dir", [](const OutputStaging& o) { return o.dir().string(); }, "Write here.")
+      .def(
+          "publish",
+          [](OutputStaging& o, const std::string& command, bool carry_listed) {
+            OutputManifest manifest;
+            manifest.command = command;
+            o.publish(manifest, carry_listed);
+          },
+          py::arg("command"), py::arg("carry_listed") = true,
+          "Moves the staging folder's files into the target (OutputStaging::publish).");
   py::class_<PySimulation>(m, "Simulation", R"doc(
 A run of a scenario: the library's simulator, stepped from Python.
 
@@ -216,9 +233,12 @@ do not apply are None. wall_time_s is the time spent constructing and stepping t
 )doc")
       .def("write", &PySimulation::write, py::arg("out_dir"), R"doc(
 Writes the run folder `cohort run` writes (summary.json, trajectory.csv, metrics.csv,
-scenario.resolved.yaml) into out_dir, replacing an earlier one, with the library's RunWriter.
-The run is replayed from t = 0 up to this simulation's current step to do it (runs are
-deterministic, so the files are this run's), which costs the time of the run again.
+scenario.resolved.yaml, .cohort-run.json) into out_dir with the library's RunWriter, by the
+rules of `cohort run --out`: out_dir must not exist, be empty, or hold an earlier cohort run
+(whose files are replaced; other files stay); anything else raises cohort.OutputError before
+anything is written. The run is replayed from t = 0 up to this simulation's current step to do it
+(runs are deterministic, so the files are this run's), which costs the time of the run again.
+A run that is not finished is written with summary["status"] == "interrupted".
 )doc")
       .def("metrics", &PySimulation::metrics, R"doc(
 The metrics.csv columns so far as a dict of 1-D numpy arrays, one entry per step from t = 0:

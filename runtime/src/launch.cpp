@@ -192,7 +192,15 @@ int run_launch(const LaunchOptions& options) {
   int result = 0;
   while (true) {
     if (g_stop.load()) {
+      // The world finishes its step and writes the run ("status": "interrupted"): it gets the
+      // time that takes, the agents only the usual grace.
       std::cerr << "launch: interrupted: stopping every process\n";
+      stop_all(SIGTERM);
+      const double until = mono_s() + 60.0;
+      while (children.front().running && mono_s() < until) {
+        reap(false);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
       shut_down(2.0);
       return 130;
     }

@@ -6,10 +6,25 @@
 namespace cohort::dds {
 
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_stop_signal{0};
 
 namespace {
-void on_stop(int) { g_stop.store(true); }
+void on_stop(int signal_number) {
+  g_stop_signal.store(signal_number);
+  g_stop.store(true);
+}
 }  // namespace
+
+const char* stop_signal_name() {
+  switch (g_stop_signal.load()) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return "a signal";
+  }
+}
 
 void install_stop_handlers() {
   struct sigaction sa {};

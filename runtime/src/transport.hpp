@@ -159,8 +159,10 @@ inline double mono_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Set by SIGINT/SIGTERM (installed by install_stop_handlers).
+// Set by SIGINT/SIGTERM (installed by install_stop_handlers); g_stop_signal says which.
 extern std::atomic<bool> g_stop;
+extern std::atomic<int> g_stop_signal;
 void install_stop_handlers();
+const char* stop_signal_name();  // "SIGINT", "SIGTERM" for summary.json's reason
 
 }  // namespace cohort::dds

@@ -65,7 +65,7 @@ int run_world(const WorldOptions& options) {
     const std::filesystem::path out = options.out_dir.empty()
                                           ? std::filesystem::path("out") / model.spec.name
                                           : std::filesystem::path(options.out_dir);
-    RunWriter writer(out, model);
+    RunWriter writer(out, model, "world");  // refuses an --out it may not write (output_dir.hpp)
     SimulationOptions so;
     so.threads = 1;
     so.external_decisions = true;
@@ -187,8 +187,11 @@ int run_world(const WorldOptions& options) {
     double tick = mono_s();
 
     // One step's decisions: views out, commands in (all of them in lockstep; whatever is there
-    // when the step's time is up running free), supplied to the simulation.
+    // when the step's time is up running free), supplied to the simulation. On SIGINT/SIGTERM it
+    // stops waiting, supplies what came (the others hold still) so the step is measured and can
+    // be recorded, and returns false.
     const auto exchange = [&]() -> bool {
+      bool interrupted = false;
       const State& s = sim.state();
       const std::int64_t k = s.step;
       const double t0 = mono_s();
@@ -201,7 +204,10 @@ int run_world(const WorldOptions& options) {
       heartbeat.step.store(k);
       if (common.lockstep) {
         while (true) {
-          if (g_stop.load()) return false;
+          if (g_stop.load()) {
+            interrupted = true;
+            break;
+          }
           poll(k);
           bool all = true;
           bool someone_died = false;
@@ -233,11 +239,14 @@ int run_world(const WorldOptions& options) {
           if (all) break;
           waitset.wait(0.05);
         }
-        stats.step_s.push_back(mono_s() - t0);
+        if (!interrupted) stats.step_s.push_back(mono_s() - t0);
       } else {
         tick += dt / options.rate;
         while (mono_s() < tick) {
-          if (g_stop.load()) return false;
+          if (g_stop.load()) {
+            interrupted = true;
+            break;
+          }
           poll(k);
           waitset.wait(std::max(0.0, std::min(0.02, tick - mono_s())));
         }
@@ -268,32 +277,24 @@ int run_world(const WorldOptions& options) {
         if (!common.lockstep) stats.staleness.push_back(static_cast<double>(k - l.command_step));
       }
       sim.commit_supplied();
-      return true;
+      return !interrupted;
     };
 
+    // A stop keeps the step in progress: it is measured and recorded, then the loop ends.
     bool stopped = !exchange();
-    if (!stopped) writer.record(sim);
+    writer.record(sim);
     while (!stopped && !sim.finished()) {
       sim.step();
       if (sim.failed()) break;
       stopped = !exchange();
-      if (stopped) break;
       writer.record(sim);
     }
     const double wall = mono_s() - run_start;
     publish_status(true);
-    if (stopped) {
-      std::cerr << "world: stopped at t = " << sim.state().t << " s\n";
-      return 1;
-    }
-    if (sim.failed()) {
-      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
-                << '\n';
-      return 1;
-    }
+    // Stopped or failed, the record is written all the same; its summary's status says why.
     // A last look at the counters, then the record.
     poll(sim.state().step);
-    Json summary = summarize(sim, wall);
+    Json summary = summarize(sim, wall, stopped ? stop_signal_name() : "");
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
 
     std::uint64_t written = heartbeat.sent() + status.written(), received = 0;
@@ -331,10 +332,16 @@ int run_world(const WorldOptions& options) {
              {"samples_received_per_s", static_cast<double>(received + agents_received) / wall},
              {"dead_processes", deaths_json},
              {"domain", common.network.domain}};
-    writer.commit(summary, to_resolved_yaml(model.spec));
-    {
-      std::ofstream f(out / "dds.json");
-      f << dds.dump(2) << '\n';
+    writer.commit(summary, to_resolved_yaml(model.spec), {{"dds.json", dds.dump(2) + "\n"}});
+    if (summary["status"] == "interrupted") {
+      std::cerr << "world: interrupted (" << stop_signal_name() << ") at t = " << sim.state().t
+                << " s: what was simulated is in " << out.string() << '\n';
+      return 130;
+    }
+    if (sim.failed()) {
+      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
+                << " (what it did is in " << out.string() << ")\n";
+      return 1;
     }
     if (!options.quiet) {
       std::cout << model.spec.name << ": " << steps << " steps over DDS ("

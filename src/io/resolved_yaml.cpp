@@ -253,6 +253,7 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.line("duration", spec.duration);
   w.open("stop");
   w.flag("goals_reached", spec.stop.goals_reached);
+  w.flag("mission_done", spec.stop.mission_done);
   w.close();
 
   const ControllerSpec& c = spec.controller;

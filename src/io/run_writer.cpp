@@ -42,14 +42,10 @@ std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const Step
           static_cast<double>(m.filter_active)};
 }
 
-RunWriter::RunWriter(fs::path out_dir, const Model& model)
-    : out_dir_(std::move(out_dir)), model_(model) {
-  staging_ = out_dir_;
-  staging_ += ".partial";
-  std::error_code ec;
-  fs::remove_all(staging_, ec);
-  fs::create_directories(staging_, ec);
-  if (ec) throw std::runtime_error("cannot create " + staging_.string() + ": " + ec.message());
+RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command)
+    : out_dir_(std::move(out_dir)), command_(std::move(command)), model_(model) {
+  output_ = std::make_unique<OutputStaging>(out_dir_);
+  staging_ = output_->dir();
   trajectory_ = open_file(staging_ / "trajectory.csv");
   metrics_ = open_file(staging_ / "metrics.csv");
   trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
@@ -71,8 +67,7 @@ RunWriter::~RunWriter() {
   trajectory_.close();
   metrics_.close();
   if (scene_) scene_->close();
-  std::error_code ec;
-  fs::remove_all(staging_, ec);
+  output_.reset();  // removes the staging folder
 }
 
 void RunWriter::record(const Simulation& sim) {
@@ -112,7 +107,8 @@ void RunWriter::record(const Simulation& sim) {
   if (replay_) replay_->record_metrics(sim);
 }
 
-void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
+void RunWriter::commit(const Json& summary, const std::string& resolved_yaml,
+                       const std::vector<std::pair<std::string, std::string>>& extra) {
   trajectory_.close();
   metrics_.close();
   if (!trajectory_ || !metrics_)
@@ -130,13 +126,18 @@ void RunWriter::commit(const Json& summary, const std::string& resolved_yaml) {
     r << replay_html(replay_template(), replay_->data(summary));
     if (!r) throw std::runtime_error("writing " + staging_.string() + " failed");
   }
-  std::error_code ec;
-  fs::remove_all(out_dir_, ec);
-  fs::rename(staging_, out_dir_, ec);
-  if (ec)
-    throw std::runtime_error("cannot move " + staging_.string() + " to " + out_dir_.string() +
-                             ": " + ec.message());
-  committed_ = true;
+  for (const auto& [name, text] : extra) {
+    std::ofstream f = open_file(staging_ / name);
+    f << text;
+    if (!f) throw std::runtime_error("writing " + staging_.string() + " failed");
+  }
+  OutputManifest manifest;
+  manifest.command = command_;
+  manifest.scenario = model_.spec.name;
+  manifest.seed = model_.spec.seed;
+  manifest.status = summary.value("status", "");
+  committed_ = true;  // from here the staging folder is OutputStaging's to keep or remove
+  output_->publish(manifest);
 }
 
 }  // namespace cohort

@@ -30,7 +30,7 @@ constexpr std::string_view kTopKeys[] = {
 constexpr std::string_view kSafetyKeys[] = {"filter", "gamma"};
 constexpr std::string_view kNetworkKeys[] = {"delay", "drop", "outages"};
 constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
-constexpr std::string_view kStopKeys[] = {"goals_reached"};
+constexpr std::string_view kStopKeys[] = {"goals_reached", "mission_done"};
 constexpr std::string_view kControllerKeys[] = {"k_f",
                                                 "gamma",
                                                 "k_c",
@@ -825,6 +825,7 @@ ScenarioSpec interpret(const Value& root) {
     const MapReader map(*stop, "a stop map");
     map.check_keys(kStopKeys);
     read_field(map, "goals_reached", spec.stop.goals_reached);
+    read_field(map, "mission_done", spec.stop.mission_done);
   }
   if (auto controller = top.get("controller")) read_controller(*controller, spec.controller);
   if (auto apf = top.get("apf")) read_apf(*apf, spec.apf);

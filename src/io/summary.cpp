@@ -50,7 +50,7 @@ std::string number_text(double v) {
 
 }  // namespace
 
-Json summarize(const Simulation& sim, double wall_time_s) {
+Json summarize(const Simulation& sim, double wall_time_s, const std::string& interrupted_by) {
   const Model& m = sim.model();
   const State& s = sim.state();
   const RunRecord& rec = sim.record();
@@ -62,8 +62,31 @@ Json summarize(const Simulation& sim, double wall_time_s) {
   j["steps"] = s.step;
   j["sim_time"] = s.t;
   j["wall_time_s"] = wall_time_s;
-  j["status"] = sim.failed() ? "failed" : "completed";
+  // How it ended: failed (the simulation's own stop), else interrupted when it did not reach its
+  // end (a signal, or a caller that stopped stepping), else completed.
+  const bool interrupted = !sim.failed() && !sim.finished();
+  j["status"] = sim.failed() ? "failed" : interrupted ? "interrupted" : "completed";
   j["error"] = sim.failed() ? Json(sim.error()) : Json(nullptr);
+  if (sim.failed()) {
+    j["reason"] = sim.error();
+  } else if (interrupted) {
+    j["reason"] = interrupted_by.empty() ? std::string("stopped before its end")
+                                         : "interrupted by " + interrupted_by;
+  } else {
+    j["reason"] = nullptr;
+  }
+  if (sim.failed()) {
+    j["stopped"] = "error";
+  } else if (interrupted) {
+    j["stopped"] = "signal";
+  } else if (s.step >= m.steps) {
+    j["stopped"] = "duration";
+  } else if (m.spec.stop.goals_reached && sim.goals_reached()) {
+    j["stopped"] = "goals_reached";
+  } else {
+    j["stopped"] = "mission_done";
+  }
+  j["stopped_at"] = s.t;
   j["agents"] = {{"total", m.agent_count - m.targets},
                  {"leaders", m.leaders},
                  {"followers", m.followers},
@@ -210,7 +233,9 @@ Json summarize(const Simulation& sim, double wall_time_s) {
 std::vector<std::string> check_expectations(const ScenarioSpec& spec, Json& summary) {
   std::vector<std::string> failures;
   if (summary.value("status", "") != "completed") {
-    failures.push_back("the run did not complete: " + summary.value("error", std::string()));
+    const Json& reason = summary.contains("reason") ? summary["reason"] : summary["error"];
+    failures.push_back("the run did not complete: " +
+                       (reason.is_string() ? reason.get<std::string>() : std::string("?")));
   }
   for (const ExpectCheck& c : spec.expect) {
     const Json* v = find_path(summary, c.path);

@@ -1,9 +1,10 @@
 #pragma once
 // Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json,
 // scenario.resolved.yaml and replay.html (unless output.replay is false) at the end. Everything is
-// written into a staging folder next to the target and moved into place only by commit(), so a run
-// that fails or is interrupted never leaves a folder that looks like a result. What the figures
-// need besides: SceneWriter.
+// written into a staging folder of this process beside the target (OutputStaging, output_dir.hpp)
+// and moved into place only by commit(), with the manifest .cohort-run.json; a run that is
+// interrupted or fails commits too, with its summary's status saying so. A process that dies
+// before commit() leaves the target as it was. What the figures need besides: SceneWriter.
 
 #include <array>
 #include <filesystem>
@@ -11,7 +12,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "cohort/io/output_dir.hpp"
 #include "cohort/io/replay.hpp"
 #include "cohort/io/scene_writer.hpp"
 #include "cohort/io/summary.hpp"
@@ -22,8 +26,10 @@ namespace cohort {
 
 class RunWriter {
  public:
-  // Creates the staging folder; throws std::runtime_error when it cannot.
-  RunWriter(std::filesystem::path out_dir, const Model& model);
+  // Checks the target and creates the staging folder: throws OutputError when out_dir may not take
+  // a run (output_dir.hpp), std::runtime_error when a file cannot be made. `command` goes into the
+  // manifest ("run", "world", "python").
+  RunWriter(std::filesystem::path out_dir, const Model& model, std::string command = "run");
   ~RunWriter();  // removes the staging folder unless commit() ran
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
@@ -32,13 +38,19 @@ class RunWriter {
   // multiple of output.trajectory_every, metrics always).
   void record(const Simulation& sim);
 
-  // Writes summary.json, scenario.resolved.yaml and replay.html and moves the folder into place,
-  // replacing an earlier run's folder of the same name.
-  void commit(const Json& summary, const std::string& resolved_yaml);
+  // Writes summary.json, scenario.resolved.yaml, replay.html and the `extra` files (name, content)
+  // and moves the folder into place, replacing an earlier run's files there (OutputStaging::publish;
+  // files cohort did not write stay).
+  void commit(const Json& summary, const std::string& resolved_yaml,
+              const std::vector<std::pair<std::string, std::string>>& extra = {});
+
+  const std::filesystem::path& out_dir() const { return out_dir_; }
 
  private:
   std::filesystem::path out_dir_;
-  std::filesystem::path staging_;
+  std::string command_;
+  std::unique_ptr<OutputStaging> output_;
+  std::filesystem::path staging_;  // output_->dir()
   const Model& model_;
   std::ofstream trajectory_;
   std::ofstream metrics_;
