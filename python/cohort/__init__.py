@@ -11,6 +11,7 @@ re-exports it and adds plot(). See docs/python.md.
 """
 
 from ._cohort import (
+    OutputError,
     Scenario,
     ScenarioError,
     Simulation,
@@ -32,6 +33,7 @@ from ._plot import PlotUnavailableError, plot
 __version__ = "0.1.0"
 
 __all__ = [
+    "OutputError",
     "PlotUnavailableError",
     "Scenario",
     "ScenarioError",

@@ -180,6 +180,7 @@ class PySimulation {
   bool record_trajectory_ = true;
   std::unique_ptr<Simulation> sim_;
   double wall_ = 0.0;  // s spent constructing and stepping
+  std::string interrupted_by_;  // "KeyboardInterrupt" once Ctrl-C stopped step() or run()
   std::vector<StepMetrics> metrics_;
   std::vector<double> frame_t_;
   std::vector<Vec3> frame_p_, frame_v_;  // [frames * agents]
