@@ -33,6 +33,7 @@ import warnings
 try:
     import numpy as np
     import matplotlib
+    import matplotlib.ticker
 
     if "matplotlib.pyplot" not in sys.modules:  # an importer's pyplot keeps its backend
         matplotlib.use("Agg")
@@ -65,15 +66,18 @@ FIGURE_SIZES = {
     "scaling": (COLUMN_WIDTH, 2.0),
 }
 
-# Per role, (marker, trail) colours for its first, second, ... kind.
+# Per role, (marker, trail) colours: the replay's (web/replay/src/scene.js ROLE_COLORS), so an
+# agent looks the same in both; the kind is the marker.
 ROLE_PALETTE = {
-    "target": [("#222222", "#777777"), ("#5c5f66", "#a0a3a8")],
-    "leader": [("#1f5fbf", "#7ba7e6"), ("#7b2cbf", "#b98ee0"), ("#0b7285", "#6fb3bf")],
-    "follower": [("#d9480f", "#f59a62"), ("#c2255c", "#e68aab"), ("#e67700", "#f5b35c")],
+    "target": ("#d62728", "#eb9394"),
+    "leader": ("#1f77b4", "#8fbbd9"),
+    "follower": ("#2ca02c", "#95d095"),
 }
+FAILED_COLOUR = "#9a9a9a"  # the replay's too
+GOAL_COLOUR = "#9467bd"
 KIND_MARKERS = ["o", "^", "s", "D", "v", "P", "X", "h"]
-EVENT_COLOURS = {"phase": "#555555", "fault": "#c92a2a", "detected": "#e67700"}
-HULL_COLOUR = "#1f5fbf"
+EVENT_COLOURS = {"phase": "#555555", "fault": "#c92a2a", "detected": "#e67700", "peak": "#7048e8"}
+HULL_COLOUR = "#1f77b4"
 OBSTACLE_FACE = "#adb5bd"
 OBSTACLE_EDGE = "#495057"
 
@@ -99,6 +103,7 @@ STYLE = {
 }
 
 ERROR_COLUMNS = {1: "formation_error", 2: "containment_error"}  # agent_errors tuple index
+SYMLOG_LINEAR = 1e-3  # m: error axes are linear below this, logarithmic above
 MAX_AGENT_LINES = 40  # more agents than this: their spread (median, 10-90 %, max) instead
 MAX_TRAIL_POINTS = 3000  # per agent: trails are decimated to at most this many points
 MAX_TRAIL_LINES = 300  # more agents than this: their paths as one collection per role and kind
@@ -188,11 +193,17 @@ class Run:
         if self.metrics["t"].size == 0:
             raise BadRunFolder(f"{self.dir}: metrics.csv has no rows")
 
-        # Every trajectory sample lists every agent in the same order.
-        ids = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1, usecols=(1, 2, 3),
-                         dtype=str, ndmin=2, comments=None)
-        num = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1,
-                         usecols=(0, 4, 5, 6), dtype=float, ndmin=2)
+        # Every trajectory sample lists every agent in the same order. Columns by name: yaw (a
+        # unicycle's heading, empty for other dynamics) came later than the rest.
+        with open(self.path("trajectory.csv")) as f:
+            header = f.readline().strip().split(",")
+        col = {name: k for k, name in enumerate(header)}
+        ids = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1,
+                         usecols=(col["id"], col["role"], col["kind"]), dtype=str, ndmin=2,
+                         comments=None)
+        used = [col["t"], col["x"], col["y"], col["z"]] + ([col["yaw"]] if "yaw" in col else [])
+        num = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1, usecols=used,
+                         dtype=float, ndmin=2, converters=lambda c: float(c) if c else math.nan)
         if num.shape[0] == 0:
             raise BadRunFolder(f"{self.dir}: trajectory.csv has no rows")
         n = int(np.count_nonzero(num[:, 0] == num[0, 0]))
@@ -204,6 +215,9 @@ class Run:
         self.kinds = [str(s) for s in ids[:n, 2]]
         self.t_traj = num[::n, 0].copy()
         self.pos = num[:, 1:4].reshape(samples, n, 3)
+        # [S, N] rad; NaN where the agent is not a unicycle (or the file predates the column)
+        self.yaw = (num[:, 4].reshape(samples, n) if num.shape[1] > 4 else
+                    np.full((samples, n), math.nan))
         self.index = {a: i for i, a in enumerate(self.ids)}
 
         # Per-agent facts: scene.json when there, else what trajectory.csv says.
@@ -211,6 +225,8 @@ class Run:
         self.radius = np.array([agents.get(a, {}).get("radius") or 0.0 for a in self.ids])
         self.control = [agents.get(a, {}).get("control", "") for a in self.ids]
         self.group_of = [agents.get(a, {}).get("group") for a in self.ids]
+        self.goals = {a: (np.array(agents[a]["goal"], dtype=float), agents[a]["goal_tolerance"])
+                      for a in self.ids if agents.get(a, {}).get("goal") is not None}
         self.groups = (self.scene or {}).get("groups", [])
         self.obstacles = (self.scene or {}).get("obstacles", [])
 
@@ -373,37 +389,77 @@ def _nice_time(t, end, spacing):
     return min(end, round(t / step) * step)
 
 
-def snapshot_times(run, count=4):
-    """Default snapshot times: the start and the end, and between them the mission's phase
-    starts, or the faults (and a time once the group has re-formed), or the moment a formation
-    was scaled the most, else evenly spaced round times; at most `count` + 2 in all."""
+def peak_deformation(run):
+    """(t, value) of the largest formation error after the group first formed, or None when the
+    formation never deformed much afterwards. "Formed": the first time the group norm (2) falls
+    to twice its median over the run's second half; "much": more than twice its median after
+    that and more than 1 % of the scene's extent."""
+    t = run.metrics["t"]
+    e = run.metrics.get("formation_error")
+    if e is None or not np.isfinite(e).any():
+        return None
+    finite = np.isfinite(e)
+    late = e[e.size // 2:][finite[e.size // 2:]]
+    if late.size == 0:
+        return None
+    e = np.where(finite, e, -math.inf)
+    below = np.flatnonzero(finite & (e <= 2.0 * float(np.median(late))))
+    start = int(below[0]) if below.size else 0
+    rest = e[start:]
+    if rest.size < 3:
+        return None
+    k = start + int(np.argmax(rest))
+    typical = float(np.median(rest[rest > -math.inf]))
+    lo, hi = _extent(run)
+    if e[k] <= 2.0 * typical or e[k] <= 0.01 * max(hi[0] - lo[0], hi[1] - lo[1]) or k == start:
+        return None
+    return float(t[k]), float(e[k])
+
+
+def _snapshot_candidates(run):
+    """The moments worth a snapshot, as (t, priority, why), lower priority first kept: the
+    start and end, the mission's phases, the faults, the largest deformation of the formation,
+    the smallest scaling factor, and a moment once the group re-formed after the last fault."""
     end = float(run.t_traj[-1])
-    times = [0.0]
-    phases = [t for t, kind, _ in run.events if kind == "phase" and 0.0 < t < end]
+    out = [(0.0, 0, "start"), (end, 0, "end")]
+    out += [(t, 1, f"phase {name}") for t, kind, name in run.events
+            if kind == "phase" and 0.0 < t < end]
     faults = [t for t, kind, _ in run.events if kind == "fault" and 0.0 < t < end]
+    out += [(t, 1, "fault") for t in faults]
+    peak = peak_deformation(run)
+    if peak is not None:
+        out.append((peak[0], 1, "largest deformation"))
     scale = run.metrics.get("scale")
-    if phases:
-        times += phases[:count]
-    elif faults:
-        times += faults[:count - 1]
-        times.append(_nice_time(faults[-1] + 0.5 * (end - faults[-1]), end,
-                                0.5 * (end - faults[-1])))
-    elif scale is not None and (scale < 1.0 - 1e-9).any():
+    if scale is not None and (scale < 1.0 - 1e-9).any():
         spans = _scaled_spans(run)
-        t_min = float(run.metrics["t"][int(np.nanargmin(scale))])
-        times += [_nice_time(spans[0][0] * 0.5, end, spans[0][0] * 0.5), t_min,
-                  _nice_time(spans[-1][1] + 0.5 * (end - spans[-1][1]), end,
-                             0.5 * (end - spans[-1][1]))]
-    else:
-        times += [_nice_time(end * k / (count - 1), end, end / (count - 1))
-                  for k in range(1, count - 1)]
-    times.append(end)
-    out = []
-    for t in sorted(times):
-        t = float(run.t_traj[run.sample(t)])
-        if not out or t - out[-1] > 1e-3 * max(end, 1e-9):
-            out.append(t)
+        out.append((float(run.metrics["t"][int(np.nanargmin(scale))]), 1, "smallest scale"))
+        out.append((_nice_time(spans[0][0] * 0.5, end, spans[0][0] * 0.5), 2, "before scaling"))
+        out.append((_nice_time(spans[-1][1] + 0.5 * (end - spans[-1][1]), end,
+                               0.5 * (end - spans[-1][1])), 2, "after scaling"))
+    if faults:
+        out.append((_nice_time(faults[-1] + 0.5 * (end - faults[-1]), end,
+                               0.5 * (end - faults[-1])), 2, "re-formed"))
     return out
+
+
+def snapshot_times(run, count=6):
+    """Default snapshot times, following the run's events (_snapshot_candidates): at most
+    `count` + 2 in all, none within 2 % of the run's length of another (the more important is
+    kept; every time is a trajectory sample's). A run without events gets evenly spaced round
+    times between its start and end."""
+    end = float(run.t_traj[-1])
+    candidates = _snapshot_candidates(run)
+    # Too few events: round times in between fill up to four panels (start and end included).
+    candidates += [(_nice_time(end * k / 3, end, end / 3), 3, "even") for k in (1, 2)]
+    gap = 0.02 * max(end, 1e-9)
+    chosen = []
+    for t, priority, _ in sorted(candidates, key=lambda c: (c[1], c[0])):
+        t = float(run.t_traj[run.sample(t)])
+        if len(chosen) >= count + 2 or (priority == 3 and len(chosen) >= 4):
+            break
+        if all(abs(t - c) > gap for c in chosen):
+            chosen.append(t)
+    return sorted(chosen)
 
 
 # --------------------------------------------------------------------------------------------
@@ -411,8 +467,8 @@ def snapshot_times(run, count=4):
 
 
 class _Look:
-    """How each (role, kind) is drawn: a colour family per role (a shade per kind within the
-    role), a marker per kind (the most common kind a circle, then triangles, squares, ...)."""
+    """How each (role, kind) is drawn: the role's colour (the replay's), a marker per kind (the
+    most common kind a circle, then triangles, squares, ...)."""
 
     def __init__(self, run):
         counts = {}
@@ -421,12 +477,10 @@ class _Look:
         kinds = sorted(counts, key=lambda k: (-counts[k], k))
         self.marker = {k: KIND_MARKERS[n % len(KIND_MARKERS)] for n, k in enumerate(kinds)}
         self.colour, self.trail = {}, {}
-        for role in ROLE_PALETTE:
-            mine = [k for k in kinds if (role, k) in set(zip(run.roles, run.kinds))]
-            for n, k in enumerate(mine):
-                dark, light = ROLE_PALETTE[role][n % len(ROLE_PALETTE[role])]
-                self.colour[(role, k)] = dark
-                self.trail[(role, k)] = light
+        for role, kind in set(zip(run.roles, run.kinds)):
+            dark, light = ROLE_PALETTE.get(role, ("#444444", "#999999"))
+            self.colour[(role, kind)] = dark
+            self.trail[(role, kind)] = light
 
 
 def _look(run):
@@ -463,7 +517,7 @@ def _scatter_agents(ax, run, k, size=14, zorder=5, labels=True, three_d=False, a
             xyz = p[who]
             coords = (xyz[:, 0], xyz[:, 1], xyz[:, 2]) if three_d else (xyz[:, 0], xyz[:, 1])
             if label == "failed":
-                kw.update(facecolors="none", edgecolors=EVENT_COLOURS["fault"])
+                kw.update(facecolors="none", edgecolors=FAILED_COLOUR)
             ax.scatter(*coords, label=label if labels else None, **kw)
 
 
@@ -693,9 +747,10 @@ def _mark_events(ax, run, label=True):
     top.set_xticks([m[0] for m in merged], [m[2] for m in merged])
     size = 5.5
     # Upright labels fit when neighbours are further apart than half their widths (an
-    # estimate: 0.55 em per character); the axes are about the figure's width less 0.6 in.
+    # estimate: 0.55 em per character), on the axes' width once laid out.
     span = max(run.duration, 1e-9)
-    width_pt = (ax.figure.get_figwidth() - 0.6) * 72.0
+    ax.figure.draw_without_rendering()
+    width_pt = ax.get_window_extent().width / ax.figure.dpi * 72.0
     x = [m[0] / span * width_pt for m in merged]
     half = [0.5 * 0.55 * size * len(m[2]) for m in merged]
     fits = all(x[k + 1] - x[k] > half[k] + half[k + 1] + 2 for k in range(len(x) - 1))
@@ -962,13 +1017,15 @@ def _agent_lines(ax, run, column, agents, what):
     if not series:
         return 0
     if len(series) <= MAX_AGENT_LINES:
+        # A colour per agent, named in the legend (the legend's line is the plotted line's
+        # colour); past 20 agents the colours repeat and the legend names the group.
         cmap = matplotlib.colormaps["tab10" if len(series) <= 10 else "tab20"]
         for n, (a, y) in enumerate(series):
             ax.plot(t, y, lw=0.6, alpha=0.9, color=cmap(n % cmap.N), zorder=3,
-                    label=a if len(series) <= 8 else None,
+                    label=a if len(series) <= 20 else None,
                     gid=f"agent:{a}:{ERROR_COLUMNS[column]}")
-        if len(series) > 8:  # one legend entry for them all
-            ax.plot([], [], lw=0.6, color="#868e96", label=f"each {what} ({len(series)})")
+        if len(series) > 20:  # one legend entry for them all, in their spread of colours
+            ax.plot([], [], lw=0.6, color=cmap(0), label=f"each {what} ({len(series)})")
     else:
         grid = np.vstack([y for _, y in series])
         with warnings.catch_warnings():
@@ -990,6 +1047,25 @@ def _wide_range(y):
         return False
     late = y[y.size // 2:]
     return float(y.max()) > 30.0 * max(float(np.median(late)), 1e-12)
+
+
+def _top_of_lines(ax):
+    """The largest finite y of the lines in `ax` (1 when there is none)."""
+    high = -math.inf
+    for line in ax.get_lines():
+        y = np.asarray(line.get_ydata(), dtype=float)
+        y = y[np.isfinite(y)]
+        if y.size:
+            high = max(high, float(y.max()))
+    return high if math.isfinite(high) and high > 0 else 1.0
+
+
+def _legend_right(ax, ncol=1):
+    """The panel's legend beside it, outside the axes, so it never covers a curve (the
+    constrained layout makes room)."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, ncol=ncol,
+              handlelength=1.3, columnspacing=0.7, labelspacing=0.25, handletextpad=0.4,
+              fontsize=5.5)
 
 
 def figure_errors(run):
@@ -1023,19 +1099,19 @@ def figure_errors(run):
         count = _agent_lines(ax, run, column, agents, what)
         log = column == 1 and _wide_range(run.metrics[key])
         if log:
-            ax.set_yscale("log")
-            ylabel += ", log"
-            y = run.metrics[key]
-            floor = float(np.nanmin(y[y > 0])) if (y > 0).any() else 1e-3
-            ax.set_ylim(bottom=max(1e-4, 10.0 ** math.floor(math.log10(floor)) / 3.0))
+            # Logarithmic above 1 mm, linear from 0 to 1 mm: every sample shows, zeros and the
+            # round-off of agents that hold their slot exactly included (a plain log axis had to
+            # cut those off, or spend most of its height on 1e-16).
+            ax.set_yscale("symlog", linthresh=SYMLOG_LINEAR, linscale=0.25)
+            ylabel += ", log above 1 mm"
+            ax.set_ylim(bottom=0.0, top=_top_of_lines(ax) * 2.0)
+            ax.yaxis.set_minor_locator(matplotlib.ticker.NullLocator())
         else:
             ax.set_ylim(bottom=0.0)
         ax.set_ylabel(ylabel)
         ax.set_title(title, loc="left")
+        _legend_right(ax, ncol=2 if count > 10 else 1)
         _mark_events(ax, run, label=ax is axes[0])
-        ax.legend(loc="best", ncol=2 if 4 < count <= 8 else 1, handlelength=1.4,
-                  columnspacing=0.8, labelspacing=0.25, framealpha=0.8, frameon=True,
-                  edgecolor="none")
     _time_axis(axes[-1], run)
     return fig
 
@@ -1062,15 +1138,15 @@ def figure_safety(run):
     axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
     for ax, (key, title, y) in zip(axes, panels):
         _shade_scaling(ax, run, label=True)
-        (line,) = ax.plot(t, y, color="#1f5fbf", lw=0.9, label="minimum margin")
+        (line,) = ax.plot(t, y, color="#1f77b4", lw=0.9, label="minimum\nmargin")
         line.set_gid(f"metrics:{key}")
-        zero = "constraint ($= 0$)"
+        zero = "constraint\n($= 0$)"
         if d_safe is not None:
-            zero = f"constraint ($= 0$), $d_{{safe}}$ = {d_safe:g} m"
+            zero = f"constraint ($= 0$),\n$d_{{safe}}$ = {d_safe:g} m"
         ax.axhline(0.0, color="#c92a2a", lw=0.8, label=zero, gid="zero")
         k = int(np.nanargmin(y))
         ax.plot([t[k]], [y[k]], marker="v", ms=3.5, color="#c92a2a", ls="none",
-                label=f"lowest {y[k]:.3g} m at {t[k]:.4g} s")
+                label=f"lowest {y[k]:.3g} m\nat {t[k]:.4g} s")
         # Keep the neighbourhood of zero readable when the margins start far away.
         top = float(np.nanmax(y))
         low = min(float(np.nanmin(y)), 0.0)
@@ -1083,9 +1159,8 @@ def figure_safety(run):
                     ha="left", va="top", fontsize=5.5, color="#555555")
         ax.set_ylabel("margin (m)")
         ax.set_title(title, loc="left")
+        _legend_right(ax)
         _mark_events(ax, run, label=ax is axes[0])
-        ax.legend(loc="best", handlelength=1.4, labelspacing=0.25, framealpha=0.8,
-                  frameon=True, edgecolor="none")
     _time_axis(axes[-1], run)
     return fig
 
@@ -1107,8 +1182,8 @@ def figure_scaling(run):
     ax.set_ylim(0.0, 1.08)
     ax.set_ylabel("scaling factor $s$ (–)")
     ax.set_title("(10)-(11) formation scaling across the heading", loc="left")
+    _legend_right(ax)
     _mark_events(ax, run)
-    ax.legend(loc="best", handlelength=1.4)
     _time_axis(ax, run)
     return fig
 

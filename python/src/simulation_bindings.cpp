@@ -135,6 +135,9 @@ class PySimulation {
     out["t"] = t;
     out["positions"] = positions.reshape({frames, agents, py::ssize_t{3}});
     out["velocities"] = velocities.reshape({frames, agents, py::ssize_t{3}});
+    py::array_t<double> yaw({frames, agents});
+    std::copy(frame_yaw_.begin(), frame_yaw_.end(), yaw.mutable_data());
+    out["yaw"] = yaw;
     out["ids"] = model.ids;
     out["roles"] = roles();
     out["kinds"] = kinds();
@@ -170,6 +173,12 @@ class PySimulation {
       frame_t_.push_back(s.t);
       frame_p_.insert(frame_p_.end(), s.position.begin(), s.position.end());
       frame_v_.insert(frame_v_.end(), s.velocity.begin(), s.velocity.end());
+      // trajectory.csv's yaw: a unicycle's heading, NaN (an empty cell there) for the others.
+      for (int i = 0; i < scenario_.model->agent_count; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        const bool unicycle = scenario_.model->agents[ui].dynamics->type == DynamicsType::kUnicycle;
+        frame_yaw_.push_back(unicycle ? s.heading[ui] : std::numeric_limits<double>::quiet_NaN());
+      }
     }
   }
 
@@ -181,6 +190,7 @@ class PySimulation {
   std::vector<StepMetrics> metrics_;
   std::vector<double> frame_t_;
   std::vector<Vec3> frame_p_, frame_v_;  // [frames * agents]
+  std::vector<double> frame_yaw_;        // [frames * agents] rad; NaN: not a unicycle
 };
 
 }  // namespace
@@ -227,9 +237,11 @@ zeta_norm (float64; NaN where metrics.csv has an empty cell), followers_inside, 
 (int64), scale (float64), filter_active (int64).
 )doc")
       .def("trajectory", &PySimulation::trajectory, R"doc(
-The trajectory so far as arrays: {"t": (K,), "positions": (K, N, 3), "velocities": (K, N, 3)
-float64, "ids", "roles", "kinds": lists of N str}, with a frame wherever trajectory.csv has
-rows (every output.trajectory_every-th step and the last). Raises ValueError when the
+The trajectory so far as arrays: {"t": (K,), "positions": (K, N, 3), "velocities": (K, N, 3),
+"yaw": (K, N) float64, "ids", "roles", "kinds": lists of N str}, with a frame wherever
+trajectory.csv has rows (every output.trajectory_every-th step and the last). yaw is the
+heading of a unicycle agent (rad, not wrapped: it counts whole turns), NaN for other dynamics
+(trajectory.csv's empty cell). Raises ValueError when the
 Simulation was made with record_trajectory=False.
 )doc")
       .def_property_readonly(

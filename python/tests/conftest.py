@@ -63,7 +63,8 @@ def run_cli(cli, out_dir):
 
 
 def read_trajectory(path):
-    """trajectory.csv as {t: (K,), positions/velocities: (K, N, 3), ids, roles, kinds}."""
+    """trajectory.csv as {t: (K,), positions/velocities: (K, N, 3), yaw: (K, N) (NaN for an
+    empty cell), ids, roles, kinds}."""
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     times = sorted({float(r["t"]) for r in rows})
@@ -75,6 +76,7 @@ def read_trajectory(path):
         "t": np.array([float(r["t"]) for r in rows[::n]]),
         "positions": values[:, :, :3],
         "velocities": values[:, :, 3:],
+        "yaw": np.array([float(r["yaw"]) if r["yaw"] else np.nan for r in rows]).reshape(len(times), n),
         "ids": ids,
         "roles": [r["role"] for r in rows[:n]],
         "kinds": [r["kind"] for r in rows[:n]],

@@ -39,6 +39,7 @@ def test_run_equals_cli_summary_trajectory_and_metrics(name, run_cli):
     assert same_bits(traj["t"], cli_traj["t"])
     assert same_bits(traj["positions"], cli_traj["positions"])
     assert same_bits(traj["velocities"], cli_traj["velocities"])
+    assert same_bits(traj["yaw"], cli_traj["yaw"])
     assert same_bits(sim.positions, cli_traj["positions"][-1])
     assert same_bits(sim.velocities, cli_traj["velocities"][-1])
 
@@ -128,6 +129,38 @@ def test_from_dict_followers_settle_at_the_centroid_of_their_leaders():
     assert np.allclose(sim.positions[3, :2], centroid, atol=1e-3)
     assert summary["containment"]["followers_inside"] == 1
     assert summary["containment"]["per_follower"][0]["centroid_distance"] < 1e-3
+
+
+def test_trajectory_yaw_is_the_unicycle_heading(cli, out_dir):
+    # A unicycle's yaw is its heading (trajectory.csv's column, bit for bit); NaN for the single
+    # integrator. Its controlled point sits the lookahead ahead of the axle along that heading,
+    # and the axle moves only along it.
+    d = {
+        "name": "yaw",
+        "duration": 4,
+        "kinds": {"car": {"radius": 0.2, "dynamics": {"type": "unicycle", "lookahead": 0.3}}},
+        "agents": [
+            {"id": "L", "role": "leader", "control": "path", "start": [0, 0],
+             "motion": {"type": "velocity", "velocity": [0.3, 0.0]}},
+            {"id": "C", "role": "follower", "kind": "car", "control": "formation",
+             "offset": [-1, 1], "hears": ["L"], "start": [-3, 2], "heading": -2.0},
+        ],
+    }
+    sim = cohort.Simulation(cohort.Scenario.from_dict(d))
+    sim.run()
+    traj = sim.trajectory()
+    assert traj["yaw"].shape == traj["t"].shape + (2,)
+    assert np.isnan(traj["yaw"][:, 0]).all()
+    yaw = traj["yaw"][:, 1]
+    assert yaw[0] == -2.0 and abs(yaw[-1] - yaw[0]) > 0.5
+    p = traj["positions"][:, 1, :2]
+    axle = p - 0.3 * np.stack([np.cos(yaw), np.sin(yaw)], axis=1)
+    step = np.diff(axle, axis=0)
+    sideways = step[:, 0] * np.sin(yaw[:-1]) - step[:, 1] * np.cos(yaw[:-1])
+    assert np.abs(sideways).max() < 1e-12
+    sim.write(out_dir / "yaw")
+    cli_traj = read_trajectory(out_dir / "yaw" / "trajectory.csv")
+    assert same_bits(traj["yaw"], cli_traj["yaw"])
 
 
 def test_thread_count_changes_nothing():

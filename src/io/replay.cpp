@@ -83,6 +83,8 @@ ReplayRecorder::ReplayRecorder(const Model& model, ReplayLimits limits)
   frame_stride_ = stride_for(planned_frames_ * agents, limits_.samples);
   metric_stride_ = stride_for(steps + 1, limits_.metric_rows);
   const std::int64_t frames = planned_frames_ / frame_stride_ + 1;
+  for (const AgentParams& a : model.agents)
+    has_yaw_ = has_yaw_ || a.dynamics->type == DynamicsType::kUnicycle;
   t_.reserve(static_cast<std::size_t>(frames));
   position_.reserve(static_cast<std::size_t>(frames * agents * 3));
 }
@@ -98,6 +100,15 @@ void ReplayRecorder::record_frame(const Simulation& sim) {
     position_.push_back(static_cast<float>(p.x));
     position_.push_back(static_cast<float>(p.y));
     position_.push_back(static_cast<float>(p.z));
+  }
+  if (has_yaw_) {
+    // A unicycle's heading (trajectory.csv's yaw); 0 for the others, which the page turns
+    // along their motion instead.
+    for (int i = 0; i < model_.agent_count; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const bool unicycle = model_.agents[ui].dynamics->type == DynamicsType::kUnicycle;
+      yaw_.push_back(unicycle ? static_cast<float>(s.heading[ui]) : 0.0F);
+    }
   }
   if (model_.obstacles_move) {
     for (const Vec3& c : s.obstacle_center) {
@@ -172,7 +183,7 @@ Json ReplayRecorder::data(const Json& summary) const {
   d["kinds"] = m.kind_names;
 
   Json ids = Json::array(), role = Json::array(), kind = Json::array(), control = Json::array(),
-       radius = Json::array();
+       radius = Json::array(), unicycle = Json::array();
   Json goals = Json::array();
   for (int i = 0; i < m.agent_count; ++i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -182,14 +193,16 @@ Json ReplayRecorder::data(const Json& summary) const {
     kind.push_back(m.kind[ui]);
     control.push_back(static_cast<int>(a.control));
     radius.push_back(a.role == Role::kTarget ? 0.0 : a.radius);
+    unicycle.push_back(a.dynamics->type == DynamicsType::kUnicycle ? 1 : 0);
     if (a.has_goal) {
       goals.push_back(
           {{"agent", i}, {"position", vec(a.goal)}, {"tolerance", m.goal_tolerance[ui]}});
     }
   }
-  d["agents"] = {{"count", m.agent_count},        {"id", std::move(ids)},
-                 {"role", std::move(role)},       {"kind", std::move(kind)},
-                 {"control", std::move(control)}, {"radius", std::move(radius)}};
+  d["agents"] = {{"count", m.agent_count},         {"id", std::move(ids)},
+                 {"role", std::move(role)},        {"kind", std::move(kind)},
+                 {"control", std::move(control)},  {"radius", std::move(radius)},
+                 {"unicycle", std::move(unicycle)}};
   d["goals"] = std::move(goals);
 
   Json obstacles = Json::array();
@@ -211,6 +224,7 @@ Json ReplayRecorder::data(const Json& summary) const {
       {"trajectory_every", spec.output.trajectory_every},
       {"t", t_},
       {"position", packed(position_)},
+      {"yaw", has_yaw_ ? Json(packed(yaw_)) : Json(nullptr)},
       {"obstacle_center", m.obstacles_move ? Json(packed(obstacle_center_)) : Json(nullptr)}};
   Json link_sets = Json::array();
   for (const auto& edges : link_edges_) link_sets.push_back(packed(edges));

@@ -52,7 +52,7 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model)
   if (ec) throw std::runtime_error("cannot create " + staging_.string() + ": " + ec.message());
   trajectory_ = open_file(staging_ / "trajectory.csv");
   metrics_ = open_file(staging_ / "metrics.csv");
-  trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
+  trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz,yaw\n";
   for (const char* column : kMetricsColumns) {
     if (column != kMetricsColumns.front()) metrics_ << ',';
     metrics_ << column;
@@ -95,6 +95,11 @@ void RunWriter::record(const Simulation& sim) {
         line_ += ',';
         append_number(line_, v);
       }
+      // yaw: the heading of a unicycle (its state, rad); empty for the other dynamics, whose
+      // heading is not a state (the velocity's direction is atan2(vy, vx)).
+      line_ += ',';
+      if (model_.agents[ui].dynamics->type == DynamicsType::kUnicycle)
+        append_number(line_, s.heading[ui]);
       line_ += '\n';
       trajectory_ << line_;
     }

@@ -99,8 +99,21 @@ void SceneWriter::record(const Simulation& sim, bool sampled) {
 }
 
 void SceneWriter::record_links(const Simulation& sim) {
+  // The links in use: the graph's edges less those with a failed end (a failed agent neither
+  // publishes nor listens), so a fault shows as the failed agent's links going down.
   const Digraph& g = sim.links();
-  if (!first_ && g.offsets == offsets_ && g.sources == sources_) return;
+  const std::vector<std::uint8_t>& failed = sim.state().failed;
+  const auto live = [&](int i) { return failed[static_cast<std::size_t>(i)] == 0; };
+  now_offsets_.assign(1, 0);
+  now_sources_.clear();
+  for (int i = 0; i < g.nodes; ++i) {
+    if (live(i)) {
+      for (const int j : g.in_neighbours(i))
+        if (live(j)) now_sources_.push_back(j);
+    }
+    now_offsets_.push_back(static_cast<int>(now_sources_.size()));
+  }
+  if (!first_ && now_offsets_ == offsets_ && now_sources_ == sources_) return;
   const auto row = [&](int receiver, int sender, bool up) {
     line_.clear();
     append_number(line_, sim.state().t);
@@ -113,12 +126,11 @@ void SceneWriter::record_links(const Simulation& sim) {
   };
   // Both lists are ascending per receiver: merge them.
   for (int i = 0; i < g.nodes; ++i) {
-    const std::span<const int> now = g.in_neighbours(i);
+    const auto ui = static_cast<std::size_t>(i);
+    const std::span<const int> now = {now_sources_.data() + now_offsets_[ui],
+                                      now_sources_.data() + now_offsets_[ui + 1]};
     std::span<const int> before;
-    if (!first_) {
-      const auto ui = static_cast<std::size_t>(i);
-      before = {sources_.data() + offsets_[ui], sources_.data() + offsets_[ui + 1]};
-    }
+    if (!first_) before = {sources_.data() + offsets_[ui], sources_.data() + offsets_[ui + 1]};
     std::size_t a = 0, b = 0;
     while (a < now.size() || b < before.size()) {
       if (b == before.size() || (a < now.size() && now[a] < before[b])) {
@@ -131,8 +143,8 @@ void SceneWriter::record_links(const Simulation& sim) {
       }
     }
   }
-  offsets_ = g.offsets;
-  sources_ = g.sources;
+  offsets_.swap(now_offsets_);
+  sources_.swap(now_sources_);
 }
 
 void SceneWriter::close() {
@@ -158,7 +170,10 @@ void SceneWriter::commit(const fs::path& folder) {
                       {"control", to_string(a.control)},
                       {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius)},
                       {"planar", a.planar},
-                      {"group", group}});
+                      {"group", group},
+                      {"goal", a.has_goal ? vec3(a.goal) : Json(nullptr)},
+                      {"goal_tolerance", a.has_goal ? Json(m.goal_tolerance[ui]) : Json(nullptr)},
+                      {"unicycle", a.dynamics->type == DynamicsType::kUnicycle}});
   }
   Json obstacles = Json::array();
   for (std::size_t k = 0; k < m.obstacle_geometry.size(); ++k) {

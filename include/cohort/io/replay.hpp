@@ -56,7 +56,9 @@ class ReplayRecorder {
   std::vector<double> t_;
   std::vector<float> position_;         // [frames][agents][3]
   std::vector<float> obstacle_center_;  // [frames][obstacles][3] when obstacles move
-  std::vector<int> link_frame_;         // replay frame index of each stored link set
+  std::vector<float> yaw_;              // [frames][agents] rad, when some agent is a unicycle
+  bool has_yaw_ = false;
+  std::vector<int> link_frame_;  // replay frame index of each stored link set
   std::vector<std::vector<std::uint32_t>> link_edges_;  // (sender, receiver) pairs
   std::int64_t link_entries_ = 0;
   std::vector<std::vector<std::optional<double>>> metrics_;  // [column][row], metrics.csv order

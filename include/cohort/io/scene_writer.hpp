@@ -9,8 +9,9 @@
 //                      at the trajectory's times; empty where it does not apply
 //   obstacles.csv      t,id,x,y,z: every obstacle's centre at t = 0, then at the trajectory's
 //                      times those that move
-//   links.csv          t,receiver,sender,up: the communication links as a change log (up = 1 the
-//                      link appears, 0 it goes), at the trajectory's times
+//   links.csv          t,receiver,sender,up: the communication links in use as a change log (up =
+//                      1 the link appears, 0 it goes; a failed agent's links go when it fails),
+//                      at the trajectory's times
 
 #include <cstdint>
 #include <filesystem>
@@ -42,7 +43,8 @@ class SceneWriter {
   const Model& model_;
   std::ofstream agents_, obstacles_, links_;
   std::string line_;
-  std::vector<int> offsets_, sources_;  // the links last written
+  std::vector<int> offsets_, sources_;          // the links last written (CSR, live ends only)
+  std::vector<int> now_offsets_, now_sources_;  // the links now, scratch
   bool first_ = true;
   // Events: agents whose fault may strike, when it struck and when it was first detected.
   std::vector<int> faulty_;

@@ -31,12 +31,14 @@ attribute vec3 bodyColor;
 attribute float bodySize;
 attribute float bodyShape;
 uniform float pixelsPerMetre;
+uniform float orthographic;
 varying vec3 vColor;
 varying float vShape;
 void main() {
   vec4 mv = modelViewMatrix * vec4(position, 1.0);
   gl_Position = projectionMatrix * mv;
-  gl_PointSize = max(4.0, bodySize * pixelsPerMetre / -mv.z);
+  // Perspective: the size shrinks with depth; orthographic: pixelsPerMetre is the screen scale.
+  gl_PointSize = max(4.0, bodySize * pixelsPerMetre / (orthographic > 0.5 ? 1.0 : -mv.z));
   vColor = bodyColor;
   vShape = bodyShape;
 }`;
@@ -176,6 +178,19 @@ export class ReplayScene {
         max[c] = Math.max(max[c], o.center[c] + r);
       }
     }
+    const m = this.d.mission;
+    if (m) {
+      for (let c = 0; c < 2; c++) {
+        min[c] = Math.min(min[c], m.area.min[c], m.safe_zone[c] - m.safe_radius);
+        max[c] = Math.max(max[c], m.area.max[c], m.safe_zone[c] + m.safe_radius);
+      }
+    }
+    for (const g of this.d.goals) {
+      for (let c = 0; c < 3; c++) {
+        min[c] = Math.min(min[c], g.position[c] - (c < 2 ? g.tolerance : 0));
+        max[c] = Math.max(max[c], g.position[c] + (c < 2 ? g.tolerance : 0));
+      }
+    }
     this.min = new THREE.Vector3(...min);
     this.max = new THREE.Vector3(...max);
     this.center = this.min.clone().add(this.max).multiplyScalar(0.5);
@@ -272,10 +287,14 @@ export class ReplayScene {
     this.faultAt = new Float64Array(this.n).fill(Infinity);
     for (const f of this.d.faults) this.faultAt[f.agent] = Math.min(this.faultAt[f.agent], f.at);
     this.hasFaults = this.d.faults.length > 0;
+    this.heading = new Float32Array(this.n); // rad about z: a unicycle's yaw, else its motion's
+    this.yaw = this.d.frames.yaw || null;
+    this.unicycle = a.unicycle || [];
     this.sprites = this.n > SPRITES_ABOVE;
     if (this.sprites) this.buildSprites();
     else this.buildMeshes();
     this.colorAgents();
+    this.buildNoses();
     this.scaleAgents();
   }
 
@@ -301,7 +320,7 @@ export class ReplayScene {
     geometry.setAttribute('bodySize', this.spriteSize);
     geometry.setAttribute('bodyShape', new THREE.BufferAttribute(shape, 1));
     this.spriteMaterial = new THREE.ShaderMaterial({
-      uniforms: { pixelsPerMetre: { value: 1 } }, vertexShader: SPRITE_VERTEX, fragmentShader: SPRITE_FRAGMENT,
+      uniforms: { pixelsPerMetre: { value: 1 }, orthographic: { value: 0 } }, vertexShader: SPRITE_VERTEX, fragmentShader: SPRITE_FRAGMENT,
     });
     const points = new THREE.Points(geometry, this.spriteMaterial);
     points.frustumCulled = false;
@@ -353,26 +372,43 @@ export class ReplayScene {
     for (const mesh of this.agentMeshes) mesh.instanceColor.needsUpdate = true;
   }
 
+  // Body size in metres: the radius (targets a fixed size) times the chosen enlargement, and
+  // never under minPixels on screen, so small agents stay visible at any zoom.
+  bodyRadius(i) {
+    const r = this.d.agents.radius[i];
+    return Math.max((r > 0 ? r : this.targetSize) * this.sizeScale, this.minBody || 0);
+  }
+
   scaleAgents() {
-    const r = this.d.agents.radius;
     if (this.sprites) {
+      const r = this.d.agents.radius;
       const size = this.spriteSize.array;
       for (let i = 0; i < this.n; i++) size[i] = 2 * (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
       this.spriteSize.needsUpdate = true;
       this.placeAgents();
       return;
     }
-    for (let i = 0; i < this.n; i++) {
-      const s = (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
-      const e = this.meshOf[i].instanceMatrix.array;
-      const o = this.slotOf[i] * 16;
-      e.fill(0, o, o + 16);
-      e[o] = s;
-      e[o + 5] = s;
-      e[o + 10] = s;
-      e[o + 15] = 1;
-    }
     this.placeAgents();
+  }
+
+  // Each agent's heading now: a unicycle's yaw (frames.yaw, interpolated), for the others the
+  // direction they move in between the frames around t (kept while they stand still).
+  updateHeadings(f, alpha) {
+    const n = this.n;
+    const p = this.position;
+    for (let i = 0; i < n; i++) {
+      if (this.yaw && this.unicycle[i]) {
+        const a = this.yaw[f * n + i];
+        const b = f + 1 < this.frames ? this.yaw[(f + 1) * n + i] : a;
+        this.heading[i] = a + alpha * (b - a);
+        continue;
+      }
+      const g = f + 1 < this.frames ? f : f - 1;
+      if (g < 0) continue;
+      const dx = p[((g + 1) * n + i) * 3] - p[(g * n + i) * 3];
+      const dy = p[((g + 1) * n + i) * 3 + 1] - p[(g * n + i) * 3 + 1];
+      if (Math.hypot(dx, dy) > 1e-6) this.heading[i] = Math.atan2(dy, dx);
+    }
   }
 
   placeAgents() {
@@ -383,12 +419,43 @@ export class ReplayScene {
     const p = this.current;
     for (let i = 0; i < this.n; i++) {
       const e = this.meshOf[i].instanceMatrix.array;
-      const o = this.slotOf[i] * 16 + 12;
-      e[o] = p[i * 3];
-      e[o + 1] = p[i * 3 + 1];
-      e[o + 2] = p[i * 3 + 2];
+      const o = this.slotOf[i] * 16;
+      const s = this.bodyRadius(i);
+      const c = Math.cos(this.heading[i]) * s;
+      const sn = Math.sin(this.heading[i]) * s;
+      // Column-major: rotation about z by the heading, uniform scale, then the position.
+      e[o] = c; e[o + 1] = sn; e[o + 2] = 0; e[o + 3] = 0;
+      e[o + 4] = -sn; e[o + 5] = c; e[o + 6] = 0; e[o + 7] = 0;
+      e[o + 8] = 0; e[o + 9] = 0; e[o + 10] = s; e[o + 11] = 0;
+      e[o + 12] = p[i * 3]; e[o + 13] = p[i * 3 + 1]; e[o + 14] = p[i * 3 + 2]; e[o + 15] = 1;
     }
     for (const mesh of this.agentMeshes) mesh.instanceMatrix.needsUpdate = true;
+    if (this.noses) this.updateNoses();
+  }
+
+  // A short line from each body along its heading, so the way an agent faces reads even for
+  // round bodies.
+  buildNoses() {
+    if (this.sprites) return;
+    this.noses = dynamicLines(this.n * 2, new THREE.LineBasicMaterial({ color: '#333333' }), false);
+    this.scene.add(this.noses);
+  }
+
+  updateNoses() {
+    const pos = this.noses.geometry.attributes.position.array;
+    const p = this.current;
+    let v = 0;
+    for (let i = 0; i < this.n; i++) {
+      if (this.roleOf(i) === 'target') continue;
+      const s = 1.9 * this.bodyRadius(i);
+      pos[v] = p[i * 3]; pos[v + 1] = p[i * 3 + 1]; pos[v + 2] = p[i * 3 + 2];
+      pos[v + 3] = p[i * 3] + s * Math.cos(this.heading[i]);
+      pos[v + 4] = p[i * 3 + 1] + s * Math.sin(this.heading[i]);
+      pos[v + 5] = p[i * 3 + 2];
+      v += 6;
+    }
+    this.noses.geometry.attributes.position.needsUpdate = true;
+    this.noses.geometry.setDrawRange(0, v / 3);
   }
 
   buildTrails() {
@@ -471,7 +538,7 @@ export class ReplayScene {
   }
 
   directedUp(sender, receiver) {
-    if (this.failed[sender]) return false;
+    if (this.failed[sender] || this.failed[receiver]) return false; // a failed agent neither talks nor listens
     for (const o of this.outages) {
       if (o.from === sender && o.to === receiver && this.time >= o.start && this.time < o.end) return false;
     }
@@ -647,13 +714,15 @@ export class ReplayScene {
     const p = this.position;
     const cur = this.current;
     const a = f * n3;
+    let alpha = 0;
     if (f + 1 < this.frames && t > T[f]) {
-      const alpha = (t - T[f]) / (T[f + 1] - T[f]);
+      alpha = (t - T[f]) / (T[f + 1] - T[f]);
       const b = a + n3;
       for (let k = 0; k < n3; k++) cur[k] = p[a + k] + alpha * (p[b + k] - p[a + k]);
     } else {
       cur.set(p.subarray(a, a + n3));
     }
+    if (!this.sprites) this.updateHeadings(f, alpha);
     if (this.obstacleCenter) {
       const o3 = this.d.obstacles.length * 3;
       const c = this.obstacleCenter;
