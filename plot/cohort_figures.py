@@ -41,7 +41,7 @@ try:
     from matplotlib.layout_engine import ConstrainedLayoutEngine
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Circle, Polygon, Rectangle
+    from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle
     from matplotlib.transforms import Affine2D
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
@@ -104,6 +104,8 @@ STYLE = {
 
 ERROR_COLUMNS = {1: "formation_error", 2: "containment_error"}  # agent_errors tuple index
 SYMLOG_LINEAR = 1e-3  # m: error axes are linear below this, logarithmic above
+MAX_ID_LABELS = 40  # more agents than this: no id at each path's end
+MAX_GRAPH_AGENTS = 60  # more agents than this: no graph figure
 MAX_AGENT_LINES = 40  # more agents than this: their spread (median, 10-90 %, max) instead
 MAX_TRAIL_POINTS = 3000  # per agent: trails are decimated to at most this many points
 MAX_TRAIL_LINES = 300  # more agents than this: their paths as one collection per role and kind
@@ -710,6 +712,7 @@ def _legend_rows(run, ncol):
     entries += 1 if run.obstacles else 0
     entries += 1 if any(kind == "fault" for _, kind, _ in run.events) else 0
     entries += 2 if (run.scene or {}).get("mission") else 0
+    entries += 1 if run.goals else 0
     return math.ceil(entries / ncol)
 
 
@@ -792,6 +795,100 @@ def _time_axis(ax, run):
     ax.set_xlabel("time $t$ (s)")
 
 
+class _LabelPlacer:
+    """Places text labels next to their anchor points where they cover no data: candidate
+    spots on rings around the anchor, each scored by the data points (markers and path samples,
+    in display coordinates) and earlier labels under its box; the first spot that covers
+    nothing wins, else the least covered. Labels far from their anchor get a thin leader line.
+    Call after the figure's layout is final (draw_without_rendering)."""
+
+    def __init__(self, ax, points, fontsize=5.5):
+        self.ax = ax
+        self.fontsize = fontsize
+        fig = ax.figure
+        fig.draw_without_rendering()
+        self.scale = fig.dpi / 72.0  # display pixels per point
+        self.box = ax.get_window_extent()
+        xy = ax.transData.transform(np.asarray(points, dtype=float).reshape(-1, 2))
+        self.points = xy[np.isfinite(xy).all(axis=1)]
+        self.taken = []  # (x0, y0, x1, y1) of the labels placed, display
+
+    def _cost(self, x0, y0, x1, y1):
+        p = self.points
+        pad = 1.0 * self.scale
+        inside = ((p[:, 0] > x0 - pad) & (p[:, 0] < x1 + pad) &
+                  (p[:, 1] > y0 - pad) & (p[:, 1] < y1 + pad))
+        cost = float(np.count_nonzero(inside))
+        for a0, b0, a1, b1 in self.taken:
+            if x0 < a1 + pad and a0 < x1 + pad and y0 < b1 + pad and b0 < y1 + pad:
+                cost += 1000.0
+        b = self.box
+        if x0 < b.x0 or x1 > b.x1 or y0 < b.y0 or y1 > b.y1:
+            cost += 1e6
+        return cost
+
+    def place(self, xy, text, color="#222222", gid=None):
+        ax = self.ax
+        ax_xy = ax.transData.transform(np.asarray(xy, dtype=float).reshape(1, 2))[0]
+        lines = text.split("\n")
+        w = (0.56 * self.fontsize * max(len(t) for t in lines) + 2) * self.scale
+        h = (1.2 * self.fontsize * len(lines)) * self.scale
+        best = None
+        for radius in (4, 8, 13, 20, 30, 42):
+            r = radius * self.scale
+            for k in range(12):
+                a = 2 * math.pi * k / 12 + math.pi / 2
+                cx, cy = ax_xy[0] + r * math.cos(a), ax_xy[1] + r * math.sin(a)
+                # The box's side facing the anchor touches the ring.
+                x0 = cx - w / 2 * (1 - math.cos(a))
+                y0 = cy - h / 2 * (1 - math.sin(a))
+                cost = self._cost(x0, y0, x0 + w, y0 + h) + radius * 0.01
+                if best is None or cost < best[0]:
+                    best = (cost, x0, y0, radius)
+            if best[0] < 1.0:
+                break
+        cost, x0, y0, radius = best
+        self.taken.append((x0, y0, x0 + w, y0 + h))
+        centre = ((x0 + w / 2 - ax_xy[0]) / self.scale, (y0 + h / 2 - ax_xy[1]) / self.scale)
+        arrow = dict(arrowstyle="-", lw=0.3, color="#666666", shrinkA=0, shrinkB=1.5) \
+            if radius > 8 else None
+        ann = ax.annotate(text, xy, xytext=centre, textcoords="offset points", ha="center",
+                          va="center", fontsize=self.fontsize, color=color, zorder=7,
+                          arrowprops=arrow, annotation_clip=False)
+        ann.set_in_layout(False)
+        if gid:
+            ann.set_gid(gid)
+        return ann
+
+
+def _data_points(run, ks, stride=1):
+    """x-y points a label must not cover: every agent at the samples `ks` and its path."""
+    step = max(1, run.pos.shape[0] // 400)
+    path = run.pos[::step, :, :2].reshape(-1, 2)
+    agents = run.pos[ks][:, :, :2].reshape(-1, 2)
+    return np.vstack([path, agents])
+
+
+def _label_ends(ax, run, placer):
+    """Each agent's id at the end of its path (targets too, hollow-marker colour)."""
+    k = run.pos.shape[0] - 1
+    for i, a in enumerate(run.ids):
+        placer.place(run.pos[k, i, :2], a, color=_look(run).colour.get(
+            (run.roles[i], run.kinds[i]), "#222222"), gid=f"id:{a}")
+
+
+def _draw_goals(ax, run, label=True):
+    """Goal points (x) with their tolerance circle."""
+    first = label
+    for a, (g, tol) in run.goals.items():
+        ax.plot([g[0]], [g[1]], marker="x", ms=4, mew=0.8, color=GOAL_COLOUR, ls="none",
+                zorder=4, label="goal" if first else None, gid=f"goal:{a}")
+        if tol:
+            ax.add_patch(Circle((g[0], g[1]), tol, fill=False, lw=0.5, ls="--",
+                                edgecolor=GOAL_COLOUR, zorder=4))
+        first = False
+
+
 # --------------------------------------------------------------------------------------------
 # The figures
 
@@ -840,29 +937,9 @@ def figure_trajectories(run, times, links=False):
             _draw_links(ax, run, run.t_traj[k])
         alpha = 0.3 + 0.7 * n / max(1, len(ks) - 1) if fade else 1.0
         _scatter_agents(ax, run, k, alpha=alpha)
-    # Each polygon gets its snapshot's time above it; labels that would overlap are merged
-    # into the first ("0, 4.65, 600 s" where a swarm started and ended).
-    points_per_m = (width - 0.6) * 72.0 / max(hi[0] - lo[0], (hi[1] - lo[1]) * (width - 0.6) /
-                                              max(height - 1.0, 0.5), 1e-9)
-    labels = []  # [x, y, [time texts]]
     for polygons, k0, k1 in spans:
         _draw_hulls(ax, polygons, run.t_traj[k0])
-        text = (f"{run.t_traj[k0]:g}" if k0 == k1 else
-                f"{run.t_traj[k0]:g}–{run.t_traj[k1]:g}")
-        for _, pts in polygons:
-            x, y = float(pts[:, 0].mean()), float(pts[:, 1].max())
-            for other in labels:
-                half = 0.5 * 0.55 * 6.0 * (len(", ".join(other[2])) + len(text) + 4)
-                if (abs(x - other[0]) * points_per_m < half and
-                        abs(y - other[1]) * points_per_m < 8.0):
-                    if text not in other[2]:
-                        other[2].append(text)
-                    break
-            else:
-                labels.append([x, y, [text]])
-    for x, y, texts in labels:
-        ax.annotate(", ".join(texts) + " s", (x, y), xytext=(0, 4), textcoords="offset points",
-                    ha="center", va="bottom", fontsize=6, color="#333333", zorder=6)
+    _draw_goals(ax, run)
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal", adjustable="datalim")
@@ -871,6 +948,17 @@ def figure_trajectories(run, times, links=False):
     ax.set_title(f"{run.name}: paths; agents at {_snapshot_label(run, times)}" +
                  (" (light to dark)" if fade else ""), loc="left", fontsize=6.5)
     _legend_below(fig, [ax], ncol=ncol)
+    # Once laid out: each polygon's snapshot time (merged where one polygon stayed put) and
+    # each agent's id at the end of its path, where they cover no marker or path.
+    placer = _LabelPlacer(ax, _data_points(run, ks))
+    for polygons, k0, k1 in spans:
+        text = (f"{run.t_traj[k0]:g} s" if k0 == k1 else
+                f"{run.t_traj[k0]:g}–{run.t_traj[k1]:g} s")
+        for _, pts in polygons:
+            top = pts[int(np.argmax(pts[:, 1]))]
+            placer.place(top, text, color="#333333", gid=f"time:{run.t_traj[k0]:g}")
+    if len(run.ids) <= MAX_ID_LABELS:
+        _label_ends(ax, run, placer)
     return fig
 
 
@@ -903,6 +991,7 @@ def figure_snapshots(run, times, links=True):
         k = run.sample(t)
         _draw_mission(ax, run)
         _draw_obstacles(ax, run, run.t_traj[k])
+        _draw_goals(ax, run)
         _trails(ax, run, upto=k, alpha=0.8)
         _draw_hulls(ax, run.hulls_at(run.t_traj[k]), run.t_traj[k])
         if links:
@@ -1165,6 +1254,97 @@ def figure_safety(run):
     return fig
 
 
+def _graph_layout(run):
+    """Node positions for the graph figure: each formation side by side, its reference in the
+    middle and its members where their offsets h_i put them (scaled to a unit circle, so the
+    square, hexagon or heart reads); agents in no formation in a row below. Returns (xy [N, 2],
+    (xmin, xmax, ymin, ymax))."""
+    xy = np.full((len(run.ids), 2), math.nan)
+    x0 = 0.0
+    for group in run.groups:
+        members = [m for m in group["members"] if m in run.index]
+        offsets = np.array(group.get("offsets", [[0, 0, 0]] * len(members)), dtype=float)
+        ring = offsets[1:, :2]
+        reach = float(np.max(np.hypot(ring[:, 0], ring[:, 1]))) if len(ring) else 0.0
+        above = 0
+        for k, m in enumerate(members):
+            i = run.index[m]
+            if k == 0:
+                xy[i] = (x0 + 1.0, 0.0)
+            elif reach > 1e-9 and np.hypot(*ring[k - 1]) < 1e-6 * reach:
+                above += 1  # at the reference's x-y (a UAV above its projection): over the ring
+                xy[i] = (x0 + 1.0, 1.0 + 0.45 * above)
+            elif reach > 1e-9:
+                xy[i] = (x0 + 1.0 + ring[k - 1, 0] / reach, ring[k - 1, 1] / reach)
+            else:
+                a = 2 * math.pi * (k - 1) / max(1, len(members) - 1)
+                xy[i] = (x0 + 1.0 + math.cos(a), math.sin(a))
+        x0 += 2.8
+    rest = [i for i in range(len(run.ids)) if not np.isfinite(xy[i, 0])]
+    if rest:
+        span = max(x0 - 0.8, 1.0 * (len(rest) - 1), 0.0)
+        for c, i in enumerate(sorted(rest, key=lambda i: _role_order(run.roles[i]))):
+            xy[i] = (span * (c + 0.5) / len(rest) if x0 > 0 else c, -1.8 if x0 > 0 else 0.0)
+    return xy, (float(xy[:, 0].min()), float(xy[:, 0].max()), float(xy[:, 1].min()),
+                float(xy[:, 1].max()))
+
+
+def figure_graph(run):
+    """The communication graph (report Fig 8): an arrow from sender j to receiver i for each
+    link i hears j at t = 0 (solid), and lighter, dotted, each link that came up only later
+    (range links, comm_range); failed agents hollow. Left out without links.csv or with more than
+    MAX_GRAPH_AGENTS agents."""
+    if not run.link_log or len(run.ids) > MAX_GRAPH_AGENTS:
+        return None
+    first = run.links_at(0.0)
+    later = {(r, s) for _, r, s, up in run.link_log if up} - first
+    xy, (xmin, xmax, ymin, ymax) = _graph_layout(run)
+    width = COLUMN_WIDTH if xmax - xmin < 6 else PAGE_WIDTH
+    plot_w = width - 0.2
+    height = 0.75 + plot_w * (ymax - ymin + 0.7) / max(xmax - xmin + 0.7, 1e-9)
+    fig = Figure(figsize=_figsize(width, min(height, 4.0)), layout="constrained")
+    ax = fig.add_subplot()
+    ax.set_axis_off()
+    look = _look(run)
+    for links, style in ((first, dict(lw=0.6, alpha=0.9, ls="-")),
+                         (later, dict(lw=0.5, alpha=0.45, ls=":"))):
+        for receiver, sender in sorted(links):
+            i, j = run.index.get(receiver), run.index.get(sender)
+            if i is None or j is None:
+                continue
+            arrow = FancyArrowPatch(
+                xy[j], xy[i], arrowstyle="-|>", mutation_scale=5, shrinkA=6.5, shrinkB=6.5,
+                connectionstyle="arc3,rad=0.12", color="#2b8a3e", zorder=2, **style)
+            arrow.set_gid(f"edge:{receiver}:{sender}" + (":later" if links is later else ""))
+            ax.add_patch(arrow)
+    for i, a in enumerate(run.ids):
+        colour = look.colour.get((run.roles[i], run.kinds[i]), "#444444")
+        failed = math.isfinite(run.failed_at(a))
+        ax.plot([xy[i, 0]], [xy[i, 1]], marker=look.marker[run.kinds[i]], ms=10,
+                mfc="white" if failed or run.roles[i] == "target" else colour,
+                mec=FAILED_COLOUR if failed else colour, mew=0.9, ls="none", zorder=3,
+                gid=f"node:{a}")
+        light = failed or run.roles[i] == "target"
+        ax.text(xy[i, 0], xy[i, 1], a, ha="center", va="center", fontsize=4.5, zorder=4,
+                color="#222222" if light else "white")
+    ax.set_xlim(xmin - 0.35, xmax + 0.35)
+    ax.set_ylim(ymin - 0.35, ymax + 0.35)
+    ax.set_aspect("equal")
+    handles = [Line2D([], [], color="#2b8a3e", lw=0.6, label="$i$ hears $j$ at $t$ = 0 (arrow $j \\to i$)")]
+    if later:
+        handles.append(Line2D([], [], color="#2b8a3e", lw=0.5, ls=":", alpha=0.6,
+                              label="comes up later (in range)"))
+    for role, kind in sorted(set(zip(run.roles, run.kinds)), key=lambda rk: _role_order(rk[0])):
+        colour = look.colour.get((role, kind), "#444444")
+        handles.append(Line2D([], [], marker=look.marker[kind], ls="none", ms=4, mec=colour,
+                              mfc="white" if role == "target" else colour,
+                              label=_agent_label(role, kind)))
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2,
+              fontsize=5.5, handlelength=1.5, columnspacing=1.0)
+    ax.set_title(f"{run.name}: communication graph (report Fig 8)", loc="left", fontsize=6.5)
+    return fig
+
+
 def figure_scaling(run):
     """The smallest scaling factor (10)-(11) in use by a formation member."""
     s = run.metrics.get("scale")
@@ -1211,6 +1391,9 @@ def build_figures(run, times=None, links=None):
         figures["snapshots"] = figure_snapshots(run, times, links=links is not False)
         if run.is_3d():
             figures["trajectories_3d"] = figure_3d(run, times)
+        graph = figure_graph(run)
+        if graph is not None:
+            figures["graph"] = graph
         figures["errors"] = figure_errors(run)
         safety = figure_safety(run)
         if safety is not None:
