@@ -308,7 +308,9 @@ class Run:
         return xyz[k]
 
     def links_at(self, t):
-        """The (receiver, sender) links in use at the trajectory sample nearest t."""
+        """The (receiver, sender) links in use at the trajectory sample nearest t (links.csv
+        drops a failed agent's links at the first sample after its fault; from the fault's
+        own time on they are left out here too)."""
         at = self.t_traj[self.sample(t)]
         links = set()
         for lt, receiver, sender, up in self.link_log:
@@ -318,7 +320,8 @@ class Run:
                 links.add((receiver, sender))
             else:
                 links.discard((receiver, sender))
-        return links
+        return {(r, s) for r, s in links
+                if self.failed_at(r) > at + 1e-9 and self.failed_at(s) > at + 1e-9}
 
     def hulls_at(self, t):
         """Polygons (arrays [k, 2]) to draw at time t, as (kind, points): when the run has
@@ -430,7 +433,7 @@ def _snapshot_candidates(run):
     out += [(t, 1, "fault") for t in faults]
     peak = peak_deformation(run)
     if peak is not None:
-        out.append((peak[0], 1, "largest deformation"))
+        out.append((peak[0], 0.5, "largest deformation"))  # before a fault just ahead of it
     scale = run.metrics.get("scale")
     if scale is not None and (scale < 1.0 - 1e-9).any():
         spans = _scaled_spans(run)
@@ -945,8 +948,11 @@ def figure_trajectories(run, times, links=False):
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("$x$ (m)")
     ax.set_ylabel("$y$ (m)")
-    ax.set_title(f"{run.name}: paths; agents at {_snapshot_label(run, times)}" +
-                 (" (light to dark)" if fade else ""), loc="left", fontsize=6.5)
+    title = (f"{run.name}: paths; agents at {_snapshot_label(run, times)}" +
+             (" (light to dark)" if fade else ""))
+    if len(title) > 62:  # a column is about 62 characters of 6.5 pt wide
+        title = title.replace("; agents at", ";\nagents at", 1)
+    ax.set_title(title, loc="left", fontsize=6.5)
     _legend_below(fig, [ax], ncol=ncol)
     # Once laid out: each polygon's snapshot time (merged where one polygon stayed put) and
     # each agent's id at the end of its path, where they cover no marker or path.
@@ -960,6 +966,22 @@ def figure_trajectories(run, times, links=False):
     if len(run.ids) <= MAX_ID_LABELS:
         _label_ends(ax, run, placer)
     return fig
+
+
+def _snapshot_reason(run, t):
+    """What happens at snapshot time t, for its panel's title: a fault, the largest
+    deformation (with its value), the smallest scaling factor; "" otherwise."""
+    dt = 0.02 * max(run.duration, 1e-9)
+    parts = [label for et, kind, label in run.events if kind == "fault" and abs(et - t) <= dt]
+    peak = peak_deformation(run)
+    if peak is not None and abs(peak[0] - t) <= dt:
+        parts.append(f"largest deformation, {peak[1]:.3g} m")
+    scale = run.metrics.get("scale")
+    if scale is not None and (scale < 1.0 - 1e-9).any():
+        k = int(np.nanargmin(scale))
+        if abs(run.metrics["t"][k] - t) <= dt:
+            parts.append(f"smallest scale {scale[k]:.2g}")
+    return ", ".join(parts)
 
 
 def _phase_at(run, t):
@@ -999,8 +1021,11 @@ def figure_snapshots(run, times, links=True):
         _scatter_agents(ax, run, k, size=12)
         phase = _phase_at(run, run.t_traj[k])
         title = f"({chr(ord('a') + m)}) $t$ = {run.t_traj[k]:g} s"
+        why = _snapshot_reason(run, run.t_traj[k])
         if phase:
             title += f" — {phase}"
+        if why:
+            title += f" — {why}"
         ax.set_title(title, loc="left")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])

@@ -51,7 +51,61 @@ function legend(data, scene) {
     box.append(element('span', { className: 'key' }, `${scene.shapeName(kind)}: ${name}`));
   }
   box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#6b7a8f' }), 'link'));
+  if (!scene.sprites) box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#333' }), 'heading'));
   box.append(element('span', { className: 'key' }, element('span', { className: 'swatch line', style: 'background:#1f77b4' }), 'leaders\u2019 hull'));
+}
+
+// Agent ids over the scene, one label per agent (up to MAX_ID_LABELS agents), laid out after
+// every render: in agent order, a label that would overlap one already shown, or lies outside
+// the picture, is hidden instead, so crowded agents never merge into a blob of text.
+const MAX_ID_LABELS = 400;
+class IdLabels {
+  constructor(box, data, scene) {
+    this.box = box;
+    this.scene = scene;
+    this.show = data.agents.count <= MAX_ID_LABELS;
+    this.enabled = this.show;
+    this.els = [];
+    if (!this.show) return;
+    for (let i = 0; i < data.agents.count; i++) {
+      const e = element('span', { className: 'id-label', textContent: data.agents.id[i] });
+      e.style.color = ROLE_COLORS[data.roles[data.agents.role[i]]] || '#333';
+      box.append(e);
+      this.els.push(e);
+    }
+    this.shown = 0;
+  }
+
+  update() {
+    if (!this.show) return;
+    const w = this.box.clientWidth;
+    const h = this.box.clientHeight;
+    const placed = [];
+    const p = this.scene.current;
+    this.shown = 0;
+    this.els.forEach((e, i) => {
+      if (!this.enabled) { e.hidden = true; return; }
+      const [x, y, z] = this.scene.ndc(p[i * 3], p[i * 3 + 1], p[i * 3 + 2]);
+      const px = ((x + 1) / 2) * w + 6;
+      const py = ((1 - y) / 2) * h - 7;
+      const bw = 7 * e.textContent.length + 4;
+      const bh = 13;
+      const off = z > 1 || px < 0 || py < 0 || px + bw > w || py + bh > h;
+      const hit = off || placed.some(([a, b]) => px < a + bw && a < px + bw && py < b + bh && b < py + bh);
+      e.hidden = hit;
+      if (hit) return;
+      placed.push([px, py]);
+      e.style.transform = `translate(${px.toFixed(1)}px, ${py.toFixed(1)}px)`;
+      this.shown++;
+    });
+  }
+}
+
+// The time asked for by the page's address, e.g. replay.html#t=65 (s), or null.
+function hashTime() {
+  const m = /(?:^#|&)t=([0-9.eE+-]+)/.exec(window.location.hash);
+  const t = m ? Number(m[1]) : NaN;
+  return Number.isFinite(t) ? t : null;
 }
 
 function main() {
@@ -64,6 +118,8 @@ function main() {
   $('subtitle').textContent = s.description || '';
 
   const scene = new ReplayScene($('scene'), data);
+  const ids = new IdLabels($('labels'), data, scene);
+  scene.onRender = () => ids.update();
   const T = data.frames.t;
   const tEnd = T[T.length - 1];
   const state = { playing: false, speed: 1 };
@@ -77,6 +133,11 @@ function main() {
     const box = element('input', { type: 'checkbox', checked: scene.show[key] });
     box.addEventListener('change', () => { scene.show[key] = box.checked; scene.setTime(scene.time); });
     toggles.append(element('label', {}, box, ` ${label}`));
+  }
+  if (ids.show) {
+    const box = element('input', { type: 'checkbox', checked: ids.enabled });
+    box.addEventListener('change', () => { ids.enabled = box.checked; scene.dirty = true; });
+    toggles.append(element('label', { title: 'agent ids (a label that would overlap another is left out)' }, box, ' ids'));
   }
   const trailDefault = scene.trailCap >= scene.frames ? Infinity : 10;
   scene.trailSeconds = trailDefault;
@@ -177,7 +238,13 @@ function main() {
   const resize = () => { scene.resize(); charts.resize($('charts').clientWidth); };
   window.addEventListener('resize', resize);
   resize();
-  setTime(T[0]);
+  // Open at the address' time (replay.html#t=65), else at the start; follow later changes.
+  const start = hashTime();
+  setTime(start === null ? T[0] : start);
+  window.addEventListener('hashchange', () => {
+    const t = hashTime();
+    if (t !== null) { setPlaying(false); setTime(t); }
+  });
 
   let last = performance.now();
   function tick(now) {
@@ -206,6 +273,12 @@ function main() {
     linkCount: () => scene.links.geometry.drawRange.count / 2,
     hullCount: () => (scene.hullSets[scene.linkKey] || []).length,
     charts: () => charts.plots.map((p) => p.columns),
+    chartInfo: () => charts.plots.map((p) => ({ title: p.titleText, labels: p.series.slice(1).map((x) => x.label), log: p.log })),
+    setLog: (on) => charts.setLog(on),
+    ndc: (x, y, z) => scene.ndc(x, y, z),
+    view: (which) => scene.view(which),
+    camera: () => ({ orthographic: !!scene.camera.isOrthographicCamera, metresPerPixel: scene.metresPerPixel() }),
+    idLabels: () => ids.shown,
     render: () => scene.render(),
     canvas,
     scene, // the ReplayScene, for the console

@@ -25,6 +25,7 @@ export const KIND_SHAPES = ['sphere', 'cube', 'cone', 'cylinder', 'tetrahedron',
 export const SPRITES_ABOVE = 2000;
 export const SPRITE_SHAPES = ['disc', 'square', 'triangle', 'ring', 'inverted triangle', 'hexagon'];
 const SPRITE_TARGET = 6; // diamond
+const MIN_BODY_PIXELS = 6; // meshes: the smallest a body is drawn, in screen pixels across
 
 const SPRITE_VERTEX = `
 attribute vec3 bodyColor;
@@ -151,10 +152,22 @@ export class ReplayScene {
     this.buildHulls();
     this.buildGoals();
 
-    this.camera = new THREE.PerspectiveCamera(45, 1, this.size / 2000, this.size * 40);
-    this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.screenSpacePanning = true;
-    this.controls.addEventListener('change', () => { this.dirty = true; });
+    // Perspective for the 3D views, orthographic for the top view (a map: equal scale
+    // everywhere); each has its own orbit controls, only the one in use enabled.
+    this.perspective = new THREE.PerspectiveCamera(45, 1, this.size / 2000, this.size * 40);
+    this.orthographic = new THREE.OrthographicCamera(-1, 1, 1, -1, -this.size * 40, this.size * 40);
+    this.perspectiveControls = new OrbitControls(this.perspective, canvas);
+    this.orthographicControls = new OrbitControls(this.orthographic, canvas);
+    for (const c of [this.perspectiveControls, this.orthographicControls]) {
+      c.screenSpacePanning = true;
+      c.addEventListener('change', () => { this.dirty = true; });
+      c.addEventListener('start', () => { this.userMoved = true; });
+    }
+    this.camera = this.perspective;
+    this.controls = this.perspectiveControls;
+    this.orthographicControls.enabled = false;
+    this.aspect = 1;
+    this.userMoved = false;
     this.view('fit');
     this.raycaster = new THREE.Raycaster();
     this.setTime(this.time);
@@ -762,15 +775,78 @@ export class ReplayScene {
     this.dirty = true;
   }
 
+  // The eight corners of everything drawn (agents over the whole run, obstacles, zones).
+  corners() {
+    const out = [];
+    for (const x of [this.min.x, this.max.x]) {
+      for (const y of [this.min.y, this.max.y]) {
+        for (const z of [this.min.z, this.max.z]) out.push(new THREE.Vector3(x, y, z));
+      }
+    }
+    return out;
+  }
+
+  // Fit: the camera looks at the scene's centre from `dir`, as close as it can while every
+  // corner of the scene's box stays inside the view (10 % margin), for the canvas' aspect.
   view(which) {
+    this.viewName = which;
     const c = this.center;
-    const s = this.size;
-    const dir = which === 'top' ? new THREE.Vector3(0, -0.001, 1)
-      : which === 'side' ? new THREE.Vector3(0, -1, 0.08) : new THREE.Vector3(-0.25, -0.85, 0.75);
-    this.camera.position.copy(c).addScaledVector(dir.normalize(), s * 1.05);
+    if (which === 'top') {
+      this.useCamera(this.orthographic, this.orthographicControls);
+      const cam = this.orthographic;
+      const w = (this.max.x - this.min.x) * 1.1 + 1e-3;
+      const h = (this.max.y - this.min.y) * 1.1 + 1e-3;
+      const halfH = Math.max(h, w / this.aspect) / 2;
+      cam.left = -halfH * this.aspect; cam.right = halfH * this.aspect;
+      cam.top = halfH; cam.bottom = -halfH;
+      cam.zoom = 1;
+      cam.position.set(c.x, c.y, this.max.z + this.size);
+      cam.up.set(0, 1, 0);
+      cam.updateProjectionMatrix();
+      this.controls.target.set(c.x, c.y, c.z);
+      this.controls.update();
+      this.dirty = true;
+      return;
+    }
+    this.useCamera(this.perspective, this.perspectiveControls);
+    const cam = this.perspective;
+    cam.up.set(0, 0, 1);
+    const dir = which === 'side' ? new THREE.Vector3(0, -1, 0.08) : new THREE.Vector3(-0.25, -0.85, 0.75);
+    dir.normalize();
+    // Distance so that each corner's offset from the centre, seen along dir, fits the half
+    // angles of the view (vertical and horizontal).
+    const forward = dir.clone().negate();
+    const right = new THREE.Vector3().crossVectors(forward, cam.up).normalize();
+    const up = new THREE.Vector3().crossVectors(right, forward);
+    const tanV = Math.tan(THREE.MathUtils.degToRad(cam.fov) / 2) / 1.1;
+    const tanH = tanV * this.aspect;
+    let distance = 1e-3;
+    for (const p of this.corners()) {
+      const d = p.clone().sub(c);
+      const along = d.dot(forward); // towards the far side: more distance to spare
+      distance = Math.max(distance, Math.abs(d.dot(right)) / tanH - along, Math.abs(d.dot(up)) / tanV - along);
+    }
+    cam.position.copy(c).addScaledVector(dir, distance);
+    cam.near = Math.max(distance / 1000, this.size / 5000);
+    cam.far = distance + this.size * 40;
+    cam.updateProjectionMatrix();
     this.controls.target.copy(c);
     this.controls.update();
     this.dirty = true;
+  }
+
+  useCamera(camera, controls) {
+    this.camera = camera;
+    this.controls.enabled = false;
+    this.controls = controls;
+    controls.enabled = true;
+  }
+
+  // Normalised device coordinates of a point (x, y, z) in the current view: inside the
+  // picture when x and y lie in [-1, 1] (for the tests).
+  ndc(x, y, z) {
+    const v = new THREE.Vector3(x, y, z).project(this.camera);
+    return [v.x, v.y, v.z];
   }
 
   resize() {
@@ -778,17 +854,48 @@ export class ReplayScene {
     const w = Math.max(1, canvas.clientWidth);
     const h = Math.max(1, canvas.clientHeight);
     this.renderer.setSize(w, h, false);
-    this.camera.aspect = w / h;
-    this.camera.updateProjectionMatrix();
+    this.aspect = w / h;
+    this.perspective.aspect = this.aspect;
+    this.perspective.updateProjectionMatrix();
+    const o = this.orthographic;
+    const halfH = (o.top - o.bottom) / 2;
+    o.left = -halfH * this.aspect; o.right = halfH * this.aspect;
+    o.updateProjectionMatrix();
+    if (!this.userMoved) this.view(this.viewName); // until the user moves it: the whole scene
     this.dirty = true;
   }
 
+  // Metres per screen pixel at the orbit target (for the minimum body size and the sprites).
+  metresPerPixel() {
+    const h = Math.max(1, this.renderer.domElement.clientHeight);
+    if (this.camera.isOrthographicCamera) {
+      const o = this.camera;
+      return (o.top - o.bottom) / o.zoom / h;
+    }
+    const d = this.camera.position.distanceTo(this.controls.target);
+    return (2 * d * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2)) / h;
+  }
+
   render() {
+    const h = this.renderer.getDrawingBufferSize(new THREE.Vector2()).y;
     if (this.sprites) {
-      const h = this.renderer.getDrawingBufferSize(new THREE.Vector2()).y;
-      this.spriteMaterial.uniforms.pixelsPerMetre.value = h / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+      const u = this.spriteMaterial.uniforms;
+      const ortho = this.camera.isOrthographicCamera;
+      u.orthographic.value = ortho ? 1 : 0;
+      u.pixelsPerMetre.value = ortho
+        ? h * this.camera.zoom / (this.camera.top - this.camera.bottom)
+        : h / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+    } else {
+      // Bodies never shrink below MIN_BODY_PIXELS across at the orbit target, however far the
+      // view is zoomed out.
+      const minBody = (MIN_BODY_PIXELS / 2) * this.metresPerPixel();
+      if (Math.abs(minBody - (this.minBody || 0)) > 1e-3 * minBody) {
+        this.minBody = minBody;
+        this.placeAgents();
+      }
     }
     this.renderer.render(this.scene, this.camera);
+    if (this.onRender) this.onRender();
     this.dirty = false;
   }
 
