@@ -10,6 +10,7 @@ figure data: scene.json, agent_metrics.csv, obstacles.csv, links.csv) and writes
     trajectories     x-y paths, the formation at the snapshot times, obstacles to scale
     snapshots        one panel per snapshot time: the scene then, with links and hulls
     trajectories_3d  the same in 3D (only when some agent leaves the ground plane)
+    graph            the communication graph at t = 0 and the links that came up later
     errors           formation error per agent and group norm; containment error per follower
     safety           the margins of (5) and (6) over time with the zero line
     scaling          the scaling factor (10)-(11) over time (only when a formation scaled)
@@ -864,7 +865,7 @@ class _LabelPlacer:
         return ann
 
 
-def _data_points(run, ks, stride=1):
+def _data_points(run, ks):
     """x-y points a label must not cover: every agent at the samples `ks` and its path."""
     step = max(1, run.pos.shape[0] // 400)
     path = run.pos[::step, :, :2].reshape(-1, 2)

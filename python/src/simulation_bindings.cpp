@@ -176,7 +176,9 @@ class PySimulation {
       // trajectory.csv's yaw: a unicycle's heading, NaN (an empty cell there) for the others.
       for (int i = 0; i < scenario_.model->agent_count; ++i) {
         const auto ui = static_cast<std::size_t>(i);
-        const bool unicycle = scenario_.model->agents[ui].dynamics->type == DynamicsType::kUnicycle;
+        const bool unicycle =
+            (scenario_.model->agents[ui].dynamics != nullptr &&
+             scenario_.model->agents[ui].dynamics->type == DynamicsType::kUnicycle);
         frame_yaw_.push_back(unicycle ? s.heading[ui] : std::numeric_limits<double>::quiet_NaN());
       }
     }
@@ -203,7 +205,7 @@ Simulation(scenario, threads=0, record_trajectory=True). threads: worker threads
 (0 = every core; results are the same bits for any count). While it steps it keeps what
 `cohort run` writes: a metrics row every step (metrics()) and, with record_trajectory, a
 trajectory frame wherever trajectory.csv has one (trajectory()); turn that off for very large
-scenarios (it holds frames x agents x 48 bytes).
+scenarios (it holds frames x agents x 56 bytes).
 
 Arrays returned by its properties and methods are copies: they do not change when the
 simulation steps on and may be kept or modified freely.

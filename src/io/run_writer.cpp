@@ -98,7 +98,8 @@ void RunWriter::record(const Simulation& sim) {
       // yaw: the heading of a unicycle (its state, rad); empty for the other dynamics, whose
       // heading is not a state (the velocity's direction is atan2(vy, vx)).
       line_ += ',';
-      if (model_.agents[ui].dynamics->type == DynamicsType::kUnicycle)
+      const DynamicsSpec* dynamics = model_.agents[ui].dynamics;  // null: single integrator
+      if (dynamics != nullptr && dynamics->type == DynamicsType::kUnicycle)
         append_number(line_, s.heading[ui]);
       line_ += '\n';
       trajectory_ << line_;

@@ -164,16 +164,17 @@ void SceneWriter::commit(const fs::path& folder) {
     const AgentParams& a = m.agents[ui];
     Json group = nullptr;
     if (a.group != nullptr) group = static_cast<int>(a.group - m.groups.data());
-    agents.push_back({{"id", m.ids[ui]},
-                      {"role", to_string(a.role)},
-                      {"kind", m.kind_names[m.kind[ui]]},
-                      {"control", to_string(a.control)},
-                      {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius)},
-                      {"planar", a.planar},
-                      {"group", group},
-                      {"goal", a.has_goal ? vec3(a.goal) : Json(nullptr)},
-                      {"goal_tolerance", a.has_goal ? Json(m.goal_tolerance[ui]) : Json(nullptr)},
-                      {"unicycle", a.dynamics->type == DynamicsType::kUnicycle}});
+    agents.push_back(
+        {{"id", m.ids[ui]},
+         {"role", to_string(a.role)},
+         {"kind", m.kind_names[m.kind[ui]]},
+         {"control", to_string(a.control)},
+         {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius)},
+         {"planar", a.planar},
+         {"group", group},
+         {"goal", a.has_goal ? vec3(a.goal) : Json(nullptr)},
+         {"goal_tolerance", a.has_goal ? Json(m.goal_tolerance[ui]) : Json(nullptr)},
+         {"unicycle", (a.dynamics != nullptr && a.dynamics->type == DynamicsType::kUnicycle)}});
   }
   Json obstacles = Json::array();
   for (std::size_t k = 0; k < m.obstacle_geometry.size(); ++k) {

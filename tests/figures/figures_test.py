@@ -109,6 +109,97 @@ def lines_by_gid(fig):
     return out
 
 
+def peak_time(metrics):
+    """The largest formation error after the group formed (first at twice its median over the
+    second half), read from metrics.csv here: (t, value)."""
+    t = numbers(metrics["t"])
+    e = numbers(metrics["formation_error"])
+    late = sorted(v for v in e[len(e) // 2:] if not math.isnan(v))
+    median = late[len(late) // 2] if len(late) % 2 else 0.5 * (late[len(late) // 2 - 1] +
+                                                                 late[len(late) // 2])
+    start = next(k for k, v in enumerate(e) if not math.isnan(v) and v <= 2 * median)
+    k = max(range(start, len(e)), key=lambda j: -math.inf if math.isnan(e[j]) else e[j])
+    return t[k], e[k]
+
+
+def check_times(run, times, what):
+    """Snapshot times: sorted, each a trajectory sample's, none within 2 % of the run of
+    another (no two alike)."""
+    samples = set(float(x) for x in run.t_traj)
+    check(times == sorted(times) and all(t in samples for t in times),
+          f"{what}: snapshot times {times} are sorted trajectory samples")
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    check(all(g > 0.02 * run.duration for g in gaps), f"{what}: no two snapshots alike {times}")
+
+
+def display_boxes(fig, prefix):
+    """Window extents of the annotations whose gid starts with `prefix` (after a draw)."""
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for ax in fig.axes:
+        for text in ax.texts:
+            gid = text.get_gid() or ""
+            if gid.startswith(prefix):
+                out.append((gid, text.get_window_extent(renderer), text))
+    return out
+
+
+def check_labels_clear(run, fig, what):
+    """Ids and snapshot-time labels of the trajectories figure: one id per agent, anchored at the
+    end of its path; no label covers an agent marker at a snapshot time or another label."""
+    ax = fig.axes[0]
+    boxes = display_boxes(fig, "id:") + display_boxes(fig, "time:")
+    ids = {gid[3:]: text for gid, _, text in boxes if gid.startswith("id:")}
+    check(sorted(ids) == sorted(run.ids), f"{what}: an id label per agent ({sorted(ids)})")
+    worst = 0.0
+    for a, text in ids.items():
+        end = run.pos[-1, run.index[a], :2]
+        worst = max(worst, abs(text.xy[0] - end[0]) + abs(text.xy[1] - end[1]))
+    check(worst < 1e-9, f"{what}: id labels point at the ends of the paths ({worst})")
+    import numpy as np
+    ks = [run.sample(t) for t in cf.snapshot_times(run)]
+    markers = ax.transData.transform(run.pos[ks][:, :, :2].reshape(-1, 2))
+    covered = []
+    for gid, box, _ in boxes:
+        inside = [(x, y) for x, y in markers if box.x0 < x < box.x1 and box.y0 < y < box.y1]
+        if inside:
+            covered.append(gid)
+    check(not covered, f"{what}: labels over agent markers: {covered}")
+    overlaps = [(a, b) for n, (a, ba, _) in enumerate(boxes) for b, bb, _ in boxes[n + 1:]
+                if ba.overlaps(bb)]
+    check(not overlaps, f"{what}: labels over each other: {overlaps}")
+
+
+def check_legends_and_axes(cf, fig, what):
+    """Every panel's legend lies outside its axes and names each line in the line's colour; a
+    log error axis reaches below the smallest sample of every line drawn."""
+    from matplotlib.colors import to_rgba
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        inside = legend.get_window_extent(renderer).overlaps(ax.get_window_extent(renderer))
+        check(not inside, f"{what}: the legend of '{ax.get_title()}' covers its axes")
+        lines = {l.get_label(): l for l in ax.get_lines()}
+        for handle, text in zip(legend.legend_handles if hasattr(legend, "legend_handles")
+                                else legend.legendHandles, legend.get_texts()):
+            line = lines.get(text.get_text())
+            if line is None or not hasattr(handle, "get_color"):
+                continue
+            check(to_rgba(handle.get_color()) == to_rgba(line.get_color()),
+                  f"{what}: legend '{text.get_text()}' colour {handle.get_color()} vs line "
+                  f"{line.get_color()}")
+        if ax.get_yscale() in ("log", "symlog"):
+            low = min((min((v for v in l.get_ydata() if not math.isnan(v)), default=math.inf)
+                       for l in ax.get_lines() if (l.get_gid() or "").startswith(("agent:", "metrics:"))),
+                      default=math.inf)
+            floor = ax.get_ylim()[0]
+            check(floor <= low, f"{what}: log axis floor {floor} above the smallest sample {low}")
+
+
 def check_files(cf, run_dir, figures, expected):
     """Every figure of `figures` was written as a PNG and a PDF of its size."""
     names = set(figures)
@@ -211,14 +302,25 @@ check(r.stdout == "", f"run --plots --quiet prints nothing: {r.stdout!r}")
 cf = import_module()
 run = cf.load_run(sine)
 figures = cf.build_figures(run)
-check_files(cf, sine, figures, {"trajectories", "snapshots", "errors", "safety"})
+check_files(cf, sine, figures, {"trajectories", "snapshots", "graph", "errors", "safety"})
 check_series(cf, sine, figures)
-check(cf.snapshot_times(run) == [0.0, 3.0, 5.0, 8.0],
-      f"sine: snapshot times {cf.snapshot_times(run)}")
+times = cf.snapshot_times(run)
+check_times(run, times, "sine")
+check(times[0] == 0.0 and times[-1] == 8.0 and len(times) == 4, f"sine: snapshot times {times}")
 hulls = [g for g in lines_by_gid(figures["snapshots"]) if g.startswith("hull:")]
 check(len(hulls) == 4, f"sine: a leaders' hull in each of the 4 snapshots ({hulls})")
+check_labels_clear(run, figures["trajectories"], "sine")
+check_legends_and_axes(cf, figures["errors"], "sine errors")
+check_legends_and_axes(cf, figures["safety"], "sine safety")
+# The graph (report Fig 8): an arrow per link at t = 0 of links.csv, and nothing else.
+links0 = {(r, s_) for t_, r, s_, up in zip(*[columns(os.path.join(sine, "links.csv"))[k]
+                                             for k in ("t", "receiver", "sender", "up")])
+          if float(t_) == 0.0 and up == "1"}
+arrows = {p.get_gid() for p in figures["graph"].axes[0].patches if p.get_gid()}
+check(arrows == {f"edge:{r}:{s_}" for r, s_ in links0} and len(links0) == 13,
+      f"sine: the graph's arrows are links.csv at t = 0 ({sorted(arrows)})")
 written = cf.make_figures(sine, os.path.join(WORK, "sine-svg"), formats=("svg",))
-check(len(written) == 4 and all(open(p).read(200).lstrip().startswith("<?xml") for p in written),
+check(len(written) == 5 and all(open(p).read(200).lstrip().startswith("<?xml") for p in written),
       "SVG figures on request")
 
 # ---- rescue_mission, shortened, figures by `cohort plot`: the 3D view and the phase events
@@ -229,22 +331,111 @@ check(r.returncode == 0, f"run rescue_mission: exit {r.returncode}: {r.stderr.st
 r = cohort("plot", rescue)
 check(r.returncode == 0, f"plot: exit {r.returncode}: {r.stderr.strip()}")
 listed = r.stdout.split()
-check(len(listed) == 10 and all(os.path.isfile(p) for p in listed),
-      f"plot lists the 10 files it wrote: {listed}")
+check(len(listed) == 12 and all(os.path.isfile(p) for p in listed),
+      f"plot lists the 12 files it wrote: {listed}")
 run = cf.load_run(rescue)
 figures = cf.build_figures(run)
-check_files(cf, rescue, figures, {"trajectories", "snapshots", "trajectories_3d", "errors",
-                                  "safety"})
+check_files(cf, rescue, figures, {"trajectories", "snapshots", "trajectories_3d", "graph",
+                                  "errors", "safety"})
 check_series(cf, rescue, figures)
 events = lines_by_gid(figures["errors"])
 check("event:phase:4.65" in events and "event:phase:82.7" in events,
       f"rescue: the search and rescue phases are marked ({[g for g in events if 'event' in g]})")
-check(cf.snapshot_times(run)[:3] == [0.0, 4.65, 82.7],
-      f"rescue: snapshots at the phases ({cf.snapshot_times(run)})")
+times = cf.snapshot_times(run)
+check_times(run, times, "rescue")
+# Each phase has a snapshot, or one within 2 % of the run (4.65 s is that close to 0 s).
+check(all(any(abs(t - p) <= 2.0 for t in times) for p in (4.65, 82.7)) and 82.7 in times,
+      f"rescue: snapshots at the phases ({times})")
+check_labels_clear(run, figures["trajectories"], "rescue")
+check_legends_and_axes(cf, figures["errors"], "rescue errors")
+check_legends_and_axes(cf, figures["safety"], "rescue safety")
+errors_ax = figures["errors"].axes[0]
+low = min(v for l in errors_ax.get_lines() if (l.get_gid() or "").startswith("agent:")
+          for v in l.get_ydata() if not math.isnan(v))
+check(low < 1e-3 and errors_ax.get_ylim()[0] <= low,
+      f"rescue: per-agent formation errors down to {low} m all on the axis "
+      f"(floor {errors_ax.get_ylim()[0]})")
+# The graph: the lost robots hear no one at t = 0; their range links come later (dotted).
+later = {p.get_gid() for p in figures["graph"].axes[0].patches
+         if (p.get_gid() or "").endswith(":later")}
+check(any(g.startswith("edge:L1:") for g in later), f"rescue: L1's later links drawn ({later})")
 drawn = {p.get_gid(): p for p in figures["trajectories"].axes[0].patches if p.get_gid()}
 check(all(f"obstacle:{o['id']}" in drawn for o in run.obstacles) and len(run.obstacles) == 6,
       f"rescue: the 6 obstacles are drawn ({sorted(drawn)})")
 check(abs(drawn["obstacle:O2"].get_radius() - 1.2) < 1e-12, "rescue: O2 to scale (r = 1.2 m)")
+
+# ---- heart_formation: a snapshot at the largest deformation (report Fig 21)
+
+heart = os.path.join(WORK, "heart")
+r = cohort("run", "heart_formation", "--out", heart, "--quiet")
+check(r.returncode == 0, f"run heart_formation: exit {r.returncode}: {r.stderr.strip()}")
+run = cf.load_run(heart)
+times = cf.snapshot_times(run)
+check_times(run, times, "heart")
+t_peak, e_peak = peak_time(columns(os.path.join(heart, "metrics.csv")))
+step = run.scene["dt"] * run.scene["trajectory_every"]
+check(4.5 < e_peak < 5.0 and 60 < t_peak < 70 and
+      any(abs(t - t_peak) <= step / 2 + 1e-9 for t in times),
+      f"heart: a snapshot at the {e_peak:.3g} m peak at {t_peak} s ({times})")
+figures = cf.build_figures(run)
+titles = [ax.get_title(loc="left") for ax in figures["snapshots"].axes]
+check(any("largest deformation, 4.69 m" in t for t in titles), f"heart: the panel says so {titles}")
+
+# ---- reconfiguration: a failed agent's links go down in links.csv, and are not drawn
+
+reconf = os.path.join(WORK, "reconf")
+r = cohort("run", "reconfiguration", "--out", reconf, "--quiet")
+check(r.returncode == 0, f"run reconfiguration: exit {r.returncode}: {r.stderr.strip()}")
+run = cf.load_run(reconf)
+check_times(run, cf.snapshot_times(run), "reconfiguration")
+faults = {e["agent"]: e["t"] for e in run.scene["events"] if e["event"] == "fault"}
+check(sorted(faults) == ["F2", "F4"], f"reconfiguration: faults {faults}")
+lk = columns(os.path.join(reconf, "links.csv"))
+up = set()
+late_up = []
+went = {a: set() for a in faults}
+for t_, rec, snd, flag in zip(lk["t"], lk["receiver"], lk["sender"], lk["up"]):
+    t_ = float(t_)
+    if flag == "1":
+        up.add((rec, snd))
+        for a, at in faults.items():
+            if a in (rec, snd) and t_ >= at:
+                late_up.append((t_, rec, snd))
+    else:
+        up.discard((rec, snd))
+        for a, at in faults.items():
+            if a in (rec, snd) and at <= t_ <= at + step + 1e-9:
+                went[a].add((rec, snd))
+check(not late_up, f"reconfiguration: links of failed agents come up after the fault: {late_up}")
+check(not any(a in pair for pair in up for a in faults),
+      f"reconfiguration: failed agents' links still up at the end: {sorted(up)}")
+check(all(len(w) >= 4 for w in went.values()),
+      f"reconfiguration: each failed agent's links go at its fault ({went})")
+figures = cf.build_figures(run)
+for ax in figures["snapshots"].axes:
+    for c in ax.collections:
+        gid = c.get_gid() or ""
+        if gid.startswith("links:") and float(gid[6:]) >= min(faults.values()):
+            drawn = len(c.get_segments())
+            expected = len(run.links_at(float(gid[6:])))
+            check(drawn == expected and all(a not in p for p in run.links_at(float(gid[6:]))
+                                            for a in faults),
+                  f"reconfiguration: {drawn} links drawn at {gid}, none to a failed agent")
+
+# ---- apf_single_agent: the goal is drawn where scene.json puts it
+
+apf = os.path.join(WORK, "apf")
+r = cohort("run", "apf_single_agent", "--set", "duration=5", "--out", apf, "--quiet")
+check(r.returncode == 0, f"run apf_single_agent: exit {r.returncode}: {r.stderr.strip()}")
+run = cf.load_run(apf)
+figures = cf.build_figures(run)
+goals = {l.get_gid(): l for l in figures["trajectories"].axes[0].get_lines()
+         if (l.get_gid() or "").startswith("goal:")}
+scene_goals = {a["id"]: a["goal"] for a in run.scene["agents"] if a["goal"] is not None}
+check(len(scene_goals) == 1 and all(
+    f"goal:{a}" in goals and list(goals[f"goal:{a}"].get_xdata()) == [g[0]] and
+    list(goals[f"goal:{a}"].get_ydata()) == [g[1]] for a, g in scene_goals.items()),
+    f"apf: the goal drawn at {scene_goals} ({sorted(goals)})")
 
 # --times and --out
 r = cohort("plot", rescue, "--times", "0,50", "--out", os.path.join(WORK, "times"), "--quiet")

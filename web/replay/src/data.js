@@ -1,5 +1,5 @@
 // Reads the run the C++ side embedded (src/io/replay.cpp; the format is docs/replay.md's) and
-// decodes its binary arrays: base64 of little-endian float32 (positions) and uint32 (links).
+// decodes its binary arrays: base64 of little-endian float32 (positions, yaw) and uint32 (links).
 
 export const FORMAT = 'cohort-replay/1';
 
@@ -33,6 +33,7 @@ export function readData(element) {
   const n = d.agents.count;
   const f = d.frames.t.length;
   d.frames.position = float32(d.frames.position, f * n * 3, 'frames.position');
+  if (d.frames.yaw != null) d.frames.yaw = float32(d.frames.yaw, f * n, 'frames.yaw');
   if (d.frames.obstacle_center != null) {
     d.frames.obstacle_center = float32(d.frames.obstacle_center, f * d.obstacles.length * 3,
       'frames.obstacle_center');

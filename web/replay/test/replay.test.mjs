@@ -31,12 +31,14 @@ const requests = [];
 
 function parseTrajectory(file) {
   const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
-  assert.equal(lines[0], 't,id,role,kind,x,y,z,vx,vy,vz');
+  assert.equal(lines[0], 't,id,role,kind,x,y,z,vx,vy,vz,yaw');
   const groups = new Map();
   for (const line of lines.slice(1)) {
     const cells = line.split(',');
     if (!groups.has(cells[0])) groups.set(cells[0], []);
-    groups.get(cells[0]).push({ id: cells[1], role: cells[2], kind: cells[3], p: cells.slice(4, 7).map(Number) });
+    groups.get(cells[0]).push({
+      id: cells[1], role: cells[2], kind: cells[3], p: cells.slice(4, 7).map(Number), yaw: cells[10] === '' ? null : Number(cells[10]),
+    });
   }
   return groups;
 }
@@ -129,6 +131,95 @@ test('the page loads with no console error and no network request', async () => 
   console.log(`# replay.html ${fs.statSync(path.join(run.dir, 'replay.html')).size} bytes, ready in ${run.loadMs} ms`);
 });
 
+test('the first view holds the whole run: every agent at every frame is in the picture', async () => {
+  const worst = await page.evaluate(() => {
+    const r = window.__replay;
+    const p = r.data.frames.position;
+    let most = 0;
+    for (let k = 0; k < p.length; k += 3) {
+      const [x, y] = r.ndc(p[k], p[k + 1], p[k + 2]);
+      most = Math.max(most, Math.abs(x), Math.abs(y));
+    }
+    return most;
+  });
+  assert.ok(worst <= 0.95, `an agent reaches ${worst} of the half-width (1 = the edge)`);
+  assert.ok(worst > 0.3, `the scene fills the view (${worst})`);
+});
+
+test('#t= in the address opens the page at that time', async () => {
+  const frameT = await page.evaluate(() => window.__replay.data.frames.t);
+  const t = frameT[7];
+  const other = await browser.newPage();
+  await other.goto(`${run.url}#t=${t}`);
+  await other.waitForFunction(() => window.__replayReady === true, null, { timeout: 60000 });
+  const s = await other.evaluate(() => ({
+    time: window.__replay.time, positions: Array.from(window.__replay.positions()), ids: window.__replay.data.agents.id,
+    slider: Number(document.getElementById('slider').value),
+  }));
+  assert.equal(s.time, t);
+  assert.equal(s.slider, 7);
+  assertPositionsAt(String(t), s.positions, s.ids);
+  await other.evaluate(() => { window.location.hash = '#t=1.5'; });
+  await other.waitForFunction(() => window.__replay.time === 1.5, null, { timeout: 10000 });
+  await other.close();
+});
+
+test('a unicycle is turned to its yaw; other agents to their motion', async () => {
+  const frameT = await page.evaluate(() => window.__replay.data.frames.t);
+  const k = 10;
+  const s = await page.evaluate((t) => {
+    const r = window.__replay;
+    r.setTime(t);
+    return { ids: r.data.agents.id, heading: Array.from(r.scene.heading), p: Array.from(r.data.frames.position) };
+  }, frameT[k]);
+  const rows = run.trajectory.get(String(frameT[k]));
+  const car = s.ids.indexOf('C');
+  assert.ok(car >= 0);
+  assert.ok(rows[car].yaw !== null && Math.abs(rows[car].yaw - 2.5) > 0.1, 'the car turned');
+  assert.equal(s.heading[car], Math.fround(rows[car].yaw));
+  for (const [i, row] of rows.entries()) if (i !== car) assert.equal(row.yaw, null, `${row.id} has no yaw`);
+  // L1 (a single integrator) faces the way it moves to the next frame.
+  const n = s.ids.length;
+  const l1 = s.ids.indexOf('L1');
+  const dx = s.p[((k + 1) * n + l1) * 3] - s.p[(k * n + l1) * 3];
+  const dy = s.p[((k + 1) * n + l1) * 3 + 1] - s.p[(k * n + l1) * 3 + 1];
+  assert.ok(Math.abs(s.heading[l1] - Math.fround(Math.atan2(dy, dx))) < 1e-6);
+  await page.evaluate((t) => window.__replay.setTime(t), frameT[0]);
+});
+
+test('the top view is orthographic and bodies stay at least 6 pixels across when zoomed out', async () => {
+  const s = await page.evaluate(() => {
+    const r = window.__replay;
+    document.getElementById('view-top').click();
+    const top = r.camera();
+    r.scene.orthographic.zoom = 0.02; // far out: true-size bodies would be under a pixel
+    r.scene.orthographic.updateProjectionMatrix();
+    r.render();
+    const mpp = r.camera().metresPerPixel;
+    let smallest = Infinity;
+    for (let i = 0; i < r.data.agents.count; i++) smallest = Math.min(smallest, (2 * r.scene.bodyRadius(i)) / mpp);
+    const trueSize = Math.min(...r.data.agents.radius.filter((x) => x > 0)) * 2 / mpp;
+    document.getElementById('view-fit').click();
+    return { top, smallest, trueSize, after: r.camera() };
+  });
+  assert.equal(s.top.orthographic, true);
+  assert.equal(s.after.orthographic, false);
+  assert.ok(s.trueSize < 1, `true size would be ${s.trueSize} px`);
+  assert.ok(s.smallest >= 6 - 1e-6, `smallest body ${s.smallest} px across`);
+});
+
+test('charts say what they show and offer a log axis', async () => {
+  const info = await page.evaluate(() => window.__replay.chartInfo());
+  assert.match(info[0].title, /Tracking errors/);
+  assert.match(info[0].labels[0], /formation: distance from slot.*eq\. 2/);
+  assert.match(info[1].labels[0], /agent–obstacle.*eq\. 5/);
+  assert.equal(info[0].log, false);
+  const logged = await page.evaluate(() => { window.__replay.setLog(true); return window.__replay.chartInfo(); });
+  assert.equal(logged[0].log, true);
+  assert.equal(logged[1].log, false, 'the margins (negative when broken) stay linear');
+  await page.evaluate(() => window.__replay.setLog(false));
+});
+
 test('the data decimates trajectory.csv as documented', async () => {
   const d = await page.evaluate(() => {
     const x = window.__replay.data;
@@ -191,6 +282,27 @@ test('moving obstacles move, the failed agent greys, links and hulls are drawn',
     return Array.from(document.querySelectorAll('#legend .key')).map((e) => e.textContent);
   });
   assert.ok(failed.includes('failed'));
+  // F1 fails at 6 s: from then on no link to or from it is drawn (each pair drawn once).
+  const links = await page.evaluate(() => {
+    const r = window.__replay;
+    const f1 = r.data.agents.id.indexOf('F1');
+    const n = r.data.agents.count;
+    const pairs = new Set();
+    const live = new Set();
+    const e = r.data.links.edges[0];
+    for (let k = 0; k < e.length; k += 2) {
+      const key = Math.min(e[k], e[k + 1]) * n + Math.max(e[k], e[k + 1]);
+      pairs.add(key);
+      if (e[k] !== f1 && e[k + 1] !== f1) live.add(key);
+    }
+    r.setTime(5.9);
+    const before = r.linkCount();
+    r.setTime(7);
+    return { pairs: pairs.size, live: live.size, before, after: r.linkCount() };
+  });
+  assert.equal(links.before, links.pairs);
+  assert.equal(links.after, links.live);
+  assert.ok(links.live < links.pairs);
   const charts = await page.evaluate(() => window.__replay.charts());
   assert.deepEqual(charts[0], ['formation_error', 'containment_error']);
   assert.deepEqual(charts[1], ['min_obstacle_margin', 'min_agent_margin']);
