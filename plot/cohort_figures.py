@@ -10,6 +10,7 @@ figure data: scene.json, agent_metrics.csv, obstacles.csv, links.csv) and writes
     trajectories     x-y paths, the formation at the snapshot times, obstacles to scale
     snapshots        one panel per snapshot time: the scene then, with links and hulls
     trajectories_3d  the same in 3D (only when some agent leaves the ground plane)
+    graph            the communication graph at t = 0 and the links that came up later
     errors           formation error per agent and group norm; containment error per follower
     safety           the margins of (5) and (6) over time with the zero line
     scaling          the scaling factor (10)-(11) over time (only when a formation scaled)
@@ -33,6 +34,7 @@ import warnings
 try:
     import numpy as np
     import matplotlib
+    import matplotlib.ticker
 
     if "matplotlib.pyplot" not in sys.modules:  # an importer's pyplot keeps its backend
         matplotlib.use("Agg")
@@ -40,7 +42,7 @@ try:
     from matplotlib.layout_engine import ConstrainedLayoutEngine
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Circle, Polygon, Rectangle
+    from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle
     from matplotlib.transforms import Affine2D
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
@@ -65,15 +67,18 @@ FIGURE_SIZES = {
     "scaling": (COLUMN_WIDTH, 2.0),
 }
 
-# Per role, (marker, trail) colours for its first, second, ... kind.
+# Per role, (marker, trail) colours: the replay's (web/replay/src/scene.js ROLE_COLORS), so an
+# agent looks the same in both; the kind is the marker.
 ROLE_PALETTE = {
-    "target": [("#222222", "#777777"), ("#5c5f66", "#a0a3a8")],
-    "leader": [("#1f5fbf", "#7ba7e6"), ("#7b2cbf", "#b98ee0"), ("#0b7285", "#6fb3bf")],
-    "follower": [("#d9480f", "#f59a62"), ("#c2255c", "#e68aab"), ("#e67700", "#f5b35c")],
+    "target": ("#d62728", "#eb9394"),
+    "leader": ("#1f77b4", "#8fbbd9"),
+    "follower": ("#2ca02c", "#95d095"),
 }
+FAILED_COLOUR = "#9a9a9a"  # the replay's too
+GOAL_COLOUR = "#9467bd"
 KIND_MARKERS = ["o", "^", "s", "D", "v", "P", "X", "h"]
-EVENT_COLOURS = {"phase": "#555555", "fault": "#c92a2a", "detected": "#e67700"}
-HULL_COLOUR = "#1f5fbf"
+EVENT_COLOURS = {"phase": "#555555", "fault": "#c92a2a", "detected": "#e67700", "peak": "#7048e8"}
+HULL_COLOUR = "#1f77b4"
 OBSTACLE_FACE = "#adb5bd"
 OBSTACLE_EDGE = "#495057"
 
@@ -99,6 +104,9 @@ STYLE = {
 }
 
 ERROR_COLUMNS = {1: "formation_error", 2: "containment_error"}  # agent_errors tuple index
+SYMLOG_LINEAR = 1e-3  # m: error axes are linear below this, logarithmic above
+MAX_ID_LABELS = 40  # more agents than this: no id at each path's end
+MAX_GRAPH_AGENTS = 60  # more agents than this: no graph figure
 MAX_AGENT_LINES = 40  # more agents than this: their spread (median, 10-90 %, max) instead
 MAX_TRAIL_POINTS = 3000  # per agent: trails are decimated to at most this many points
 MAX_TRAIL_LINES = 300  # more agents than this: their paths as one collection per role and kind
@@ -188,11 +196,17 @@ class Run:
         if self.metrics["t"].size == 0:
             raise BadRunFolder(f"{self.dir}: metrics.csv has no rows")
 
-        # Every trajectory sample lists every agent in the same order.
-        ids = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1, usecols=(1, 2, 3),
-                         dtype=str, ndmin=2, comments=None)
-        num = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1,
-                         usecols=(0, 4, 5, 6), dtype=float, ndmin=2)
+        # Every trajectory sample lists every agent in the same order. Columns by name: yaw (a
+        # unicycle's heading, empty for other dynamics) came later than the rest.
+        with open(self.path("trajectory.csv")) as f:
+            header = f.readline().strip().split(",")
+        col = {name: k for k, name in enumerate(header)}
+        ids = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1,
+                         usecols=(col["id"], col["role"], col["kind"]), dtype=str, ndmin=2,
+                         comments=None)
+        used = [col["t"], col["x"], col["y"], col["z"]] + ([col["yaw"]] if "yaw" in col else [])
+        num = np.loadtxt(self.path("trajectory.csv"), delimiter=",", skiprows=1, usecols=used,
+                         dtype=float, ndmin=2, converters=lambda c: float(c) if c else math.nan)
         if num.shape[0] == 0:
             raise BadRunFolder(f"{self.dir}: trajectory.csv has no rows")
         n = int(np.count_nonzero(num[:, 0] == num[0, 0]))
@@ -204,6 +218,9 @@ class Run:
         self.kinds = [str(s) for s in ids[:n, 2]]
         self.t_traj = num[::n, 0].copy()
         self.pos = num[:, 1:4].reshape(samples, n, 3)
+        # [S, N] rad; NaN where the agent is not a unicycle (or the file predates the column)
+        self.yaw = (num[:, 4].reshape(samples, n) if num.shape[1] > 4 else
+                    np.full((samples, n), math.nan))
         self.index = {a: i for i, a in enumerate(self.ids)}
 
         # Per-agent facts: scene.json when there, else what trajectory.csv says.
@@ -211,6 +228,8 @@ class Run:
         self.radius = np.array([agents.get(a, {}).get("radius") or 0.0 for a in self.ids])
         self.control = [agents.get(a, {}).get("control", "") for a in self.ids]
         self.group_of = [agents.get(a, {}).get("group") for a in self.ids]
+        self.goals = {a: (np.array(agents[a]["goal"], dtype=float), agents[a]["goal_tolerance"])
+                      for a in self.ids if agents.get(a, {}).get("goal") is not None}
         self.groups = (self.scene or {}).get("groups", [])
         self.obstacles = (self.scene or {}).get("obstacles", [])
 
@@ -290,7 +309,9 @@ class Run:
         return xyz[k]
 
     def links_at(self, t):
-        """The (receiver, sender) links in use at the trajectory sample nearest t."""
+        """The (receiver, sender) links in use at the trajectory sample nearest t (links.csv
+        drops a failed agent's links at the first sample after its fault; from the fault's
+        own time on they are left out here too)."""
         at = self.t_traj[self.sample(t)]
         links = set()
         for lt, receiver, sender, up in self.link_log:
@@ -300,7 +321,8 @@ class Run:
                 links.add((receiver, sender))
             else:
                 links.discard((receiver, sender))
-        return links
+        return {(r, s) for r, s in links
+                if self.failed_at(r) > at + 1e-9 and self.failed_at(s) > at + 1e-9}
 
     def hulls_at(self, t):
         """Polygons (arrays [k, 2]) to draw at time t, as (kind, points): when the run has
@@ -373,37 +395,77 @@ def _nice_time(t, end, spacing):
     return min(end, round(t / step) * step)
 
 
-def snapshot_times(run, count=4):
-    """Default snapshot times: the start and the end, and between them the mission's phase
-    starts, or the faults (and a time once the group has re-formed), or the moment a formation
-    was scaled the most, else evenly spaced round times; at most `count` + 2 in all."""
+def peak_deformation(run):
+    """(t, value) of the largest formation error after the group first formed, or None when the
+    formation never deformed much afterwards. "Formed": the first time the group norm (2) falls
+    to twice its median over the run's second half; "much": more than twice its median after
+    that and more than 1 % of the scene's extent."""
+    t = run.metrics["t"]
+    e = run.metrics.get("formation_error")
+    if e is None or not np.isfinite(e).any():
+        return None
+    finite = np.isfinite(e)
+    late = e[e.size // 2:][finite[e.size // 2:]]
+    if late.size == 0:
+        return None
+    e = np.where(finite, e, -math.inf)
+    below = np.flatnonzero(finite & (e <= 2.0 * float(np.median(late))))
+    start = int(below[0]) if below.size else 0
+    rest = e[start:]
+    if rest.size < 3:
+        return None
+    k = start + int(np.argmax(rest))
+    typical = float(np.median(rest[rest > -math.inf]))
+    lo, hi = _extent(run)
+    if e[k] <= 2.0 * typical or e[k] <= 0.01 * max(hi[0] - lo[0], hi[1] - lo[1]) or k == start:
+        return None
+    return float(t[k]), float(e[k])
+
+
+def _snapshot_candidates(run):
+    """The moments worth a snapshot, as (t, priority, why), lower priority first kept: the
+    start and end, the mission's phases, the faults, the largest deformation of the formation,
+    the smallest scaling factor, and a moment once the group re-formed after the last fault."""
     end = float(run.t_traj[-1])
-    times = [0.0]
-    phases = [t for t, kind, _ in run.events if kind == "phase" and 0.0 < t < end]
+    out = [(0.0, 0, "start"), (end, 0, "end")]
+    out += [(t, 1, f"phase {name}") for t, kind, name in run.events
+            if kind == "phase" and 0.0 < t < end]
     faults = [t for t, kind, _ in run.events if kind == "fault" and 0.0 < t < end]
+    out += [(t, 1, "fault") for t in faults]
+    peak = peak_deformation(run)
+    if peak is not None:
+        out.append((peak[0], 0.5, "largest deformation"))  # before a fault just ahead of it
     scale = run.metrics.get("scale")
-    if phases:
-        times += phases[:count]
-    elif faults:
-        times += faults[:count - 1]
-        times.append(_nice_time(faults[-1] + 0.5 * (end - faults[-1]), end,
-                                0.5 * (end - faults[-1])))
-    elif scale is not None and (scale < 1.0 - 1e-9).any():
+    if scale is not None and (scale < 1.0 - 1e-9).any():
         spans = _scaled_spans(run)
-        t_min = float(run.metrics["t"][int(np.nanargmin(scale))])
-        times += [_nice_time(spans[0][0] * 0.5, end, spans[0][0] * 0.5), t_min,
-                  _nice_time(spans[-1][1] + 0.5 * (end - spans[-1][1]), end,
-                             0.5 * (end - spans[-1][1]))]
-    else:
-        times += [_nice_time(end * k / (count - 1), end, end / (count - 1))
-                  for k in range(1, count - 1)]
-    times.append(end)
-    out = []
-    for t in sorted(times):
-        t = float(run.t_traj[run.sample(t)])
-        if not out or t - out[-1] > 1e-3 * max(end, 1e-9):
-            out.append(t)
+        out.append((float(run.metrics["t"][int(np.nanargmin(scale))]), 1, "smallest scale"))
+        out.append((_nice_time(spans[0][0] * 0.5, end, spans[0][0] * 0.5), 2, "before scaling"))
+        out.append((_nice_time(spans[-1][1] + 0.5 * (end - spans[-1][1]), end,
+                               0.5 * (end - spans[-1][1])), 2, "after scaling"))
+    if faults:
+        out.append((_nice_time(faults[-1] + 0.5 * (end - faults[-1]), end,
+                               0.5 * (end - faults[-1])), 2, "re-formed"))
     return out
+
+
+def snapshot_times(run, count=6):
+    """Default snapshot times, following the run's events (_snapshot_candidates): at most
+    `count` + 2 in all, none within 2 % of the run's length of another (the more important is
+    kept; every time is a trajectory sample's). A run without events gets evenly spaced round
+    times between its start and end."""
+    end = float(run.t_traj[-1])
+    candidates = _snapshot_candidates(run)
+    # Too few events: round times in between fill up to four panels (start and end included).
+    candidates += [(_nice_time(end * k / 3, end, end / 3), 3, "even") for k in (1, 2)]
+    gap = 0.02 * max(end, 1e-9)
+    chosen = []
+    for t, priority, _ in sorted(candidates, key=lambda c: (c[1], c[0])):
+        t = float(run.t_traj[run.sample(t)])
+        if len(chosen) >= count + 2 or (priority == 3 and len(chosen) >= 4):
+            break
+        if all(abs(t - c) > gap for c in chosen):
+            chosen.append(t)
+    return sorted(chosen)
 
 
 # --------------------------------------------------------------------------------------------
@@ -411,8 +473,8 @@ def snapshot_times(run, count=4):
 
 
 class _Look:
-    """How each (role, kind) is drawn: a colour family per role (a shade per kind within the
-    role), a marker per kind (the most common kind a circle, then triangles, squares, ...)."""
+    """How each (role, kind) is drawn: the role's colour (the replay's), a marker per kind (the
+    most common kind a circle, then triangles, squares, ...)."""
 
     def __init__(self, run):
         counts = {}
@@ -421,12 +483,10 @@ class _Look:
         kinds = sorted(counts, key=lambda k: (-counts[k], k))
         self.marker = {k: KIND_MARKERS[n % len(KIND_MARKERS)] for n, k in enumerate(kinds)}
         self.colour, self.trail = {}, {}
-        for role in ROLE_PALETTE:
-            mine = [k for k in kinds if (role, k) in set(zip(run.roles, run.kinds))]
-            for n, k in enumerate(mine):
-                dark, light = ROLE_PALETTE[role][n % len(ROLE_PALETTE[role])]
-                self.colour[(role, k)] = dark
-                self.trail[(role, k)] = light
+        for role, kind in set(zip(run.roles, run.kinds)):
+            dark, light = ROLE_PALETTE.get(role, ("#444444", "#999999"))
+            self.colour[(role, kind)] = dark
+            self.trail[(role, kind)] = light
 
 
 def _look(run):
@@ -463,7 +523,7 @@ def _scatter_agents(ax, run, k, size=14, zorder=5, labels=True, three_d=False, a
             xyz = p[who]
             coords = (xyz[:, 0], xyz[:, 1], xyz[:, 2]) if three_d else (xyz[:, 0], xyz[:, 1])
             if label == "failed":
-                kw.update(facecolors="none", edgecolors=EVENT_COLOURS["fault"])
+                kw.update(facecolors="none", edgecolors=FAILED_COLOUR)
             ax.scatter(*coords, label=label if labels else None, **kw)
 
 
@@ -656,6 +716,7 @@ def _legend_rows(run, ncol):
     entries += 1 if run.obstacles else 0
     entries += 1 if any(kind == "fault" for _, kind, _ in run.events) else 0
     entries += 2 if (run.scene or {}).get("mission") else 0
+    entries += 1 if run.goals else 0
     return math.ceil(entries / ncol)
 
 
@@ -693,9 +754,10 @@ def _mark_events(ax, run, label=True):
     top.set_xticks([m[0] for m in merged], [m[2] for m in merged])
     size = 5.5
     # Upright labels fit when neighbours are further apart than half their widths (an
-    # estimate: 0.55 em per character); the axes are about the figure's width less 0.6 in.
+    # estimate: 0.55 em per character), on the axes' width once laid out.
     span = max(run.duration, 1e-9)
-    width_pt = (ax.figure.get_figwidth() - 0.6) * 72.0
+    ax.figure.draw_without_rendering()
+    width_pt = ax.get_window_extent().width / ax.figure.dpi * 72.0
     x = [m[0] / span * width_pt for m in merged]
     half = [0.5 * 0.55 * size * len(m[2]) for m in merged]
     fits = all(x[k + 1] - x[k] > half[k] + half[k + 1] + 2 for k in range(len(x) - 1))
@@ -735,6 +797,100 @@ def _shade_scaling(ax, run, label=False):
 def _time_axis(ax, run):
     ax.set_xlim(0.0, run.duration if run.duration > 0 else 1.0)
     ax.set_xlabel("time $t$ (s)")
+
+
+class _LabelPlacer:
+    """Places text labels next to their anchor points where they cover no data: candidate
+    spots on rings around the anchor, each scored by the data points (markers and path samples,
+    in display coordinates) and earlier labels under its box; the first spot that covers
+    nothing wins, else the least covered. Labels far from their anchor get a thin leader line.
+    Call after the figure's layout is final (draw_without_rendering)."""
+
+    def __init__(self, ax, points, fontsize=5.5):
+        self.ax = ax
+        self.fontsize = fontsize
+        fig = ax.figure
+        fig.draw_without_rendering()
+        self.scale = fig.dpi / 72.0  # display pixels per point
+        self.box = ax.get_window_extent()
+        xy = ax.transData.transform(np.asarray(points, dtype=float).reshape(-1, 2))
+        self.points = xy[np.isfinite(xy).all(axis=1)]
+        self.taken = []  # (x0, y0, x1, y1) of the labels placed, display
+
+    def _cost(self, x0, y0, x1, y1):
+        p = self.points
+        pad = 1.0 * self.scale
+        inside = ((p[:, 0] > x0 - pad) & (p[:, 0] < x1 + pad) &
+                  (p[:, 1] > y0 - pad) & (p[:, 1] < y1 + pad))
+        cost = float(np.count_nonzero(inside))
+        for a0, b0, a1, b1 in self.taken:
+            if x0 < a1 + pad and a0 < x1 + pad and y0 < b1 + pad and b0 < y1 + pad:
+                cost += 1000.0
+        b = self.box
+        if x0 < b.x0 or x1 > b.x1 or y0 < b.y0 or y1 > b.y1:
+            cost += 1e6
+        return cost
+
+    def place(self, xy, text, color="#222222", gid=None):
+        ax = self.ax
+        ax_xy = ax.transData.transform(np.asarray(xy, dtype=float).reshape(1, 2))[0]
+        lines = text.split("\n")
+        w = (0.56 * self.fontsize * max(len(t) for t in lines) + 2) * self.scale
+        h = (1.2 * self.fontsize * len(lines)) * self.scale
+        best = None
+        for radius in (4, 8, 13, 20, 30, 42):
+            r = radius * self.scale
+            for k in range(12):
+                a = 2 * math.pi * k / 12 + math.pi / 2
+                cx, cy = ax_xy[0] + r * math.cos(a), ax_xy[1] + r * math.sin(a)
+                # The box's side facing the anchor touches the ring.
+                x0 = cx - w / 2 * (1 - math.cos(a))
+                y0 = cy - h / 2 * (1 - math.sin(a))
+                cost = self._cost(x0, y0, x0 + w, y0 + h) + radius * 0.01
+                if best is None or cost < best[0]:
+                    best = (cost, x0, y0, radius)
+            if best[0] < 1.0:
+                break
+        cost, x0, y0, radius = best
+        self.taken.append((x0, y0, x0 + w, y0 + h))
+        centre = ((x0 + w / 2 - ax_xy[0]) / self.scale, (y0 + h / 2 - ax_xy[1]) / self.scale)
+        arrow = dict(arrowstyle="-", lw=0.3, color="#666666", shrinkA=0, shrinkB=1.5) \
+            if radius > 8 else None
+        ann = ax.annotate(text, xy, xytext=centre, textcoords="offset points", ha="center",
+                          va="center", fontsize=self.fontsize, color=color, zorder=7,
+                          arrowprops=arrow, annotation_clip=False)
+        ann.set_in_layout(False)
+        if gid:
+            ann.set_gid(gid)
+        return ann
+
+
+def _data_points(run, ks):
+    """x-y points a label must not cover: every agent at the samples `ks` and its path."""
+    step = max(1, run.pos.shape[0] // 400)
+    path = run.pos[::step, :, :2].reshape(-1, 2)
+    agents = run.pos[ks][:, :, :2].reshape(-1, 2)
+    return np.vstack([path, agents])
+
+
+def _label_ends(ax, run, placer):
+    """Each agent's id at the end of its path (targets too, hollow-marker colour)."""
+    k = run.pos.shape[0] - 1
+    for i, a in enumerate(run.ids):
+        placer.place(run.pos[k, i, :2], a, color=_look(run).colour.get(
+            (run.roles[i], run.kinds[i]), "#222222"), gid=f"id:{a}")
+
+
+def _draw_goals(ax, run, label=True):
+    """Goal points (x) with their tolerance circle."""
+    first = label
+    for a, (g, tol) in run.goals.items():
+        ax.plot([g[0]], [g[1]], marker="x", ms=4, mew=0.8, color=GOAL_COLOUR, ls="none",
+                zorder=4, label="goal" if first else None, gid=f"goal:{a}")
+        if tol:
+            ax.add_patch(Circle((g[0], g[1]), tol, fill=False, lw=0.5, ls="--",
+                                edgecolor=GOAL_COLOUR, zorder=4))
+        first = False
 
 
 # --------------------------------------------------------------------------------------------
@@ -785,38 +941,48 @@ def figure_trajectories(run, times, links=False):
             _draw_links(ax, run, run.t_traj[k])
         alpha = 0.3 + 0.7 * n / max(1, len(ks) - 1) if fade else 1.0
         _scatter_agents(ax, run, k, alpha=alpha)
-    # Each polygon gets its snapshot's time above it; labels that would overlap are merged
-    # into the first ("0, 4.65, 600 s" where a swarm started and ended).
-    points_per_m = (width - 0.6) * 72.0 / max(hi[0] - lo[0], (hi[1] - lo[1]) * (width - 0.6) /
-                                              max(height - 1.0, 0.5), 1e-9)
-    labels = []  # [x, y, [time texts]]
     for polygons, k0, k1 in spans:
         _draw_hulls(ax, polygons, run.t_traj[k0])
-        text = (f"{run.t_traj[k0]:g}" if k0 == k1 else
-                f"{run.t_traj[k0]:g}–{run.t_traj[k1]:g}")
-        for _, pts in polygons:
-            x, y = float(pts[:, 0].mean()), float(pts[:, 1].max())
-            for other in labels:
-                half = 0.5 * 0.55 * 6.0 * (len(", ".join(other[2])) + len(text) + 4)
-                if (abs(x - other[0]) * points_per_m < half and
-                        abs(y - other[1]) * points_per_m < 8.0):
-                    if text not in other[2]:
-                        other[2].append(text)
-                    break
-            else:
-                labels.append([x, y, [text]])
-    for x, y, texts in labels:
-        ax.annotate(", ".join(texts) + " s", (x, y), xytext=(0, 4), textcoords="offset points",
-                    ha="center", va="bottom", fontsize=6, color="#333333", zorder=6)
+    _draw_goals(ax, run)
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("$x$ (m)")
     ax.set_ylabel("$y$ (m)")
-    ax.set_title(f"{run.name}: paths; agents at {_snapshot_label(run, times)}" +
-                 (" (light to dark)" if fade else ""), loc="left", fontsize=6.5)
+    title = (f"{run.name}: paths; agents at {_snapshot_label(run, times)}" +
+             (" (light to dark)" if fade else ""))
+    if len(title) > 62:  # a column is about 62 characters of 6.5 pt wide
+        title = title.replace("; agents at", ";\nagents at", 1)
+    ax.set_title(title, loc="left", fontsize=6.5)
     _legend_below(fig, [ax], ncol=ncol)
+    # Once laid out: each polygon's snapshot time (merged where one polygon stayed put) and
+    # each agent's id at the end of its path, where they cover no marker or path.
+    placer = _LabelPlacer(ax, _data_points(run, ks))
+    for polygons, k0, k1 in spans:
+        text = (f"{run.t_traj[k0]:g} s" if k0 == k1 else
+                f"{run.t_traj[k0]:g}–{run.t_traj[k1]:g} s")
+        for _, pts in polygons:
+            top = pts[int(np.argmax(pts[:, 1]))]
+            placer.place(top, text, color="#333333", gid=f"time:{run.t_traj[k0]:g}")
+    if len(run.ids) <= MAX_ID_LABELS:
+        _label_ends(ax, run, placer)
     return fig
+
+
+def _snapshot_reason(run, t):
+    """What happens at snapshot time t, for its panel's title: a fault, the largest
+    deformation (with its value), the smallest scaling factor; "" otherwise."""
+    dt = 0.02 * max(run.duration, 1e-9)
+    parts = [label for et, kind, label in run.events if kind == "fault" and abs(et - t) <= dt]
+    peak = peak_deformation(run)
+    if peak is not None and abs(peak[0] - t) <= dt:
+        parts.append(f"largest deformation, {peak[1]:.3g} m")
+    scale = run.metrics.get("scale")
+    if scale is not None and (scale < 1.0 - 1e-9).any():
+        k = int(np.nanargmin(scale))
+        if abs(run.metrics["t"][k] - t) <= dt:
+            parts.append(f"smallest scale {scale[k]:.2g}")
+    return ", ".join(parts)
 
 
 def _phase_at(run, t):
@@ -848,6 +1014,7 @@ def figure_snapshots(run, times, links=True):
         k = run.sample(t)
         _draw_mission(ax, run)
         _draw_obstacles(ax, run, run.t_traj[k])
+        _draw_goals(ax, run)
         _trails(ax, run, upto=k, alpha=0.8)
         _draw_hulls(ax, run.hulls_at(run.t_traj[k]), run.t_traj[k])
         if links:
@@ -855,8 +1022,11 @@ def figure_snapshots(run, times, links=True):
         _scatter_agents(ax, run, k, size=12)
         phase = _phase_at(run, run.t_traj[k])
         title = f"({chr(ord('a') + m)}) $t$ = {run.t_traj[k]:g} s"
+        why = _snapshot_reason(run, run.t_traj[k])
         if phase:
             title += f" — {phase}"
+        if why:
+            title += f" — {why}"
         ax.set_title(title, loc="left")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
@@ -962,13 +1132,15 @@ def _agent_lines(ax, run, column, agents, what):
     if not series:
         return 0
     if len(series) <= MAX_AGENT_LINES:
+        # A colour per agent, named in the legend (the legend's line is the plotted line's
+        # colour); past 20 agents the colours repeat and the legend names the group.
         cmap = matplotlib.colormaps["tab10" if len(series) <= 10 else "tab20"]
         for n, (a, y) in enumerate(series):
             ax.plot(t, y, lw=0.6, alpha=0.9, color=cmap(n % cmap.N), zorder=3,
-                    label=a if len(series) <= 8 else None,
+                    label=a if len(series) <= 20 else None,
                     gid=f"agent:{a}:{ERROR_COLUMNS[column]}")
-        if len(series) > 8:  # one legend entry for them all
-            ax.plot([], [], lw=0.6, color="#868e96", label=f"each {what} ({len(series)})")
+        if len(series) > 20:  # one legend entry for them all, in their spread of colours
+            ax.plot([], [], lw=0.6, color=cmap(0), label=f"each {what} ({len(series)})")
     else:
         grid = np.vstack([y for _, y in series])
         with warnings.catch_warnings():
@@ -990,6 +1162,25 @@ def _wide_range(y):
         return False
     late = y[y.size // 2:]
     return float(y.max()) > 30.0 * max(float(np.median(late)), 1e-12)
+
+
+def _top_of_lines(ax):
+    """The largest finite y of the lines in `ax` (1 when there is none)."""
+    high = -math.inf
+    for line in ax.get_lines():
+        y = np.asarray(line.get_ydata(), dtype=float)
+        y = y[np.isfinite(y)]
+        if y.size:
+            high = max(high, float(y.max()))
+    return high if math.isfinite(high) and high > 0 else 1.0
+
+
+def _legend_right(ax, ncol=1):
+    """The panel's legend beside it, outside the axes, so it never covers a curve (the
+    constrained layout makes room)."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, ncol=ncol,
+              handlelength=1.3, columnspacing=0.7, labelspacing=0.25, handletextpad=0.4,
+              fontsize=5.5)
 
 
 def figure_errors(run):
@@ -1023,19 +1214,19 @@ def figure_errors(run):
         count = _agent_lines(ax, run, column, agents, what)
         log = column == 1 and _wide_range(run.metrics[key])
         if log:
-            ax.set_yscale("log")
-            ylabel += ", log"
-            y = run.metrics[key]
-            floor = float(np.nanmin(y[y > 0])) if (y > 0).any() else 1e-3
-            ax.set_ylim(bottom=max(1e-4, 10.0 ** math.floor(math.log10(floor)) / 3.0))
+            # Logarithmic above 1 mm, linear from 0 to 1 mm: every sample shows, zeros and the
+            # round-off of agents that hold their slot exactly included (a plain log axis had to
+            # cut those off, or spend most of its height on 1e-16).
+            ax.set_yscale("symlog", linthresh=SYMLOG_LINEAR, linscale=0.25)
+            ylabel += ", log above 1 mm"
+            ax.set_ylim(bottom=0.0, top=_top_of_lines(ax) * 2.0)
+            ax.yaxis.set_minor_locator(matplotlib.ticker.NullLocator())
         else:
             ax.set_ylim(bottom=0.0)
         ax.set_ylabel(ylabel)
         ax.set_title(title, loc="left")
+        _legend_right(ax, ncol=2 if count > 10 else 1)
         _mark_events(ax, run, label=ax is axes[0])
-        ax.legend(loc="best", ncol=2 if 4 < count <= 8 else 1, handlelength=1.4,
-                  columnspacing=0.8, labelspacing=0.25, framealpha=0.8, frameon=True,
-                  edgecolor="none")
     _time_axis(axes[-1], run)
     return fig
 
@@ -1062,15 +1253,15 @@ def figure_safety(run):
     axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
     for ax, (key, title, y) in zip(axes, panels):
         _shade_scaling(ax, run, label=True)
-        (line,) = ax.plot(t, y, color="#1f5fbf", lw=0.9, label="minimum margin")
+        (line,) = ax.plot(t, y, color="#1f77b4", lw=0.9, label="minimum\nmargin")
         line.set_gid(f"metrics:{key}")
-        zero = "constraint ($= 0$)"
+        zero = "constraint\n($= 0$)"
         if d_safe is not None:
-            zero = f"constraint ($= 0$), $d_{{safe}}$ = {d_safe:g} m"
+            zero = f"constraint ($= 0$),\n$d_{{safe}}$ = {d_safe:g} m"
         ax.axhline(0.0, color="#c92a2a", lw=0.8, label=zero, gid="zero")
         k = int(np.nanargmin(y))
         ax.plot([t[k]], [y[k]], marker="v", ms=3.5, color="#c92a2a", ls="none",
-                label=f"lowest {y[k]:.3g} m at {t[k]:.4g} s")
+                label=f"lowest {y[k]:.3g} m\nat {t[k]:.4g} s")
         # Keep the neighbourhood of zero readable when the margins start far away.
         top = float(np.nanmax(y))
         low = min(float(np.nanmin(y)), 0.0)
@@ -1083,10 +1274,100 @@ def figure_safety(run):
                     ha="left", va="top", fontsize=5.5, color="#555555")
         ax.set_ylabel("margin (m)")
         ax.set_title(title, loc="left")
+        _legend_right(ax)
         _mark_events(ax, run, label=ax is axes[0])
-        ax.legend(loc="best", handlelength=1.4, labelspacing=0.25, framealpha=0.8,
-                  frameon=True, edgecolor="none")
     _time_axis(axes[-1], run)
+    return fig
+
+
+def _graph_layout(run):
+    """Node positions for the graph figure: each formation side by side, its reference in the
+    middle and its members where their offsets h_i put them (scaled to a unit circle, so the
+    square, hexagon or heart reads); agents in no formation in a row below. Returns (xy [N, 2],
+    (xmin, xmax, ymin, ymax))."""
+    xy = np.full((len(run.ids), 2), math.nan)
+    x0 = 0.0
+    for group in run.groups:
+        members = [m for m in group["members"] if m in run.index]
+        offsets = np.array(group.get("offsets", [[0, 0, 0]] * len(members)), dtype=float)
+        ring = offsets[1:, :2]
+        reach = float(np.max(np.hypot(ring[:, 0], ring[:, 1]))) if len(ring) else 0.0
+        above = 0
+        for k, m in enumerate(members):
+            i = run.index[m]
+            if k == 0:
+                xy[i] = (x0 + 1.0, 0.0)
+            elif reach > 1e-9 and np.hypot(*ring[k - 1]) < 1e-6 * reach:
+                above += 1  # at the reference's x-y (a UAV above its projection): over the ring
+                xy[i] = (x0 + 1.0, 1.0 + 0.45 * above)
+            elif reach > 1e-9:
+                xy[i] = (x0 + 1.0 + ring[k - 1, 0] / reach, ring[k - 1, 1] / reach)
+            else:
+                a = 2 * math.pi * (k - 1) / max(1, len(members) - 1)
+                xy[i] = (x0 + 1.0 + math.cos(a), math.sin(a))
+        x0 += 2.8
+    rest = [i for i in range(len(run.ids)) if not np.isfinite(xy[i, 0])]
+    if rest:
+        span = max(x0 - 0.8, 1.0 * (len(rest) - 1), 0.0)
+        for c, i in enumerate(sorted(rest, key=lambda i: _role_order(run.roles[i]))):
+            xy[i] = (span * (c + 0.5) / len(rest) if x0 > 0 else c, -1.8 if x0 > 0 else 0.0)
+    return xy, (float(xy[:, 0].min()), float(xy[:, 0].max()), float(xy[:, 1].min()),
+                float(xy[:, 1].max()))
+
+
+def figure_graph(run):
+    """The communication graph (report Fig 8): an arrow from sender j to receiver i for each
+    link i hears j at t = 0 (solid), and lighter, dotted, each link that came up only later
+    (range links, comm_range); failed agents hollow. Left out without links.csv or with more than
+    MAX_GRAPH_AGENTS agents."""
+    if not run.link_log or len(run.ids) > MAX_GRAPH_AGENTS:
+        return None
+    first = run.links_at(0.0)
+    later = {(r, s) for _, r, s, up in run.link_log if up} - first
+    xy, (xmin, xmax, ymin, ymax) = _graph_layout(run)
+    width = COLUMN_WIDTH if xmax - xmin < 6 else PAGE_WIDTH
+    plot_w = width - 0.2
+    height = 0.75 + plot_w * (ymax - ymin + 0.7) / max(xmax - xmin + 0.7, 1e-9)
+    fig = Figure(figsize=_figsize(width, min(height, 4.0)), layout="constrained")
+    ax = fig.add_subplot()
+    ax.set_axis_off()
+    look = _look(run)
+    for links, style in ((first, dict(lw=0.6, alpha=0.9, ls="-")),
+                         (later, dict(lw=0.5, alpha=0.45, ls=":"))):
+        for receiver, sender in sorted(links):
+            i, j = run.index.get(receiver), run.index.get(sender)
+            if i is None or j is None:
+                continue
+            arrow = FancyArrowPatch(
+                xy[j], xy[i], arrowstyle="-|>", mutation_scale=5, shrinkA=6.5, shrinkB=6.5,
+                connectionstyle="arc3,rad=0.12", color="#2b8a3e", zorder=2, **style)
+            arrow.set_gid(f"edge:{receiver}:{sender}" + (":later" if links is later else ""))
+            ax.add_patch(arrow)
+    for i, a in enumerate(run.ids):
+        colour = look.colour.get((run.roles[i], run.kinds[i]), "#444444")
+        failed = math.isfinite(run.failed_at(a))
+        ax.plot([xy[i, 0]], [xy[i, 1]], marker=look.marker[run.kinds[i]], ms=10,
+                mfc="white" if failed or run.roles[i] == "target" else colour,
+                mec=FAILED_COLOUR if failed else colour, mew=0.9, ls="none", zorder=3,
+                gid=f"node:{a}")
+        light = failed or run.roles[i] == "target"
+        ax.text(xy[i, 0], xy[i, 1], a, ha="center", va="center", fontsize=4.5, zorder=4,
+                color="#222222" if light else "white")
+    ax.set_xlim(xmin - 0.35, xmax + 0.35)
+    ax.set_ylim(ymin - 0.35, ymax + 0.35)
+    ax.set_aspect("equal")
+    handles = [Line2D([], [], color="#2b8a3e", lw=0.6, label="$i$ hears $j$ at $t$ = 0 (arrow $j \\to i$)")]
+    if later:
+        handles.append(Line2D([], [], color="#2b8a3e", lw=0.5, ls=":", alpha=0.6,
+                              label="comes up later (in range)"))
+    for role, kind in sorted(set(zip(run.roles, run.kinds)), key=lambda rk: _role_order(rk[0])):
+        colour = look.colour.get((role, kind), "#444444")
+        handles.append(Line2D([], [], marker=look.marker[kind], ls="none", ms=4, mec=colour,
+                              mfc="white" if role == "target" else colour,
+                              label=_agent_label(role, kind)))
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2,
+              fontsize=5.5, handlelength=1.5, columnspacing=1.0)
+    ax.set_title(f"{run.name}: communication graph (report Fig 8)", loc="left", fontsize=6.5)
     return fig
 
 
@@ -1107,8 +1388,8 @@ def figure_scaling(run):
     ax.set_ylim(0.0, 1.08)
     ax.set_ylabel("scaling factor $s$ (–)")
     ax.set_title("(10)-(11) formation scaling across the heading", loc="left")
+    _legend_right(ax)
     _mark_events(ax, run)
-    ax.legend(loc="best", handlelength=1.4)
     _time_axis(ax, run)
     return fig
 
@@ -1136,6 +1417,9 @@ def build_figures(run, times=None, links=None):
         figures["snapshots"] = figure_snapshots(run, times, links=links is not False)
         if run.is_3d():
             figures["trajectories_3d"] = figure_3d(run, times)
+        graph = figure_graph(run)
+        if graph is not None:
+            figures["graph"] = graph
         figures["errors"] = figure_errors(run)
         safety = figure_safety(run)
         if safety is not None:

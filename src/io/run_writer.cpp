@@ -48,7 +48,7 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command)
   staging_ = output_->dir();
   trajectory_ = open_file(staging_ / "trajectory.csv");
   metrics_ = open_file(staging_ / "metrics.csv");
-  trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz\n";
+  trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz,yaw\n";
   for (const char* column : kMetricsColumns) {
     if (column != kMetricsColumns.front()) metrics_ << ',';
     metrics_ << column;
@@ -90,6 +90,12 @@ void RunWriter::record(const Simulation& sim) {
         line_ += ',';
         append_number(line_, v);
       }
+      // yaw: the heading of a unicycle (its state, rad); empty for the other dynamics, whose
+      // heading is not a state (the velocity's direction is atan2(vy, vx)).
+      line_ += ',';
+      const DynamicsSpec* dynamics = model_.agents[ui].dynamics;  // null: single integrator
+      if (dynamics != nullptr && dynamics->type == DynamicsType::kUnicycle)
+        append_number(line_, s.heading[ui]);
       line_ += '\n';
       trajectory_ << line_;
     }

@@ -25,18 +25,21 @@ export const KIND_SHAPES = ['sphere', 'cube', 'cone', 'cylinder', 'tetrahedron',
 export const SPRITES_ABOVE = 2000;
 export const SPRITE_SHAPES = ['disc', 'square', 'triangle', 'ring', 'inverted triangle', 'hexagon'];
 const SPRITE_TARGET = 6; // diamond
+const MIN_BODY_PIXELS = 6; // meshes: the smallest a body is drawn, in screen pixels across
 
 const SPRITE_VERTEX = `
 attribute vec3 bodyColor;
 attribute float bodySize;
 attribute float bodyShape;
 uniform float pixelsPerMetre;
+uniform float orthographic;
 varying vec3 vColor;
 varying float vShape;
 void main() {
   vec4 mv = modelViewMatrix * vec4(position, 1.0);
   gl_Position = projectionMatrix * mv;
-  gl_PointSize = max(4.0, bodySize * pixelsPerMetre / -mv.z);
+  // Perspective: the size shrinks with depth; orthographic: pixelsPerMetre is the screen scale.
+  gl_PointSize = max(4.0, bodySize * pixelsPerMetre / (orthographic > 0.5 ? 1.0 : -mv.z));
   vColor = bodyColor;
   vShape = bodyShape;
 }`;
@@ -149,10 +152,22 @@ export class ReplayScene {
     this.buildHulls();
     this.buildGoals();
 
-    this.camera = new THREE.PerspectiveCamera(45, 1, this.size / 2000, this.size * 40);
-    this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.screenSpacePanning = true;
-    this.controls.addEventListener('change', () => { this.dirty = true; });
+    // Perspective for the 3D views, orthographic for the top view (a map: equal scale
+    // everywhere); each has its own orbit controls, only the one in use enabled.
+    this.perspective = new THREE.PerspectiveCamera(45, 1, this.size / 2000, this.size * 40);
+    this.orthographic = new THREE.OrthographicCamera(-1, 1, 1, -1, -this.size * 40, this.size * 40);
+    this.perspectiveControls = new OrbitControls(this.perspective, canvas);
+    this.orthographicControls = new OrbitControls(this.orthographic, canvas);
+    for (const c of [this.perspectiveControls, this.orthographicControls]) {
+      c.screenSpacePanning = true;
+      c.addEventListener('change', () => { this.dirty = true; });
+      c.addEventListener('start', () => { this.userMoved = true; });
+    }
+    this.camera = this.perspective;
+    this.controls = this.perspectiveControls;
+    this.orthographicControls.enabled = false;
+    this.aspect = 1;
+    this.userMoved = false;
     this.view('fit');
     this.raycaster = new THREE.Raycaster();
     this.setTime(this.time);
@@ -174,6 +189,19 @@ export class ReplayScene {
       for (let c = 0; c < 2; c++) {
         min[c] = Math.min(min[c], o.center[c] - r);
         max[c] = Math.max(max[c], o.center[c] + r);
+      }
+    }
+    const m = this.d.mission;
+    if (m) {
+      for (let c = 0; c < 2; c++) {
+        min[c] = Math.min(min[c], m.area.min[c], m.safe_zone[c] - m.safe_radius);
+        max[c] = Math.max(max[c], m.area.max[c], m.safe_zone[c] + m.safe_radius);
+      }
+    }
+    for (const g of this.d.goals) {
+      for (let c = 0; c < 3; c++) {
+        min[c] = Math.min(min[c], g.position[c] - (c < 2 ? g.tolerance : 0));
+        max[c] = Math.max(max[c], g.position[c] + (c < 2 ? g.tolerance : 0));
       }
     }
     this.min = new THREE.Vector3(...min);
@@ -272,10 +300,14 @@ export class ReplayScene {
     this.faultAt = new Float64Array(this.n).fill(Infinity);
     for (const f of this.d.faults) this.faultAt[f.agent] = Math.min(this.faultAt[f.agent], f.at);
     this.hasFaults = this.d.faults.length > 0;
+    this.heading = new Float32Array(this.n); // rad about z: a unicycle's yaw, else its motion's
+    this.yaw = this.d.frames.yaw || null;
+    this.unicycle = a.unicycle || [];
     this.sprites = this.n > SPRITES_ABOVE;
     if (this.sprites) this.buildSprites();
     else this.buildMeshes();
     this.colorAgents();
+    this.buildNoses();
     this.scaleAgents();
   }
 
@@ -301,7 +333,7 @@ export class ReplayScene {
     geometry.setAttribute('bodySize', this.spriteSize);
     geometry.setAttribute('bodyShape', new THREE.BufferAttribute(shape, 1));
     this.spriteMaterial = new THREE.ShaderMaterial({
-      uniforms: { pixelsPerMetre: { value: 1 } }, vertexShader: SPRITE_VERTEX, fragmentShader: SPRITE_FRAGMENT,
+      uniforms: { pixelsPerMetre: { value: 1 }, orthographic: { value: 0 } }, vertexShader: SPRITE_VERTEX, fragmentShader: SPRITE_FRAGMENT,
     });
     const points = new THREE.Points(geometry, this.spriteMaterial);
     points.frustumCulled = false;
@@ -353,26 +385,43 @@ export class ReplayScene {
     for (const mesh of this.agentMeshes) mesh.instanceColor.needsUpdate = true;
   }
 
+  // Body size in metres: the radius (targets a fixed size) times the chosen enlargement, and
+  // never under minPixels on screen, so small agents stay visible at any zoom.
+  bodyRadius(i) {
+    const r = this.d.agents.radius[i];
+    return Math.max((r > 0 ? r : this.targetSize) * this.sizeScale, this.minBody || 0);
+  }
+
   scaleAgents() {
-    const r = this.d.agents.radius;
     if (this.sprites) {
+      const r = this.d.agents.radius;
       const size = this.spriteSize.array;
       for (let i = 0; i < this.n; i++) size[i] = 2 * (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
       this.spriteSize.needsUpdate = true;
       this.placeAgents();
       return;
     }
-    for (let i = 0; i < this.n; i++) {
-      const s = (r[i] > 0 ? r[i] : this.targetSize) * this.sizeScale;
-      const e = this.meshOf[i].instanceMatrix.array;
-      const o = this.slotOf[i] * 16;
-      e.fill(0, o, o + 16);
-      e[o] = s;
-      e[o + 5] = s;
-      e[o + 10] = s;
-      e[o + 15] = 1;
-    }
     this.placeAgents();
+  }
+
+  // Each agent's heading now: a unicycle's yaw (frames.yaw, interpolated), for the others the
+  // direction they move in between the frames around t (kept while they stand still).
+  updateHeadings(f, alpha) {
+    const n = this.n;
+    const p = this.position;
+    for (let i = 0; i < n; i++) {
+      if (this.yaw && this.unicycle[i]) {
+        const a = this.yaw[f * n + i];
+        const b = f + 1 < this.frames ? this.yaw[(f + 1) * n + i] : a;
+        this.heading[i] = a + alpha * (b - a);
+        continue;
+      }
+      const g = f + 1 < this.frames ? f : f - 1;
+      if (g < 0) continue;
+      const dx = p[((g + 1) * n + i) * 3] - p[(g * n + i) * 3];
+      const dy = p[((g + 1) * n + i) * 3 + 1] - p[(g * n + i) * 3 + 1];
+      if (Math.hypot(dx, dy) > 1e-6) this.heading[i] = Math.atan2(dy, dx);
+    }
   }
 
   placeAgents() {
@@ -383,12 +432,43 @@ export class ReplayScene {
     const p = this.current;
     for (let i = 0; i < this.n; i++) {
       const e = this.meshOf[i].instanceMatrix.array;
-      const o = this.slotOf[i] * 16 + 12;
-      e[o] = p[i * 3];
-      e[o + 1] = p[i * 3 + 1];
-      e[o + 2] = p[i * 3 + 2];
+      const o = this.slotOf[i] * 16;
+      const s = this.bodyRadius(i);
+      const c = Math.cos(this.heading[i]) * s;
+      const sn = Math.sin(this.heading[i]) * s;
+      // Column-major: rotation about z by the heading, uniform scale, then the position.
+      e[o] = c; e[o + 1] = sn; e[o + 2] = 0; e[o + 3] = 0;
+      e[o + 4] = -sn; e[o + 5] = c; e[o + 6] = 0; e[o + 7] = 0;
+      e[o + 8] = 0; e[o + 9] = 0; e[o + 10] = s; e[o + 11] = 0;
+      e[o + 12] = p[i * 3]; e[o + 13] = p[i * 3 + 1]; e[o + 14] = p[i * 3 + 2]; e[o + 15] = 1;
     }
     for (const mesh of this.agentMeshes) mesh.instanceMatrix.needsUpdate = true;
+    if (this.noses) this.updateNoses();
+  }
+
+  // A short line from each body along its heading, so the way an agent faces reads even for
+  // round bodies.
+  buildNoses() {
+    if (this.sprites) return;
+    this.noses = dynamicLines(this.n * 2, new THREE.LineBasicMaterial({ color: '#333333' }), false);
+    this.scene.add(this.noses);
+  }
+
+  updateNoses() {
+    const pos = this.noses.geometry.attributes.position.array;
+    const p = this.current;
+    let v = 0;
+    for (let i = 0; i < this.n; i++) {
+      if (this.roleOf(i) === 'target') continue;
+      const s = 1.9 * this.bodyRadius(i);
+      pos[v] = p[i * 3]; pos[v + 1] = p[i * 3 + 1]; pos[v + 2] = p[i * 3 + 2];
+      pos[v + 3] = p[i * 3] + s * Math.cos(this.heading[i]);
+      pos[v + 4] = p[i * 3 + 1] + s * Math.sin(this.heading[i]);
+      pos[v + 5] = p[i * 3 + 2];
+      v += 6;
+    }
+    this.noses.geometry.attributes.position.needsUpdate = true;
+    this.noses.geometry.setDrawRange(0, v / 3);
   }
 
   buildTrails() {
@@ -471,7 +551,7 @@ export class ReplayScene {
   }
 
   directedUp(sender, receiver) {
-    if (this.failed[sender]) return false;
+    if (this.failed[sender] || this.failed[receiver]) return false; // a failed agent neither talks nor listens
     for (const o of this.outages) {
       if (o.from === sender && o.to === receiver && this.time >= o.start && this.time < o.end) return false;
     }
@@ -647,13 +727,15 @@ export class ReplayScene {
     const p = this.position;
     const cur = this.current;
     const a = f * n3;
+    let alpha = 0;
     if (f + 1 < this.frames && t > T[f]) {
-      const alpha = (t - T[f]) / (T[f + 1] - T[f]);
+      alpha = (t - T[f]) / (T[f + 1] - T[f]);
       const b = a + n3;
       for (let k = 0; k < n3; k++) cur[k] = p[a + k] + alpha * (p[b + k] - p[a + k]);
     } else {
       cur.set(p.subarray(a, a + n3));
     }
+    if (!this.sprites) this.updateHeadings(f, alpha);
     if (this.obstacleCenter) {
       const o3 = this.d.obstacles.length * 3;
       const c = this.obstacleCenter;
@@ -693,15 +775,78 @@ export class ReplayScene {
     this.dirty = true;
   }
 
+  // The eight corners of everything drawn (agents over the whole run, obstacles, zones).
+  corners() {
+    const out = [];
+    for (const x of [this.min.x, this.max.x]) {
+      for (const y of [this.min.y, this.max.y]) {
+        for (const z of [this.min.z, this.max.z]) out.push(new THREE.Vector3(x, y, z));
+      }
+    }
+    return out;
+  }
+
+  // Fit: the camera looks at the scene's centre from `dir`, as close as it can while every
+  // corner of the scene's box stays inside the view (10 % margin), for the canvas' aspect.
   view(which) {
+    this.viewName = which;
     const c = this.center;
-    const s = this.size;
-    const dir = which === 'top' ? new THREE.Vector3(0, -0.001, 1)
-      : which === 'side' ? new THREE.Vector3(0, -1, 0.08) : new THREE.Vector3(-0.25, -0.85, 0.75);
-    this.camera.position.copy(c).addScaledVector(dir.normalize(), s * 1.05);
+    if (which === 'top') {
+      this.useCamera(this.orthographic, this.orthographicControls);
+      const cam = this.orthographic;
+      const w = (this.max.x - this.min.x) * 1.1 + 1e-3;
+      const h = (this.max.y - this.min.y) * 1.1 + 1e-3;
+      const halfH = Math.max(h, w / this.aspect) / 2;
+      cam.left = -halfH * this.aspect; cam.right = halfH * this.aspect;
+      cam.top = halfH; cam.bottom = -halfH;
+      cam.zoom = 1;
+      cam.position.set(c.x, c.y, this.max.z + this.size);
+      cam.up.set(0, 1, 0);
+      cam.updateProjectionMatrix();
+      this.controls.target.set(c.x, c.y, c.z);
+      this.controls.update();
+      this.dirty = true;
+      return;
+    }
+    this.useCamera(this.perspective, this.perspectiveControls);
+    const cam = this.perspective;
+    cam.up.set(0, 0, 1);
+    const dir = which === 'side' ? new THREE.Vector3(0, -1, 0.08) : new THREE.Vector3(-0.25, -0.85, 0.75);
+    dir.normalize();
+    // Distance so that each corner's offset from the centre, seen along dir, fits the half
+    // angles of the view (vertical and horizontal).
+    const forward = dir.clone().negate();
+    const right = new THREE.Vector3().crossVectors(forward, cam.up).normalize();
+    const up = new THREE.Vector3().crossVectors(right, forward);
+    const tanV = Math.tan(THREE.MathUtils.degToRad(cam.fov) / 2) / 1.1;
+    const tanH = tanV * this.aspect;
+    let distance = 1e-3;
+    for (const p of this.corners()) {
+      const d = p.clone().sub(c);
+      const along = d.dot(forward); // towards the far side: more distance to spare
+      distance = Math.max(distance, Math.abs(d.dot(right)) / tanH - along, Math.abs(d.dot(up)) / tanV - along);
+    }
+    cam.position.copy(c).addScaledVector(dir, distance);
+    cam.near = Math.max(distance / 1000, this.size / 5000);
+    cam.far = distance + this.size * 40;
+    cam.updateProjectionMatrix();
     this.controls.target.copy(c);
     this.controls.update();
     this.dirty = true;
+  }
+
+  useCamera(camera, controls) {
+    this.camera = camera;
+    this.controls.enabled = false;
+    this.controls = controls;
+    controls.enabled = true;
+  }
+
+  // Normalised device coordinates of a point (x, y, z) in the current view: inside the
+  // picture when x and y lie in [-1, 1] (for the tests).
+  ndc(x, y, z) {
+    const v = new THREE.Vector3(x, y, z).project(this.camera);
+    return [v.x, v.y, v.z];
   }
 
   resize() {
@@ -709,17 +854,48 @@ export class ReplayScene {
     const w = Math.max(1, canvas.clientWidth);
     const h = Math.max(1, canvas.clientHeight);
     this.renderer.setSize(w, h, false);
-    this.camera.aspect = w / h;
-    this.camera.updateProjectionMatrix();
+    this.aspect = w / h;
+    this.perspective.aspect = this.aspect;
+    this.perspective.updateProjectionMatrix();
+    const o = this.orthographic;
+    const halfH = (o.top - o.bottom) / 2;
+    o.left = -halfH * this.aspect; o.right = halfH * this.aspect;
+    o.updateProjectionMatrix();
+    if (!this.userMoved) this.view(this.viewName); // until the user moves it: the whole scene
     this.dirty = true;
   }
 
+  // Metres per screen pixel at the orbit target (for the minimum body size and the sprites).
+  metresPerPixel() {
+    const h = Math.max(1, this.renderer.domElement.clientHeight);
+    if (this.camera.isOrthographicCamera) {
+      const o = this.camera;
+      return (o.top - o.bottom) / o.zoom / h;
+    }
+    const d = this.camera.position.distanceTo(this.controls.target);
+    return (2 * d * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2)) / h;
+  }
+
   render() {
+    const h = this.renderer.getDrawingBufferSize(new THREE.Vector2()).y;
     if (this.sprites) {
-      const h = this.renderer.getDrawingBufferSize(new THREE.Vector2()).y;
-      this.spriteMaterial.uniforms.pixelsPerMetre.value = h / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+      const u = this.spriteMaterial.uniforms;
+      const ortho = this.camera.isOrthographicCamera;
+      u.orthographic.value = ortho ? 1 : 0;
+      u.pixelsPerMetre.value = ortho
+        ? h * this.camera.zoom / (this.camera.top - this.camera.bottom)
+        : h / (2 * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2));
+    } else {
+      // Bodies never shrink below MIN_BODY_PIXELS across at the orbit target, however far the
+      // view is zoomed out.
+      const minBody = (MIN_BODY_PIXELS / 2) * this.metresPerPixel();
+      if (Math.abs(minBody - (this.minBody || 0)) > 1e-3 * minBody) {
+        this.minBody = minBody;
+        this.placeAgents();
+      }
     }
     this.renderer.render(this.scene, this.camera);
+    if (this.onRender) this.onRender();
     this.dirty = false;
   }
 
