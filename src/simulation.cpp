@@ -30,6 +30,12 @@ constexpr int kChunk = 2048;
 // Below this many agents a step is too short to share: the threads would mostly wait.
 constexpr int kParallelAgents = 4096;
 
+// Up to this many agents and obstacles, NeighbourSearch::kAuto visits all pairs: for the
+// 17-agent rescue mission that costs less than the two grid rebuilds, their queries and the ring
+// searches for the exact minimum margins (docs/performance.md).
+constexpr int kAllPairsAgents = 32;
+constexpr std::size_t kAllPairsObstacles = 32;
+
 // Safety pairs (violations, collisions) a thread's tally holds in a step and the run's record
 // holds in all, before either grows (once per doubling).
 constexpr std::size_t kSafetyPairs = 1024;
@@ -126,6 +132,9 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
     : model_(model), options_(options), state_(initial_state(model)) {
   threads_ = options.threads > 0 ? options.threads : omp_get_num_procs();
   parallel_ = threads_ > 1 && model.agent_count >= kParallelAgents;
+  brute_ = options.search == NeighbourSearch::kBrute ||
+           (options.search == NeighbourSearch::kAuto && model.agent_count <= kAllPairsAgents &&
+            model.obstacle_geometry.size() <= kAllPairsObstacles);
   const auto n = static_cast<std::size_t>(model.agent_count);
   decisions_.resize(n);
   bad_state_.assign(n, 0);
@@ -273,7 +282,7 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
   const auto ui = static_cast<std::size_t>(i);
   const AgentParams& a = m.agents[ui];
   const Vec3& p = state_.position[ui];
-  const bool brute = options_.search == NeighbourSearch::kBrute;
+  const bool brute = brute_;
   const double range = a.sensor_range;
   const double r2 = range * range;
   const double d_safe = m.spec.apf.d_safe;
@@ -285,14 +294,20 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
   // Sense, obstacles: the signed surface distance and normal of those within range.
   obstacles.clear();
   if ((a.senses_obstacles || safety != nullptr) && !m.obstacle_geometry.empty()) {
-    // Beyond this, an obstacle is neither sensed nor near enough to set the tally's minimum (the
-    // all-pairs search looks at every one).
-    const double reach = brute ? std::numeric_limits<double>::infinity() : cell_;
+    // Beyond this, an obstacle is neither sensed nor near enough to set the tally's minimum. The
+    // all-pairs search has no cell: it skips an obstacle that is out of sensor range and can
+    // neither lower the minimum so far nor break (5) (so the minimum stays exact).
+    const double sensed = a.senses_obstacles ? range : -1.0;
+    const auto reach = [&] {
+      if (!brute) return cell_;
+      if (safety == nullptr) return sensed;
+      return std::max(sensed, std::max(safety->min_obstacle, 0.0) + a.radius + d_safe);
+    };
     const auto visit = [&](int q) {
       const auto uq = static_cast<std::size_t>(q);
       const Vec3& c = state_.obstacle_center[uq];
       // A cheap lower bound first: the x-y distance to the centre less the shape's x-y extent.
-      const double dx = p.x - c.x, dy = p.y - c.y, bound = reach + m.obstacle_xy_extent[uq];
+      const double dx = p.x - c.x, dy = p.y - c.y, bound = reach() + m.obstacle_xy_extent[uq];
       if (dx * dx + dy * dy > bound * bound) return;
       const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
       if (a.senses_obstacles && s.distance <= range)
@@ -407,7 +422,7 @@ Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
 void Simulation::observe() {
   const Model& m = model_;
   const int n = m.agent_count;
-  const bool brute = options_.search == NeighbourSearch::kBrute;
+  const bool brute = brute_;
 
   // Index: the grids the neighbour queries read, and the range links.
   auto t0 = Clock::now();
@@ -467,7 +482,7 @@ void Simulation::measure() {
   const Model& m = model_;
   const int n = m.agent_count;
   const double d_safe = m.spec.apf.d_safe;
-  const bool brute = options_.search == NeighbourSearch::kBrute;
+  const bool brute = brute_;
   const int chunk_count = static_cast<int>(chunks_.size());
 
   const auto measure_chunk = [&](int c, Scratch& s) {

@@ -72,7 +72,7 @@ int bench_one(const BenchOptions& o, long agents, int threads) {
       spec = load_scenario(o.scenario, overrides);
     }
     const Model model = compile(spec);
-    Simulation sim(model, {threads, o.brute ? NeighbourSearch::kBrute : NeighbourSearch::kGrid});
+    Simulation sim(model, {threads, o.brute ? NeighbourSearch::kBrute : NeighbourSearch::kAuto});
     for (int k = 0; k < o.warmup; ++k) sim.step();
     const StepProfile before_profile = sim.profile();
     // A scenario as written ends at its duration: only the steps it still has are timed.

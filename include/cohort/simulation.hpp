@@ -22,11 +22,14 @@ namespace cohort {
 enum class NeighbourSearch : std::uint8_t {
   kGrid,   // cell lists rebuilt every step: O(N) at constant density
   kBrute,  // all pairs: O(N^2), for checks and for the benchmark's ratio
+  // All pairs for a small scene (at most 32 agents and 32 obstacles: visiting everyone costs
+  // less than building and querying the grids), the grid otherwise. Both give the same bits.
+  kAuto,
 };
 
 struct SimulationOptions {
   int threads = 0;  // worker threads for the step; 0 = every core
-  NeighbourSearch search = NeighbourSearch::kGrid;
+  NeighbourSearch search = NeighbourSearch::kAuto;
   // The decisions come from outside (the distributed runtime's world): the step senses but does
   // not decide; supply() gives each live agent's decision at state().t and commit_supplied()
   // measures, before the next step() applies them.
@@ -159,6 +162,7 @@ class Simulation {
   SimulationOptions options_;
   int threads_ = 1;
   bool parallel_ = false;  // threads_ > 1 and enough agents to share
+  bool brute_ = false;     // all-pairs search (kBrute, or kAuto on a small scene)
   State state_;
   std::vector<Commitment> decisions_;  // [agents]
   StepMetrics metrics_;

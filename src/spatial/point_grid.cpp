@@ -21,16 +21,22 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads
   if (n > 0) {
     x_min = y_min = std::numeric_limits<double>::infinity();
     x_max = y_max = -std::numeric_limits<double>::infinity();
-#pragma omp parallel for num_threads(threads) if (parallel) reduction(min             \
-                                                                      : x_min, y_min) \
-    reduction(max                                                                     \
-              : x_max, y_max)
-    for (std::int64_t i = 0; i < count; ++i) {
+    const auto extend = [&](std::int64_t i) {
       const Vec3& p = points[static_cast<std::size_t>(i)];
       x_min = std::min(x_min, p.x);
       x_max = std::max(x_max, p.x);
       y_min = std::min(y_min, p.y);
       y_max = std::max(y_max, p.y);
+    };
+    // No parallel region at all for a small set: opening one costs more than the pass (libgomp
+    // builds and allocates a team even under `if (false)`).
+    if (parallel) {
+#pragma omp parallel for num_threads(threads) reduction(min                           \
+                                                        : x_min, y_min) reduction(max \
+                                                                                  : x_max, y_max)
+      for (std::int64_t i = 0; i < count; ++i) extend(i);
+    } else {
+      for (std::int64_t i = 0; i < count; ++i) extend(i);
     }
   }
   // Cells at least min_cell wide; wider when the points are sparse, so memory stays O(n).
@@ -53,12 +59,17 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads
   start_.assign(cells + 1, 0);
   cell_of_.resize(n);
   items_.resize(n);
-#pragma omp parallel for num_threads(threads) if (parallel)
-  for (std::int64_t k = 0; k < count; ++k) {
+  const auto locate = [&](std::int64_t k) {
     const auto i = static_cast<std::size_t>(k);
     cell_of_[i] =
         static_cast<std::uint32_t>(row_of(points[i].y)) * static_cast<std::uint32_t>(nx_) +
         static_cast<std::uint32_t>(column_of(points[i].x));
+  };
+  if (parallel) {
+#pragma omp parallel for num_threads(threads)
+    for (std::int64_t k = 0; k < count; ++k) locate(k);
+  } else {
+    for (std::int64_t k = 0; k < count; ++k) locate(k);
   }
   for (std::size_t i = 0; i < n; ++i) ++start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
