@@ -7,8 +7,8 @@
 #include <iostream>
 #include <thread>
 
-#include "cohort/io/summary.hpp"
 #include "cohort/io/output_dir.hpp"
+#include "cohort/io/summary.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "load.hpp"
@@ -161,8 +161,8 @@ int sweep(const SweepOptions& o) {
     manifest.status = interrupt_signal() != 0 ? "interrupted" : "completed";
     output.publish(manifest);
     if (interrupt_signal() != 0) {
-      std::cerr << "interrupted (" << interrupt_name() << "): " << done << " of "
-                << o.seeds << " runs in " << (dir / "sweep.csv").string() << '\n';
+      std::cerr << "interrupted (" << interrupt_name() << "): " << done << " of " << o.seeds
+                << " runs in " << (dir / "sweep.csv").string() << '\n';
       return kInterruptedExit;
     }
     std::cout << probe.spec.name << ": " << o.seeds << " runs, " << o.seeds - failed - errors

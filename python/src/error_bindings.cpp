@@ -19,7 +19,8 @@ void bind_errors(py::module_& m) {
   static py::exception<OutputError> output_error(m, "OutputError", PyExc_FileExistsError);
   output_error.attr("__doc__") =
       "A folder that may not take an output (raised by Simulation.write and cohort.plot before\n"
-      "anything is written): a file, a device, a symbolic link, a folder with other content and no\n"
+      "anything is written): a file, a device, a symbolic link, a folder with other content and "
+      "no\n"
       "cohort manifest, the current folder. str(e) names the path and what would do instead.\n"
       "A subclass of FileExistsError.";
   // pybind11 takes a plain function pointer of exactly this signature.

@@ -179,7 +179,7 @@ class PySimulation {
   SimulationOptions options_;
   bool record_trajectory_ = true;
   std::unique_ptr<Simulation> sim_;
-  double wall_ = 0.0;  // s spent constructing and stepping
+  double wall_ = 0.0;           // s spent constructing and stepping
   std::string interrupted_by_;  // "KeyboardInterrupt" once Ctrl-C stopped step() or run()
   std::vector<StepMetrics> metrics_;
   std::vector<double> frame_t_;
@@ -191,7 +191,8 @@ class PySimulation {
 void bind_simulation(py::module_& m) {
   // The output rules for the figures of cohort.plot (python/cohort/_plot.py).
   py::class_<OutputStaging>(m, "_OutputStaging", "A staging folder beside an output target.")
-      .def(py::init([](const std::string& target) { return std::make_unique<OutputStaging>(target); }),
+      .def(py::init(
+               [](const std::string& target) { return std::make_unique<OutputStaging>(target); }),
            py::arg("target"))
       .def_property_readonly(
           "dir", [](const OutputStaging& o) { return o.dir().string(); }, "Write here.")

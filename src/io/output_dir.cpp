@@ -45,7 +45,8 @@ fs::path absolute_target(const fs::path& target) {
 // What follows the rules of the header: the one sentence every refusal ends with.
 constexpr const char* kWhatWorks =
     "cohort writes only into a new folder, an empty folder, or a folder it wrote before (one with "
-    "a " ".cohort-run.json manifest); choose another output folder";
+    "a "
+    ".cohort-run.json manifest); choose another output folder";
 
 [[noreturn]] void refuse(const fs::path& target, const std::string& what) {
   throw OutputError(target.string() + ": " + what + "; " + kWhatWorks);
@@ -108,12 +109,8 @@ std::string utc_stamp() {
 }
 
 void write_manifest(const fs::path& dir, const OutputManifest& m) {
-  Json j = {{"format", kFormat},
-            {"run_id", m.run_id},
-            {"command", m.command},
-            {"scenario", m.scenario},
-            {"seed", m.seed},
-            {"status", m.status},
+  Json j = {{"format", kFormat},      {"run_id", m.run_id}, {"command", m.command},
+            {"scenario", m.scenario}, {"seed", m.seed},     {"status", m.status},
             {"files", m.files}};
   std::ofstream f(dir / kManifestName, std::ios::binary);
   f << j.dump(2) << '\n';
@@ -265,8 +262,8 @@ OutputStaging::OutputStaging(fs::path target) : target_(std::move(target)) {
   // Ours: .NAME.cohort-PID-XXXXXX beside the target, so the final rename stays on one filesystem.
   std::string pattern = (parent_ / (prefix + std::to_string(getpid()) + "-XXXXXX")).string();
   if (mkdtemp(pattern.data()) == nullptr) {
-    throw OutputError(target_.string() + ": cannot create a staging folder in " + in_quotes(parent_) +
-                      ": " + errno_text(errno));
+    throw OutputError(target_.string() + ": cannot create a staging folder in " +
+                      in_quotes(parent_) + ": " + errno_text(errno));
   }
   staging_ = pattern;
   run_id_ = utc_stamp() + "-" + std::to_string(getpid()) + "-" + pattern.substr(pattern.size() - 6);
@@ -369,7 +366,8 @@ void OutputStaging::publish(OutputManifest manifest, bool carry_listed) {
       }
     }
     struct stat target_stat {};
-    if (stat(target.c_str(), &target_stat) == 0) chmod(staging_.c_str(), target_stat.st_mode & 07777);
+    if (stat(target.c_str(), &target_stat) == 0)
+      chmod(staging_.c_str(), target_stat.st_mode & 07777);
     for (const std::string& n : moved) rename_with(target / n, staging_ / n, RENAME_NOREPLACE);
     if (rename_with(staging_, target, RENAME_EXCHANGE) != 0) {
       const int e = errno;

@@ -39,8 +39,8 @@ class RunWriter {
   void record(const Simulation& sim);
 
   // Writes summary.json, scenario.resolved.yaml, replay.html and the `extra` files (name, content)
-  // and moves the folder into place, replacing an earlier run's files there (OutputStaging::publish;
-  // files cohort did not write stay).
+  // and moves the folder into place, replacing an earlier run's files there
+  // (OutputStaging::publish; files cohort did not write stay).
   void commit(const Json& summary, const std::string& resolved_yaml,
               const std::vector<std::pair<std::string, std::string>>& extra = {});
 
