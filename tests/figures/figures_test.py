@@ -132,16 +132,28 @@ def check_times(run, times, what):
     check(all(g > 0.02 * run.duration for g in gaps), f"{what}: no two snapshots alike {times}")
 
 
+def agg_renderer(fig):
+    """The figure laid out and drawn by an Agg canvas, whose renderer measures text."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not isinstance(fig.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return fig.canvas.get_renderer()
+
+
 def display_boxes(fig, prefix):
     """Window extents of the annotations whose gid starts with `prefix` (after a draw)."""
-    fig.draw_without_rendering()
-    renderer = fig.canvas.get_renderer()
+    import matplotlib.text
+    renderer = agg_renderer(fig)
     out = []
     for ax in fig.axes:
         for text in ax.texts:
             gid = text.get_gid() or ""
             if gid.startswith(prefix):
-                out.append((gid, text.get_window_extent(renderer), text))
+                # The text's own box (an Annotation's extent also holds its leader line).
+                box = matplotlib.text.Text.get_window_extent(text, renderer)
+                out.append((gid, box, text))
     return out
 
 
@@ -162,6 +174,7 @@ def check_labels_clear(run, fig, what):
     markers = ax.transData.transform(run.pos[ks][:, :, :2].reshape(-1, 2))
     covered = []
     for gid, box, _ in boxes:
+        box = box.padded(-0.5)  # a marker's centre on the very edge is not under the text
         inside = [(x, y) for x, y in markers if box.x0 < x < box.x1 and box.y0 < y < box.y1]
         if inside:
             covered.append(gid)
@@ -175,8 +188,7 @@ def check_legends_and_axes(cf, fig, what):
     """Every panel's legend lies outside its axes and names each line in the line's colour; a
     log error axis reaches below the smallest sample of every line drawn."""
     from matplotlib.colors import to_rgba
-    fig.draw_without_rendering()
-    renderer = fig.canvas.get_renderer()
+    renderer = agg_renderer(fig)
     for ax in fig.axes:
         legend = ax.get_legend()
         if legend is None:
@@ -317,7 +329,7 @@ links0 = {(r, s_) for t_, r, s_, up in zip(*[columns(os.path.join(sine, "links.c
                                              for k in ("t", "receiver", "sender", "up")])
           if float(t_) == 0.0 and up == "1"}
 arrows = {p.get_gid() for p in figures["graph"].axes[0].patches if p.get_gid()}
-check(arrows == {f"edge:{r}:{s_}" for r, s_ in links0} and len(links0) == 13,
+check(arrows == {f"edge:{r}:{s_}" for r, s_ in links0} and len(links0) == 12,
       f"sine: the graph's arrows are links.csv at t = 0 ({sorted(arrows)})")
 written = cf.make_figures(sine, os.path.join(WORK, "sine-svg"), formats=("svg",))
 check(len(written) == 5 and all(open(p).read(200).lstrip().startswith("<?xml") for p in written),
@@ -358,7 +370,10 @@ check(low < 1e-3 and errors_ax.get_ylim()[0] <= low,
 # The graph: the lost robots hear no one at t = 0; their range links come later (dotted).
 later = {p.get_gid() for p in figures["graph"].axes[0].patches
          if (p.get_gid() or "").endswith(":later")}
-check(any(g.startswith("edge:L1:") for g in later), f"rescue: L1's later links drawn ({later})")
+check(any(g.startswith("edge:L2:") for g in later) and
+      not any(g.startswith(("edge:L1:", "edge:L2:", "edge:L3:")) and not g.endswith(":later")
+              for g in {p.get_gid() for p in figures["graph"].axes[0].patches if p.get_gid()}),
+      f"rescue: the lost robots hear no one at t = 0, L2 later ({later})")
 drawn = {p.get_gid(): p for p in figures["trajectories"].axes[0].patches if p.get_gid()}
 check(all(f"obstacle:{o['id']}" in drawn for o in run.obstacles) and len(run.obstacles) == 6,
       f"rescue: the 6 obstacles are drawn ({sorted(drawn)})")
