@@ -82,11 +82,14 @@ class IdLabels {
     const h = this.box.clientHeight;
     const placed = [];
     const p = this.scene.current;
+    const mpp = this.scene.metresPerPixel();
     this.shown = 0;
     this.els.forEach((e, i) => {
       if (!this.enabled) { e.hidden = true; return; }
       const [x, y, z] = this.scene.ndc(p[i * 3], p[i * 3 + 1], p[i * 3 + 2]);
-      const px = ((x + 1) / 2) * w + 6;
+      // Beside the body, past its radius on screen (at the orbit target's depth).
+      const r = this.scene.sprites ? 3 : Math.min(40, this.scene.bodyRadius(i) / mpp);
+      const px = ((x + 1) / 2) * w + r + 3;
       const py = ((1 - y) / 2) * h - 7;
       const bw = 7 * e.textContent.length + 4;
       const bh = 13;
