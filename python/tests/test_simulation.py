@@ -158,7 +158,7 @@ def test_trajectory_yaw_is_the_unicycle_heading(cli, out_dir):
     step = np.diff(axle, axis=0)
     sideways = step[:, 0] * np.sin(yaw[:-1]) - step[:, 1] * np.cos(yaw[:-1])
     assert np.abs(sideways).max() < 1e-12
-    sim.write(out_dir / "yaw")
+    sim.write(str(out_dir / "yaw"))
     cli_traj = read_trajectory(out_dir / "yaw" / "trajectory.csv")
     assert same_bits(traj["yaw"], cli_traj["yaw"])
 

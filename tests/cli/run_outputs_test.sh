@@ -30,7 +30,7 @@ if [[ -f "$WORK/norep/trajectory.csv" && ! -e "$WORK/norep/replay.html" ]]; then
   echo "FAIL: --no-replay still wrote replay.html"; failures=$((failures + 1)); fi
 expect_text '^  replay: false$' "$WORK/norep/scenario.resolved.yaml" "--no-replay is recorded as output.replay"
 
-expect_text '^t,id,role,kind,x,y,z,vx,vy,vz$' <(head -1 "$WORK/run1/trajectory.csv") "trajectory header"
+expect_text '^t,id,role,kind,x,y,z,vx,vy,vz,yaw$' <(head -1 "$WORK/run1/trajectory.csv") "trajectory header"
 expect_text '^t,formation_error,containment_error,min_obstacle_margin,min_agent_margin' \
   <(head -1 "$WORK/run1/metrics.csv") "metrics header"
 rows=$(($(wc -l <"$WORK/run1/metrics.csv") - 1))
