@@ -458,12 +458,19 @@ def snapshot_times(run, count=6):
     # Too few events: round times in between fill up to four panels (start and end included).
     candidates += [(_nice_time(end * k / 3, end, end / 3), 3, "even") for k in (1, 2)]
     gap = 0.02 * max(end, 1e-9)
+    lo, hi = _extent(run)
+    still = 0.01 * max(hi[0] - lo[0], hi[1] - lo[1])
     chosen = []
     for t, priority, _ in sorted(candidates, key=lambda c: (c[1], c[0])):
-        t = float(run.t_traj[run.sample(t)])
+        k = run.sample(t)
+        t = float(run.t_traj[k])
         if len(chosen) >= count + 2 or (priority == 3 and len(chosen) >= 4):
             break
-        if all(abs(t - c) > gap for c in chosen):
+        # Not the same scene twice: no agent moved more than 1 % of the scene in between (the
+        # rescue's robots resting in the safe zone from "done" to the end).
+        same = [c for c in chosen if np.nanmax(np.abs(run.pos[run.sample(c)] - run.pos[k])) <
+                still]
+        if all(abs(t - c) > gap for c in chosen) and not same:
             chosen.append(t)
     return sorted(chosen)
 
@@ -1026,7 +1033,9 @@ def figure_snapshots(run, times, links=True):
         if phase:
             title += f" — {phase}"
         if why:
-            title += f" — {why}"
+            # A second line when the panel is too narrow for it (about 45 characters a third
+            # of the page, 70 a half).
+            title += ("\n" if len(title) + len(why) > (70 if cols == 2 else 45) else " — ") + why
         ax.set_title(title, loc="left")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
