@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <sstream>
+#include <unordered_map>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
@@ -406,12 +408,15 @@ void schedule_faults(Model& m) {
   m.fault_at.assign(n, std::numeric_limits<double>::infinity());
   m.fault_mode.assign(n, FaultMode::kStop);
   m.fault_drift.assign(n, Vec3{});
+  if (m.spec.faults.empty()) return;
+  std::unordered_map<std::string, std::size_t> index;  // faults name listed agents only
+  for (int i = 0; i < m.listed_count; ++i) index.emplace(m.ids[static_cast<std::size_t>(i)], i);
   for (const FaultSpec& f : m.spec.faults) {
-    const auto it = std::find(m.ids.begin(), m.ids.end(), f.agent);
-    if (it == m.ids.end()) {
+    const auto it = index.find(f.agent);
+    if (it == index.end()) {
       throw ScenarioError(f.where, "'" + f.agent + "' is not an agent id");
     }
-    const auto i = static_cast<std::size_t>(it - m.ids.begin());
+    const std::size_t i = it->second;
     m.fault_at[i] = f.at;
     m.fault_mode[i] = f.mode;
     m.fault_drift[i] = f.drift_velocity;
@@ -455,7 +460,133 @@ void prepare_safety_filter(Model& m) {
   }
 }
 
+// A number for a message: shortest round trip, as the loader writes them.
+std::string number_text(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+// Bodies that overlap at t = 0 would be counted as a collision before anything moved: a start
+// inside an obstacle (its surface distance below the radius) or two bodies closer than the sum
+// of their radii, without the d_safe buffers of (5)/(6). The first one found is a load error
+// unless the scenario says it is intended (allow_initial_overlap).
+void check_initial_overlap(const Model& m) {
+  if (m.spec.allow_initial_overlap || m.physical.empty()) return;
+  const auto overlap = [&](int i, const std::string& what) {
+    SourceLocation where = m.where(i);
+    where.key += ".start";
+    throw ScenarioError(where, "the body of '" + m.ids[static_cast<std::size_t>(i)] + "' " + what +
+                                   " at t = 0; move the start, or set "
+                                   "'allow_initial_overlap: true' if this is intended");
+  };
+  PointGrid grid;
+  grid.build(m.start_position, std::max(2.0 * m.max_radius, 1e-3));
+  const double cell = grid.cell_size();
+  // Obstacles: every body within the shape's x-y reach of its centre, ring by ring (a cylinder of
+  // unbounded height reaches every z, so a 3D radius query would miss bodies above it).
+  for (std::size_t k = 0; k < m.obstacle_geometry.size(); ++k) {
+    const ObstacleGeometry& g = m.obstacle_geometry[k];
+    const Vec3& c = m.obstacle_start[k];
+    const double reach = m.obstacle_xy_extent[k] + m.max_radius;
+    const int rings = static_cast<int>(std::min(std::ceil(reach / cell) + 1.0, 1e6));
+    for (int ring = 0; ring <= rings; ++ring) {
+      const bool inside = grid.for_each_in_ring(c, ring, [&](int i) {
+        const double r = m.body_radius[static_cast<std::size_t>(i)];
+        if (r < 0.0) return;  // a virtual target has no body
+        const double d =
+            surface_distance(g, c, m.start_position[static_cast<std::size_t>(i)]).distance;
+        if (d < r) {
+          overlap(i, "overlaps obstacle '" + m.obstacle_ids[k] + "' (surface distance " +
+                         number_text(d) + " m < radius " + number_text(r) + " m)");
+        }
+      });
+      if (!inside) break;
+    }
+  }
+  // Pairs of bodies: each pair once (j > i), first by index.
+  for (const int i : m.physical) {
+    const auto ui = static_cast<std::size_t>(i);
+    const double ri = m.body_radius[ui];
+    const Vec3& p = m.start_position[ui];
+    int other = -1;
+    double gap = 0.0;
+    grid.for_each_within(p, ri + m.max_radius, [&](int j) {
+      const double rj = m.body_radius[static_cast<std::size_t>(j)];
+      if (j <= i || rj < 0.0 || (other >= 0 && j > other)) return;
+      const double d = norm(m.start_position[static_cast<std::size_t>(j)] - p);
+      if (d < ri + rj) {
+        other = j;
+        gap = d;
+      }
+    });
+    if (other >= 0) {
+      const double rj = m.body_radius[static_cast<std::size_t>(other)];
+      overlap(i, "overlaps the body of '" + m.ids[static_cast<std::size_t>(other)] + "' (centres " +
+                     number_text(gap) + " m apart < radii " + number_text(ri + rj) + " m)");
+    }
+  }
+}
+
 }  // namespace
+
+RunSize estimate_run_size(const ScenarioSpec& s) {
+  RunSize size;
+  size.steps = s.duration / s.dt;
+  const GenerateSpec& g = s.generate;
+  const double generated =
+      g.swarms > 0 ? static_cast<double>(g.swarms) * (1.0 + g.leaders + g.followers) : 0.0;
+  size.agents = static_cast<double>(s.agents.size()) + generated;
+  const NetworkSpec& n = s.network;
+  const bool network = n.delay > 0.0 || n.drop > 0.0 || !n.outages.empty();
+  size.delay_steps = network ? n.delay / s.dt : 0.0;
+  // The delay ring holds, per step of delay and per agent, a position, a velocity, the
+  // controller memory and (with heartbeats) a row of at most 64 heartbeats.
+  const bool gossip = !s.faults.empty() || s.resilience.reconfigure || s.resilience.elect_leader;
+  const double published = 2.0 * sizeof(Vec3) + sizeof(AgentMemory) + (gossip ? 64.0 * 8.0 : 0.0);
+  const double ring =
+      network ? (std::round(size.delay_steps) + 1.0) * size.agents * published : 0.0;
+  const double replay = s.output.replay ? 2.0 * sizeof(Vec3) * s.output.replay_samples : 0.0;
+  const double obstacles = 256.0 * (static_cast<double>(s.obstacles.size()) +
+                                    (g.obstacle_radius > 0.0 ? std::max(0, g.swarms) : 0));
+  size.ring_bytes = ring;
+  size.bytes = size.agents * kBytesPerAgent + ring + replay + obstacles;
+  return size;
+}
+
+SizeProblem check_run_size(const ScenarioSpec& s) {
+  const RunSize size = estimate_run_size(s);
+  const auto gib = [](double bytes) { return number_text(bytes / (1024.0 * 1024.0 * 1024.0)); };
+  if (!(size.steps >= 0.5)) {
+    return {"duration", "duration " + number_text(s.duration) + " s is less than half of dt " +
+                            number_text(s.dt) + " s, so the run would take 0 steps; give " +
+                            "duration >= dt"};
+  }
+  if (size.steps > static_cast<double>(kMaxSteps) + 0.5) {
+    return {"duration", "duration / dt = " + number_text(s.duration) + " / " + number_text(s.dt) +
+                            " = " + number_text(size.steps) + " steps, more than the limit of " +
+                            std::to_string(kMaxSteps) + "; shorten duration or raise dt"};
+  }
+  if (size.agents > static_cast<double>(kMaxAgents)) {
+    return {s.generate.swarms > 0 ? "generate.swarms" : "agents",
+            "the scenario has " + number_text(size.agents) + " agents, more than the limit of " +
+                std::to_string(kMaxAgents) + "; generate fewer swarms or smaller ones"};
+  }
+  if (size.delay_steps > static_cast<double>(kMaxDelaySteps) + 0.5) {
+    return {"network.delay", "delay / dt = " + number_text(s.network.delay) + " / " +
+                                 number_text(s.dt) + " = " + number_text(size.delay_steps) +
+                                 " steps of messages in flight, more than the limit of " +
+                                 std::to_string(kMaxDelaySteps) + "; give a shorter delay"};
+  }
+  if (size.bytes > kMaxRunBytes) {
+    const bool ring = size.ring_bytes > 0.5 * size.bytes;
+    return {ring ? "network.delay" : (s.generate.swarms > 0 ? "generate.swarms" : "agents"),
+            "the run would need about " + gib(size.bytes) + " GiB of memory, more than the " +
+                "limit of " + gib(kMaxRunBytes) + " GiB; use fewer agents" +
+                (ring ? " or a shorter delay" : "")};
+  }
+  return {};
+}
 
 SourceLocation Model::where(int i) const {
   if (i < listed_count) return spec.agents[static_cast<std::size_t>(i)].where;
@@ -595,6 +726,11 @@ Digraph communication_graph(const Model& model, const std::vector<Vec3>& positio
 }
 
 Model compile(ScenarioSpec spec) {
+  // Sizes before anything of that size is allocated (the loader has said so at the key already;
+  // a spec built in code meets the same limits here).
+  if (const SizeProblem problem = check_run_size(spec); !problem.key.empty()) {
+    throw ScenarioError({spec.source, 0, 0, problem.key}, problem.message);
+  }
   Model m;
   m.spec = std::move(spec);
   const ScenarioSpec& s = m.spec;
@@ -730,6 +866,7 @@ Model compile(ScenarioSpec spec) {
   }
   for (double r : m.comm_range) m.has_range_links = m.has_range_links || r > 0.0;
 
+  check_initial_overlap(m);
   const Digraph initial = communication_graph(m, m.start_position);
   check_assumptions(m, initial);
   compute_references(m, initial);
@@ -741,7 +878,7 @@ Model compile(ScenarioSpec spec) {
     m.outages.push_back({index.at(o.from), index.at(o.to), o.start, o.end});
   }
 
-  m.steps = static_cast<int>(std::llround(s.duration / s.dt));
+  m.steps = std::llround(s.duration / s.dt);  // in [1, kMaxSteps] by check_run_size
   return m;
 }
 

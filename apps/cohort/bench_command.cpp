@@ -41,20 +41,33 @@ std::string self_path() {
   return n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : std::string("cohort");
 }
 
-std::string run_child(const std::string& command) {
+// The child's standard output, or "" when it failed; `code` is its exit code (1 when it died).
+std::string run_child(const std::string& command, int& code) {
   std::string out;
+  code = 1;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return out;
   char buffer[4096];
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
   const int status = pclose(pipe);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "";
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    if (WIFEXITED(status)) code = WEXITSTATUS(status);
+    return "";
+  }
+  code = 0;
   return out;
 }
 
 }  // namespace
 
 int bench_one(const BenchOptions& o, long agents, int threads) {
+  // main checks the flags; this keeps a direct call from dividing by zero steps or agents.
+  if (agents < 1 || o.steps < 1 || o.warmup < 0 || threads < 0) {
+    std::cerr << "error: bench needs --agents >= 1, --steps >= 1, --warmup >= 0 and --threads "
+                 ">= 0, got "
+              << agents << ", " << o.steps << ", " << o.warmup << " and " << threads << '\n';
+    return 2;
+  }
   try {
     const long before = resident_bytes();
     // N agents = swarms * (1 + leaders + followers) of the generated field.
@@ -120,10 +133,11 @@ int bench(const BenchOptions& o) {
           << o.steps << " --warmup " << o.warmup << " --scenario '" << o.scenario << '\''
           << (o.brute ? " --brute" : "");
       for (const std::string& set : o.overrides) cmd << " --set '" << set << '\'';
-      const std::string out = run_child(cmd.str());
+      int code = 0;
+      const std::string out = run_child(cmd.str(), code);
       if (out.empty()) {
         std::cerr << "error: the run with " << n << " agents and " << t << " threads failed\n";
-        return 1;
+        return code == 2 ? 2 : 1;  // bad input stays bad input (the child said which)
       }
       const Json j = Json::parse(out);
       results.push_back(j);

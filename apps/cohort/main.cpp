@@ -3,11 +3,20 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "load.hpp"
 #ifdef COHORT_HAVE_DDS
 #include "dds/dds_commands.hpp"
 #endif
 
-int main(int argc, char** argv) {
+namespace {
+
+// Bounds of the flags (README "Exit codes": outside them, exit 2 with the flag named).
+constexpr int kMaxBenchSteps = 1'000'000;
+constexpr int kMaxThreads = 1024;
+constexpr int kMaxJobs = 256;
+constexpr int kMaxSeeds = 1'000'000;
+
+int run(int argc, char** argv) {
   CLI::App app{"cohort: distributed formation-containment control of robot swarms"};
   app.require_subcommand(1);
 
@@ -49,11 +58,22 @@ int main(int argc, char** argv) {
   auto* bench =
       app.add_subcommand("bench", "Time the step on the generated swarm field at growing N");
   cohort::cli::BenchOptions bench_options;
-  bench->add_option("--agents", bench_options.agents, "Agent counts")->capture_default_str();
+  const auto agents_range = CLI::Range(1L, static_cast<long>(cohort::kMaxAgents));
+  const auto threads_range = CLI::Range(0, kMaxThreads);
+  const auto steps_range = CLI::Range(1, kMaxBenchSteps);
+  const auto warmup_range = CLI::Range(0, kMaxBenchSteps);
+  bench->add_option("--agents", bench_options.agents, "Agent counts")
+      ->capture_default_str()
+      ->check(agents_range);
   bench->add_option("--threads", bench_options.threads, "Thread counts (0 = every core)")
-      ->capture_default_str();
-  bench->add_option("--steps", bench_options.steps, "Timed steps")->capture_default_str();
-  bench->add_option("--warmup", bench_options.warmup, "Untimed steps first")->capture_default_str();
+      ->capture_default_str()
+      ->check(threads_range);
+  bench->add_option("--steps", bench_options.steps, "Timed steps")
+      ->capture_default_str()
+      ->check(steps_range);
+  bench->add_option("--warmup", bench_options.warmup, "Untimed steps first")
+      ->capture_default_str()
+      ->check(warmup_range);
   bench->add_option("--scenario", bench_options.scenario, "A scenario with a generate: section")
       ->capture_default_str();
   bench->add_flag("--brute", bench_options.brute, "All-pairs neighbour search instead of the grid");
@@ -67,10 +87,11 @@ int main(int argc, char** argv) {
       ->required();
   sweep->add_option("--seeds", sweep_options.seeds, "How many seeds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxSeeds));
   sweep->add_option("--first-seed", sweep_options.first_seed, "The first seed")
       ->capture_default_str();
-  sweep->add_option("--jobs", sweep_options.jobs, "Runs at once (0 = every core)");
+  sweep->add_option("--jobs", sweep_options.jobs, "Runs at once (0 = every core)")
+      ->check(CLI::Range(0, kMaxJobs));
   sweep->add_option("--out", sweep_options.out_dir, "Folder for sweep.csv and totals.json");
   sweep->add_option("--set", sweep_options.overrides, "Override a value: KEY=VALUE");
 
@@ -78,10 +99,10 @@ int main(int argc, char** argv) {
   auto* bench_one = app.add_subcommand("bench-one", "")->group("");
   long one_agents = 10000;
   int one_threads = 0;
-  bench_one->add_option("--agents", one_agents);
-  bench_one->add_option("--threads", one_threads);
-  bench_one->add_option("--steps", bench_options.steps);
-  bench_one->add_option("--warmup", bench_options.warmup);
+  bench_one->add_option("--agents", one_agents)->check(agents_range);
+  bench_one->add_option("--threads", one_threads)->check(threads_range);
+  bench_one->add_option("--steps", bench_options.steps)->check(steps_range);
+  bench_one->add_option("--warmup", bench_options.warmup)->check(warmup_range);
   bench_one->add_option("--scenario", bench_options.scenario);
   bench_one->add_flag("--brute", bench_options.brute);
   bench_one->add_option("--set", bench_options.overrides);
@@ -117,4 +138,11 @@ int main(int argc, char** argv) {
     return cohort::cli::validate_scenario(validate_scenario, validate_sets);
   }
   return cohort::cli::run_scenario(options);
+}
+
+}  // namespace
+
+// Every failure is an exit code and one line, never an abort: 2 bad input, 1 anything else.
+int main(int argc, char** argv) {
+  return cohort::cli::guarded([&] { return run(argc, argv); });
 }

@@ -106,7 +106,7 @@ struct Model {
   std::vector<FaultMode> fault_mode;   // [agent_count]
   std::vector<Vec3> fault_drift;       // [agent_count] m/s
 
-  int steps = 0;  // duration / dt, rounded to nearest
+  std::int64_t steps = 0;  // duration / dt, rounded to nearest, in [1, kMaxSteps]
 
   // Where agent i was declared (its list entry, or the generate section).
   SourceLocation where(int i) const;
@@ -117,9 +117,38 @@ struct Model {
   }
 };
 
+// What one run may need (docs/scenarios.md "Limits"). Checked at load (at the key that asks for
+// it) and again by compile, before anything of that size is allocated.
+inline constexpr std::int64_t kMaxSteps = 100'000'000;            // duration / dt
+inline constexpr std::int64_t kMaxAgents = 10'000'000;            // listed + generated
+inline constexpr std::int64_t kMaxDelaySteps = 100'000;           // network.delay / dt
+inline constexpr double kMaxRunBytes = 8.0 * 1024 * 1024 * 1024;  // the memory estimate, 8 GiB
+// Per agent, for the estimate: bench measures about 870 bytes per agent at 1M (performance.md).
+inline constexpr double kBytesPerAgent = 1024.0;
+
+// The size of a run as the spec asks for it, computed in doubles so that no product overflows.
+struct RunSize {
+  double steps = 0;        // duration / dt (before rounding)
+  double agents = 0;       // listed + generated
+  double delay_steps = 0;  // network.delay / dt (before rounding)
+  double bytes = 0;        // estimated memory: agents, the delay ring, the replay's samples
+  double ring_bytes = 0;   // of which the delay ring
+};
+RunSize estimate_run_size(const ScenarioSpec& spec);
+
+// The first limit `spec` breaks: the YAML key to blame ("duration", "generate.swarms",
+// "network.delay", "output.replay_samples", "agents") and a one-line message; key "" = none.
+struct SizeProblem {
+  std::string key;
+  std::string message;
+};
+SizeProblem check_run_size(const ScenarioSpec& spec);
+
 // Validates the scenario as a whole and builds the Model. Throws ScenarioError (naming the
 // offending agent's location) when a formation agent has no reference, a path asks for more than
-// u_max, or a report assumption fails that the scenario does not allow in graph.allow.
+// u_max, a report assumption fails that the scenario does not allow in graph.allow, the run is
+// larger than the limits above, or bodies overlap at t = 0 (an agent's start inside an obstacle,
+// two agents' bodies) without `allow_initial_overlap`.
 Model compile(ScenarioSpec spec);
 
 // Draws the starts: given ones as they are; start regions uniformly, in agent order, from the

@@ -321,7 +321,10 @@ struct ScenarioSpec {
   std::string description;  // `description`: one line for `cohort list`
   std::uint64_t seed = 1;   // `seed`: random starts (start_region) draw from it
   double dt = 0.01;         // `dt`, s, in (0, 1]
-  double duration = 10.0;   // `duration`, s, > 0
+  double duration = 10.0;   // `duration`, s, in (0, 1e7]; duration / dt in [1, 1e8] steps
+  // `allow_initial_overlap`: accept bodies that overlap at t = 0 (a start inside an obstacle, two
+  // agents' bodies); default false = a load error, since the run would count a collision at t = 0.
+  bool allow_initial_overlap = false;
   StopSpec stop;
   ControllerSpec controller;
   ApfSpec apf;

@@ -251,6 +251,7 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
   w.line("seed", std::to_string(spec.seed));
   w.line("dt", spec.dt);
   w.line("duration", spec.duration);
+  if (spec.allow_initial_overlap) w.flag("allow_initial_overlap", true);  // only when set
   w.open("stop");
   w.flag("goals_reached", spec.stop.goals_reached);
   w.close();

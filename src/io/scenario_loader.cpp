@@ -1,17 +1,26 @@
 #include "cohort/io/scenario_loader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "cohort/io/builtin_scenarios.hpp"
+#include "cohort/io/summary.hpp"
+#include "cohort/model.hpp"
+#include "cohort/simulation.hpp"
 #include "io/overrides.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -23,10 +32,29 @@ using io::read_enum_field;
 using io::read_field;
 using io::Value;
 
-constexpr std::string_view kTopKeys[] = {
-    "name",  "description", "seed",      "dt",       "duration", "stop",   "controller", "apf",
-    "kinds", "agents",      "obstacles", "generate", "scaling",  "faults", "resilience", "mission",
-    "graph", "metrics",     "output",    "expect",   "network",  "safety"};
+constexpr std::string_view kTopKeys[] = {"name",
+                                         "description",
+                                         "seed",
+                                         "dt",
+                                         "duration",
+                                         "stop",
+                                         "controller",
+                                         "apf",
+                                         "kinds",
+                                         "agents",
+                                         "obstacles",
+                                         "generate",
+                                         "scaling",
+                                         "faults",
+                                         "resilience",
+                                         "mission",
+                                         "graph",
+                                         "metrics",
+                                         "output",
+                                         "expect",
+                                         "network",
+                                         "safety",
+                                         "allow_initial_overlap"};
 constexpr std::string_view kSafetyKeys[] = {"filter", "gamma"};
 constexpr std::string_view kNetworkKeys[] = {"delay", "drop", "outages"};
 constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
@@ -108,6 +136,11 @@ constexpr std::string_view kExpectKeys[] = {"min", "max", "equals"};
 
 constexpr const char* kNameRule = "a name of letters, digits, '_' and '-'";
 
+// generate.swarms: at least 3 agents each (target + 2 leaders), so more could never fit kMaxAgents.
+constexpr int kMaxSwarms = static_cast<int>(kMaxAgents / 3);
+// output.replay_samples: positions replay.html keeps (24 bytes each in memory while running).
+constexpr int kMaxReplaySamples = 10'000'000;
+
 bool is_valid_name(std::string_view name) {
   if (name.empty()) return false;
   for (char c : name) {
@@ -142,21 +175,21 @@ void read_dynamics(const Value& value, DynamicsSpec& out) {
   const MapReader map(value, "a dynamics map");
   map.check_keys(kDynamicsKeys);
   read_enum_field(map, "type", out.type);
-  read_field(map, "accel_max", out.accel_max, io::kPositive);
-  read_field(map, "velocity_gain", out.velocity_gain, io::kPositive);
-  read_field(map, "lookahead", out.lookahead, io::kPositive);
-  read_field(map, "omega_max", out.omega_max, io::kPositive);
+  read_field(map, "accel_max", out.accel_max, io::kRate);
+  read_field(map, "velocity_gain", out.velocity_gain, io::kRate);
+  read_field(map, "lookahead", out.lookahead, io::kBodySize);
+  read_field(map, "omega_max", out.omega_max, io::kRate);
 }
 
 // The per-body fields KindSpec and AgentSpec share; absent keys keep what `out` holds.
 template <class Body>
 void read_body(const MapReader& map, Body& out) {
-  read_field(map, "radius", out.radius, io::kPositive);
-  read_field(map, "u_max", out.u_max, io::kPositive);
-  read_field(map, "sensor_range", out.sensor_range, io::kPositive);
+  read_field(map, "radius", out.radius, io::kBodySize);
+  read_field(map, "u_max", out.u_max, io::kSpeed);
+  read_field(map, "sensor_range", out.sensor_range, io::kLength);
   read_field(map, "senses_obstacles", out.senses_obstacles);
   read_field(map, "senses_agents", out.senses_agents);
-  read_field(map, "comm_range", out.comm_range, io::kNonNegative);
+  read_field(map, "comm_range", out.comm_range, io::kLengthOrZero);
   read_field(map, "planar", out.planar);
   if (auto dynamics = map.get("dynamics")) read_dynamics(*dynamics, out.dynamics);
 }
@@ -182,16 +215,16 @@ PathSpec read_motion(const Value& value) {
       break;
   }
   map.check_keys(known, kMotionKeys, "to motion type " + std::string(to_string(motion.type)));
-  read_field(map, "speed", motion.speed, io::kNonNegative);
-  read_field(map, "amplitude", motion.amplitude, io::kNonNegative);
-  read_field(map, "frequency", motion.frequency, io::kNonNegative);
-  read_field(map, "phase", motion.phase);
+  read_field(map, "speed", motion.speed, io::kSpeedOrZero);
+  read_field(map, "amplitude", motion.amplitude, io::kLengthOrZero);
+  read_field(map, "frequency", motion.frequency, io::kFrequency);
+  read_field(map, "phase", motion.phase, io::kAngle);
   read_field(map, "loop", motion.loop);
-  read_field(map, "velocity", motion.velocity);
+  read_field(map, "velocity", motion.velocity, io::kVelocity);
   const auto waypoints = map.get("waypoints");
   if (waypoints) {
     for (const Value& point : io::read_list(*waypoints, "points [x, y, z]")) {
-      motion.waypoints.push_back(io::read_vec3(point));
+      motion.waypoints.push_back(io::read_vec3(point, io::kCoordinate));
     }
   }
   if (motion.type == PathType::kWaypoints && motion.waypoints.empty()) {
@@ -205,9 +238,9 @@ RegionSpec read_region(const Value& value) {
   const MapReader map(value, "a region {min: [x, y, z], max: [x, y, z]}");
   map.check_keys(kRegionKeys);
   RegionSpec region;
-  region.min = io::read_vec3(map.require("min", "min: [x, y, z]"));
+  region.min = io::read_vec3(map.require("min", "min: [x, y, z]"), io::kCoordinate);
   const Value max = map.require("max", "max: [x, y, z]");
-  region.max = io::read_vec3(max);
+  region.max = io::read_vec3(max, io::kCoordinate);
   if (region.min.x > region.max.x || region.min.y > region.max.y || region.min.z > region.max.z) {
     max.fail("expected max >= min in every coordinate, got min " + io::format_vec3(region.min) +
              " and max " + io::format_vec3(region.max));
@@ -298,17 +331,17 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
         "missing key 'start'; give 'start: [x, y, z]' or 'start_region: {min: [x, y, z], "
         "max: [x, y, z]}'");
   }
-  if (start) agent.start = io::read_vec3(*start);
+  if (start) agent.start = io::read_vec3(*start, io::kCoordinate);
   if (region) agent.start_region = read_region(*region);
 
-  read_field(map, "heading", agent.heading);
-  read_field(map, "offset", agent.offset);
+  read_field(map, "heading", agent.heading, io::kAngle);
+  read_field(map, "offset", agent.offset, io::kCoordinate);
   if (auto reference = map.get("reference")) {
     agent.reference = io::read_string(*reference);
     refs.reference = reference;
   }
-  if (auto goal = map.get("goal")) agent.goal = io::read_vec3(*goal);
-  read_field(map, "goal_tolerance", agent.goal_tolerance, io::kPositive);
+  if (auto goal = map.get("goal")) agent.goal = io::read_vec3(*goal, io::kCoordinate);
+  read_field(map, "goal_tolerance", agent.goal_tolerance, io::kLength);
   if (auto motion = map.get("motion")) agent.motion = read_motion(*motion);
   if (auto hears = map.get("hears")) {
     for (const Value& heard : io::read_list(*hears, "agent ids")) {
@@ -331,7 +364,7 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
     }
   }
   if (auto nearest = map.get("comm_nearest_leaders")) {
-    read_field(map, "comm_nearest_leaders", agent.comm_nearest_leaders, 0);
+    read_field(map, "comm_nearest_leaders", agent.comm_nearest_leaders, 0, 1000);
     if (agent.comm_nearest_leaders > 0 && !(agent.comm_range > 0.0)) {
       nearest->fail(
           "comm_nearest_leaders limits the links within comm_range, so it needs "
@@ -365,14 +398,14 @@ void check_agent_refs(const std::vector<AgentSpec>& agents, const std::vector<Ag
                 "; agents: " + list_names(ids));
     }
   };
+  std::unordered_set<std::string_view> heard;
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const AgentSpec& agent = agents[i];
+    heard.clear();
     for (std::size_t j = 0; j < agent.hears.size(); ++j) {
       check(refs[i].hears[j], agent.hears[j], agent.id, "hear");
-      for (std::size_t k = 0; k < j; ++k) {
-        if (agent.hears[k] == agent.hears[j]) {
-          refs[i].hears[j].fail("'" + agent.hears[j] + "' is listed twice; list each id once");
-        }
+      if (!heard.insert(agent.hears[j]).second) {
+        refs[i].hears[j].fail("'" + agent.hears[j] + "' is listed twice; list each id once");
       }
     }
     if (refs[i].reference && !agent.reference.empty()) {
@@ -395,18 +428,19 @@ ObstacleSpec read_obstacle(const Value& value, std::size_t index, std::optional<
   id_node = map.get("id");
   obstacle.id =
       id_node ? read_name(*id_node, "an obstacle id") : "obstacle" + std::to_string(index);
-  obstacle.center = io::read_vec3(map.require("center", "center: [x, y, z]"));
+  obstacle.center = io::read_vec3(map.require("center", "center: [x, y, z]"), io::kCoordinate);
   if (obstacle.shape == ObstacleShape::kBox) {
     const Value half = map.require("half_extents", "half_extents: [x, y, z], each > 0");
     if (half.node.IsSequence() && half.node.size() != 3) {
       half.fail("expected three half-extents [x, y, z], each > 0, got a list of " +
                 std::to_string(half.node.size()));
     }
-    obstacle.half_extents = io::read_vec3(half, io::kPositive);
-    read_field(map, "yaw", obstacle.yaw);
+    obstacle.half_extents = io::read_vec3(half, io::kLength);
+    read_field(map, "yaw", obstacle.yaw, io::kAngle);
   } else {
-    obstacle.radius = io::read_number(map.require("radius", "radius: a number > 0"), io::kPositive);
-    read_field(map, "height", obstacle.height, io::kNonNegative);
+    obstacle.radius =
+        io::read_number(map.require("radius", "radius: a number in (0, 1e6]"), io::kLength);
+    read_field(map, "height", obstacle.height, io::kLengthOrZero);
   }
   if (auto motion = map.get("motion")) obstacle.motion = read_motion(*motion);
   obstacle.where = value.where();
@@ -414,18 +448,94 @@ ObstacleSpec read_obstacle(const Value& value, std::size_t index, std::optional<
   return obstacle;
 }
 
+// A tiny scenario with every optional part of the summary present (formation slots, a follower,
+// scaling, a fault, the mission), summarized after one step: the summary's keys as summary.cpp
+// writes them, so the `expect:` check cannot drift from it.
+constexpr const char* kSummaryProbe = R"(name: summary_keys
+duration: 0.01
+scaling: {enabled: true}
+faults: [{agent: R2, at: 100}]
+mission: {explorers: [E], rescuers: [R1, R2], lost: [F], search: known, safe_zone: [0, 0]}
+agents:
+  - {id: E, role: target, control: mission, start: [0, 0]}
+  - {id: R1, role: leader, start: [2, 0], hears: [E]}
+  - {id: R2, role: leader, start: [-2, 0], hears: [E]}
+  - {id: F, role: follower, start: [0, 1], hears: [R1, R2]}
+obstacles:
+  - {shape: sphere, center: [0, 20], radius: 1}
+graph: {allow: [spanning_tree, leader_reachable, hull]}
+)";
+
+const Json& summary_skeleton() {
+  static const Json skeleton = [] {
+    const Model model = compile(load_scenario_text(kSummaryProbe, "summary_keys"));
+    Simulation sim(model, {1});
+    sim.step();
+    return summarize(sim, 0.0);
+  }();
+  return skeleton;
+}
+
+// Every path to a value of the skeleton, arrays through their element 0 ("a.b.0.c").
+void leaf_paths(const Json& node, const std::string& prefix, std::vector<std::string>& out) {
+  if (!prefix.empty()) out.push_back(prefix);
+  const std::string dot = prefix.empty() ? "" : prefix + ".";
+  if (node.is_object()) {
+    for (auto it = node.begin(); it != node.end(); ++it)
+      leaf_paths(it.value(), dot + it.key(), out);
+  } else if (node.is_array() && !node.empty()) {
+    leaf_paths(node.front(), dot + "0", out);
+  }
+}
+
+// True when `path` names a value of a summary (summary.cpp find_path): object keys by name,
+// array elements by index; below an array the skeleton has empty, anything is accepted.
+bool is_summary_path(const std::string& path) {
+  const Json* node = &summary_skeleton();
+  std::size_t begin = 0;
+  while (begin <= path.size()) {
+    const std::size_t dot = std::min(path.find('.', begin), path.size());
+    const std::string part = path.substr(begin, dot - begin);
+    begin = dot + 1;
+    if (node->is_object()) {
+      const auto it = node->find(part);
+      if (it == node->end()) return false;
+      node = &*it;
+    } else if (node->is_array()) {
+      if (part.empty() ||
+          !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        return false;
+      }
+      if (node->empty()) return true;
+      node = &node->front();
+    } else {
+      return false;  // a single value has nothing inside it
+    }
+  }
+  return true;
+}
+
 std::vector<ExpectCheck> read_expect(const Value& value) {
   const MapReader checks(value, "a map of summary path to {min, max, equals}");
   std::vector<ExpectCheck> out;
   for (const auto& [path, bounds] : checks.entries()) {
     if (path.empty()) bounds.fail("expected a summary path such as formation.final_error");
+    if (!is_summary_path(path)) {
+      std::vector<std::string> paths;
+      leaf_paths(summary_skeleton(), "", paths);
+      const std::vector<std::string_view> views(paths.begin(), paths.end());
+      const std::string guess = io::nearest(path, views);
+      bounds.fail("'" + path + "' names no value of summary.json" +
+                  (guess.empty() ? "; see the summary.json keys in docs/scenarios.md"
+                                 : "; did you mean '" + guess + "'?"));
+    }
     const MapReader map(bounds, "a map with any of min, max, equals");
     map.check_keys(kExpectKeys);
     ExpectCheck check;
     check.path = path;
-    if (auto min = map.get("min")) check.min = io::read_number(*min);
+    if (auto min = map.get("min")) check.min = io::read_number(*min, io::kFinite);
     const auto max = map.get("max");
-    if (max) check.max = io::read_number(*max);
+    if (max) check.max = io::read_number(*max, io::kFinite);
     if (auto equals = map.get("equals")) {
       if (!equals->node.IsScalar()) {
         equals->fail("expected a single value to compare with, got " + io::describe(equals->node));
@@ -448,17 +558,17 @@ std::vector<ExpectCheck> read_expect(const Value& value) {
 void read_controller(const Value& value, ControllerSpec& c) {
   const MapReader map(value, "a controller map");
   map.check_keys(kControllerKeys);
-  read_field(map, "k_f", c.k_f, io::kPositive);
-  read_field(map, "gamma", c.gamma, io::kNonNegative);
-  read_field(map, "k_c", c.k_c, io::kPositive);
-  read_field(map, "mu", c.mu, io::kNonNegative);
+  read_field(map, "k_f", c.k_f, io::kRate);
+  read_field(map, "gamma", c.gamma, io::kSpeedOrZero);
+  read_field(map, "k_c", c.k_c, io::kRate);
+  read_field(map, "mu", c.mu, io::kSpeedOrZero);
   read_enum_field(map, "switching", c.switching);
-  read_field(map, "boundary_layer", c.boundary_layer, io::kPositive);
-  read_field(map, "k_att", c.k_att, io::kPositive);
+  read_field(map, "boundary_layer", c.boundary_layer, io::kLength);
+  read_field(map, "k_att", c.k_att, io::kRate);
   read_field(map, "adaptive", c.adaptive);
-  read_field(map, "adaptation_rate", c.adaptation_rate, io::kNonNegative);
-  read_field(map, "adaptation_leak", c.adaptation_leak, io::kNonNegative);
-  read_field(map, "k_max", c.k_max, io::kPositive);
+  read_field(map, "adaptation_rate", c.adaptation_rate, io::kRateOrZero);
+  read_field(map, "adaptation_leak", c.adaptation_leak, io::kRateOrZero);
+  read_field(map, "k_max", c.k_max, io::kRate);
   if (c.k_max < c.k_f || c.k_max < c.k_c) {
     const std::string bound = "k_max >= k_f (" + io::format_number(c.k_f) + ") and >= k_c (" +
                               io::format_number(c.k_c) + ")";
@@ -473,15 +583,15 @@ void read_apf(const Value& value, ApfSpec& apf) {
   const MapReader map(value, "an apf map");
   map.check_keys(kApfKeys);
   read_field(map, "enabled", apf.enabled);
-  read_field(map, "k_rep", apf.k_rep, io::kPositive);
-  read_field(map, "d_safe", apf.d_safe, io::kNonNegative);
-  read_field(map, "d_max", apf.d_max, io::kPositive);
-  read_field(map, "d_min", apf.d_min, io::kPositive);
+  read_field(map, "k_rep", apf.k_rep, io::kRate);
+  read_field(map, "d_safe", apf.d_safe, io::kBodySizeOrZero);
+  read_field(map, "d_max", apf.d_max, io::kLength);
+  read_field(map, "d_min", apf.d_min, io::kLength);
   read_field(map, "escape", apf.escape);
-  read_field(map, "stall_speed", apf.stall_speed, io::kPositive);
-  read_field(map, "stall_time", apf.stall_time, io::kPositive);
-  read_field(map, "stall_pull", apf.stall_pull, io::kPositive);
-  read_field(map, "escape_gain", apf.escape_gain, io::kPositive);
+  read_field(map, "stall_speed", apf.stall_speed, io::kSpeed);
+  read_field(map, "stall_time", apf.stall_time, io::kTime);
+  read_field(map, "stall_pull", apf.stall_pull, io::kSpeed);
+  read_field(map, "escape_gain", apf.escape_gain, io::kRate);
   if (apf.d_min >= apf.d_max) {
     if (auto d_min = map.get("d_min")) {
       d_min->fail("expected d_min in (0, d_max) = (0, " + io::format_number(apf.d_max) + "), got " +
@@ -498,15 +608,15 @@ GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kind
   const MapReader map(value, "a generate map");
   map.check_keys(kGenerateKeys);
   GenerateSpec g;
-  read_field(map, "swarms", g.swarms, 0);
-  read_field(map, "leaders", g.leaders, 2);
-  read_field(map, "followers", g.followers, 0);
-  read_field(map, "spacing", g.spacing, io::kPositive);
-  read_field(map, "formation_radius", g.formation_radius, io::kPositive);
-  read_field(map, "obstacle_radius", g.obstacle_radius, io::kNonNegative);
-  read_field(map, "speed", g.speed, io::kNonNegative);
-  read_field(map, "amplitude", g.amplitude, io::kNonNegative);
-  read_field(map, "frequency", g.frequency, io::kNonNegative);
+  read_field(map, "swarms", g.swarms, 0, kMaxSwarms);
+  read_field(map, "leaders", g.leaders, 2, 1000);
+  read_field(map, "followers", g.followers, 0, 1000);
+  read_field(map, "spacing", g.spacing, io::kLength);
+  read_field(map, "formation_radius", g.formation_radius, io::kLength);
+  read_field(map, "obstacle_radius", g.obstacle_radius, io::kLengthOrZero);
+  read_field(map, "speed", g.speed, io::kSpeedOrZero);
+  read_field(map, "amplitude", g.amplitude, io::kLengthOrZero);
+  read_field(map, "frequency", g.frequency, io::kFrequency);
   if (auto kind = map.get("kind")) {
     g.kind = io::read_string(*kind);
     if (!g.kind.empty()) find_kind(*kind, g.kind, kinds);
@@ -541,6 +651,16 @@ GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kind
               "; give a larger spacing, a smaller formation_radius or a smaller obstacle_radius "
               "(0 = no obstacles)");
   }
+  // The lattice is ceil(sqrt(swarms)) swarms wide: keep its far corner within the coordinate
+  // bound every written point has.
+  const double side = std::ceil(std::sqrt(static_cast<double>(g.swarms)));
+  if (side * g.spacing > io::kMaxCoordinate) {
+    (spacing ? *spacing : *map.get("swarms"))
+        .fail("the field of " + std::to_string(g.swarms) + " swarms " +
+              io::format_number(g.spacing) + " m apart is " + io::format_number(side * g.spacing) +
+              " m wide, more than " + io::format_number(io::kMaxCoordinate) +
+              " m; generate fewer swarms or a smaller spacing");
+  }
   return g;
 }
 
@@ -549,11 +669,11 @@ void read_scaling(const Value& value, ScalingSpec& s) {
   const MapReader map(value, "a scaling map");
   map.check_keys(kScalingKeys);
   read_field(map, "enabled", s.enabled);
-  read_field(map, "look_ahead", s.look_ahead, io::kPositive);
-  read_field(map, "stations", s.stations, 1);
-  read_field(map, "margin", s.margin, io::kNonNegative);
+  read_field(map, "look_ahead", s.look_ahead, io::kLength);
+  read_field(map, "stations", s.stations, 1, 1000);
+  read_field(map, "margin", s.margin, io::kLengthOrZero);
   read_field(map, "min_factor", s.min_factor, io::Range{0.0, true, 1.0, false});
-  read_field(map, "rate", s.rate, io::kPositive);
+  read_field(map, "rate", s.rate, io::kRate);
 }
 
 // `faults:`, after the agents: each names an agent of `agents`, at most one fault per agent.
@@ -561,6 +681,7 @@ std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSp
   std::vector<std::string> ids;
   ids.reserve(agents.size());
   for (const AgentSpec& a : agents) ids.push_back(a.id);
+  const std::unordered_set<std::string_view> known(ids.begin(), ids.end());
   std::map<std::string, std::size_t> seen;
   std::vector<FaultSpec> out;
   const std::vector<Value> list = io::read_list(value, "faults {agent, at, mode, drift_velocity}");
@@ -577,7 +698,7 @@ std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSp
     }
     const Value agent = map.require("agent", "agent: the id of an agent of 'agents'");
     fault.agent = io::read_string(agent);
-    if (std::find(ids.begin(), ids.end(), fault.agent) == ids.end()) {
+    if (!known.contains(fault.agent)) {
       agent.fail(
           "unknown agent id '" + fault.agent + "'" + suggestion(fault.agent, ids) +
           (ids.empty() ? "; no agents are listed under 'agents'" : "; agents: " + list_names(ids)));
@@ -587,9 +708,9 @@ std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSp
       agent.fail("agent '" + fault.agent + "' already has a fault (faults[" +
                  std::to_string(it->second) + "]); give each agent at most one fault");
     }
-    fault.at = io::read_number(map.require("at", "at: the time of the fault in s, >= 0"),
-                               io::kNonNegative);
-    read_field(map, "drift_velocity", fault.drift_velocity);
+    fault.at =
+        io::read_number(map.require("at", "at: the time of the fault in s, >= 0"), io::kTimeOrZero);
+    read_field(map, "drift_velocity", fault.drift_velocity, io::kVelocity);
     fault.where = list[i].where();
     out.push_back(std::move(fault));
   }
@@ -601,13 +722,14 @@ NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agent
   const MapReader map(value, "a network map {delay, drop, outages}");
   map.check_keys(kNetworkKeys);
   NetworkSpec n;
-  read_field(map, "delay", n.delay, io::kNonNegative);
+  read_field(map, "delay", n.delay, io::kTimeOrZero);
   read_field(map, "drop", n.drop, io::Range{0.0, false, 1.0, true});
   const auto outages = map.get("outages");
   if (!outages) return n;
   std::vector<std::string> ids;
   ids.reserve(agents.size());
   for (const AgentSpec& a : agents) ids.push_back(a.id);
+  const std::unordered_set<std::string_view> known(ids.begin(), ids.end());
   const std::vector<Value> list = io::read_list(*outages, "outages {from, to, start, end}");
   for (const Value& item : list) {
     const MapReader o(item, "an outage map {from, to, start, end}");
@@ -617,15 +739,15 @@ NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agent
       const Value id = o.require(key, std::string(key) + ": an agent id");
       std::string& field = std::string(key) == "from" ? out.from : out.to;
       field = io::read_string(id);
-      if (std::find(ids.begin(), ids.end(), field) == ids.end()) {
+      if (!known.contains(field)) {
         id.fail("unknown agent id '" + field + "'" + suggestion(field, ids) +
                 "; agents: " + list_names(ids));
       }
     }
     out.start =
-        io::read_number(o.require("start", "start: when the outage begins, s"), io::kNonNegative);
+        io::read_number(o.require("start", "start: when the outage begins, s"), io::kTimeOrZero);
     const Value end = o.require("end", "end: when it ends, s");
-    out.end = io::read_number(end, io::kNonNegative);
+    out.end = io::read_number(end, io::kTimeOrZero);
     if (!(out.end > out.start)) {
       end.fail("expected end > start (" + io::format_number(out.start) + "), got " +
                io::format_number(out.end));
@@ -640,7 +762,7 @@ NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agent
 void read_resilience(const Value& value, ResilienceSpec& r) {
   const MapReader map(value, "a resilience map");
   map.check_keys(kResilienceKeys);
-  read_field(map, "heartbeat_timeout", r.heartbeat_timeout, io::kPositive);
+  read_field(map, "heartbeat_timeout", r.heartbeat_timeout, io::kTime);
   read_field(map, "reconfigure", r.reconfigure);
   read_field(map, "elect_leader", r.elect_leader);
   const auto formations = map.get("formations");
@@ -671,7 +793,7 @@ void read_resilience(const Value& value, ResilienceSpec& r) {
     }
     std::vector<Vec3> offsets;
     offsets.reserve(points.size());
-    for (const Value& point : points) offsets.push_back(io::read_vec3(point));
+    for (const Value& point : points) offsets.push_back(io::read_vec3(point, io::kCoordinate));
     r.formations.push_back(std::move(offsets));
   }
 }
@@ -681,9 +803,9 @@ RegionSpec read_area(const Value& value) {
   const MapReader map(value, "an area {min: [x, y], max: [x, y]}");
   map.check_keys(kRegionKeys);
   RegionSpec area;
-  area.min = io::read_vec3(map.require("min", "min: [x, y]"));
+  area.min = io::read_vec3(map.require("min", "min: [x, y]"), io::kCoordinate);
   const Value max = map.require("max", "max: [x, y]");
-  area.max = io::read_vec3(max);
+  area.max = io::read_vec3(max, io::kCoordinate);
   if (!(area.min.x < area.max.x) || !(area.min.y < area.max.y)) {
     max.fail("expected max > min in x and in y (a rectangle to search), got min " +
              io::format_vec3(area.min) + " and max " + io::format_vec3(area.max));
@@ -700,15 +822,16 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
   std::vector<std::string> ids;
   ids.reserve(agents.size());
   for (const AgentSpec& a : agents) ids.push_back(a.id);
+  std::unordered_map<std::string_view, const AgentSpec*> by_id;
+  for (const AgentSpec& a : agents) by_id.emplace(a.id, &a);
   // Each id listed so far: the element that listed it and the list's role.
   std::map<std::string, std::pair<std::string, const char*>> listed;
   const auto read_ids = [&](const Value& list, const char* role, bool explorer) {
     std::vector<std::string> out;
     for (const Value& item : io::read_list(list, "agent ids")) {
       std::string id = io::read_string(item);
-      const auto agent = std::find_if(agents.begin(), agents.end(),
-                                      [&](const AgentSpec& a) { return a.id == id; });
-      if (agent == agents.end()) {
+      const auto found = by_id.find(id);
+      if (found == by_id.end()) {
         item.fail("unknown agent id '" + id + "'" + suggestion(id, ids) +
                   (ids.empty() ? "; no agents are listed under 'agents'"
                                : "; agents: " + list_names(ids)));
@@ -722,8 +845,8 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
         item.fail("'" + id + "' is already " + it->second.second + " (" + it->second.first +
                   "); an agent takes one mission role: explorer, rescuer or lost");
       }
-      if (explorer && agent->control != ControlLaw::kMission) {
-        item.fail("explorer '" + id + "' has control " + to_string(agent->control) +
+      if (explorer && found->second->control != ControlLaw::kMission) {
+        item.fail("explorer '" + id + "' has control " + to_string(found->second->control) +
                   "; an explorer needs 'control: mission' in its agent entry");
       }
       out.push_back(std::move(id));
@@ -754,7 +877,7 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
   if (auto allocation = map.get("allocation")) {
     m.automatic_allocation = io::read_choice(*allocation, kAllocationNames) == 0;
   }
-  read_field(map, "formation_radius", m.formation_radius, io::kPositive);
+  read_field(map, "formation_radius", m.formation_radius, io::kLength);
   if (auto search = map.get("search")) m.sweep = io::read_choice(*search, kSearchNames) == 0;
   if (m.sweep) {
     m.area = read_area(map.require(
@@ -763,12 +886,12 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
   } else if (auto area = map.get("area")) {
     m.area = read_area(*area);
   }
-  read_field(map, "lane_spacing", m.lane_spacing, io::kPositive);
-  m.safe_zone =
-      io::read_vec3(map.require("safe_zone", "safe_zone: [x, y], where everyone returns"));
-  read_field(map, "safe_radius", m.safe_radius, io::kPositive);
-  read_field(map, "settle_error", m.settle_error, io::kPositive);
-  read_field(map, "rescued_hold", m.rescued_hold, io::kNonNegative);
+  read_field(map, "lane_spacing", m.lane_spacing, io::kLength);
+  m.safe_zone = io::read_vec3(map.require("safe_zone", "safe_zone: [x, y], where everyone returns"),
+                              io::kCoordinate);
+  read_field(map, "safe_radius", m.safe_radius, io::kLength);
+  read_field(map, "settle_error", m.settle_error, io::kLength);
+  read_field(map, "rescued_hold", m.rescued_hold, io::kTimeOrZero);
   m.where = value.where();
   return m;
 }
@@ -820,7 +943,8 @@ ScenarioSpec interpret(const Value& root) {
   read_field(top, "description", spec.description);
   if (auto seed = top.get("seed")) spec.seed = io::read_uint64(*seed);
   read_field(top, "dt", spec.dt, io::Range{0.0, true, 1.0, false});
-  read_field(top, "duration", spec.duration, io::kPositive);
+  read_field(top, "duration", spec.duration, io::kTime);
+  read_field(top, "allow_initial_overlap", spec.allow_initial_overlap);
   if (auto stop = top.get("stop")) {
     const MapReader map(*stop, "a stop map");
     map.check_keys(kStopKeys);
@@ -888,16 +1012,33 @@ ScenarioSpec interpret(const Value& root) {
   if (auto metrics = top.get("metrics")) {
     const MapReader map(*metrics, "a metrics map");
     map.check_keys(kMetricsKeys);
-    read_field(map, "settling_tolerance", spec.metrics.settling_tolerance, io::kPositive);
+    read_field(map, "settling_tolerance", spec.metrics.settling_tolerance, io::kLength);
   }
   if (auto output = top.get("output")) {
     const MapReader map(*output, "an output map");
     map.check_keys(kOutputKeys);
-    read_field(map, "trajectory_every", spec.output.trajectory_every, 1);
+    read_field(map, "trajectory_every", spec.output.trajectory_every, 1, 1000000000);
     read_field(map, "replay", spec.output.replay);
-    read_field(map, "replay_samples", spec.output.replay_samples, 1);
+    read_field(map, "replay_samples", spec.output.replay_samples, 1, kMaxReplaySamples);
   }
   if (auto expect = top.get("expect")) spec.expect = read_expect(*expect);
+
+  // What the run will need, refused at the key that asks for too much (compile checks again).
+  if (const SizeProblem problem = check_run_size(spec); !problem.key.empty()) {
+    std::optional<Value> at;
+    const std::size_t dot = problem.key.find('.');
+    if (dot == std::string::npos) {
+      at = top.get(problem.key);
+      if (!at && problem.key == "duration") at = top.get("dt");
+    } else if (auto section = top.get(problem.key.substr(0, dot));
+               section && section->node.IsMap()) {
+      at = MapReader(*section).get(problem.key.substr(dot + 1));
+      if (!at) at = section;
+    }
+    Value where = at ? *at : root;
+    if (!at) where.path = problem.key;
+    where.fail(problem.message);
+  }
   return spec;
 }
 
@@ -919,9 +1060,21 @@ Override parse_override(const std::string& text) {
 
 ScenarioSpec load_scenario_text(const std::string& text, const std::string& source,
                                 std::span<const Override> overrides) {
+  if (text.size() > io::kMaxScenarioBytes) {
+    throw ScenarioError({source, 0, 0, ""}, "the scenario is " + std::to_string(text.size()) +
+                                                " bytes, more than the limit of " +
+                                                std::to_string(io::kMaxScenarioBytes >> 20) +
+                                                " MiB");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own guard (its message is only "bad file"): say what is wrong.
+    throw ScenarioError({source, e.mark.line + 1, e.mark.column + 1, ""},
+                        "YAML nested too deep (" + std::to_string(e.depth()) +
+                            " levels of maps and lists); a scenario may nest at most " +
+                            std::to_string(io::kMaxNesting));
   } catch (const YAML::ParserException& e) {
     throw ScenarioError({source, e.mark.line + 1, e.mark.column + 1, ""},
                         "YAML syntax error: " + e.msg);
@@ -940,6 +1093,7 @@ ScenarioSpec load_scenario_text(const std::string& text, const std::string& sour
   }
   try {
     io::OverrideRecord record = io::apply_overrides(root, overrides);
+    io::check_tree(root, source);
     const io::Document doc(source, std::move(record));
     ScenarioSpec spec = interpret(Value{&doc, root, root.Mark(), ""});
     spec.source = source;
@@ -951,19 +1105,64 @@ ScenarioSpec load_scenario_text(const std::string& text, const std::string& sour
 }
 
 ScenarioSpec load_scenario_file(const std::string& path, std::span<const Override> overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ScenarioError({path, 0, 0, ""}, "is a directory; expected a scenario .yaml file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // Non-blocking open: a FIFO without a writer must not hang here; fstat then says what it is.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
     throw ScenarioError({path, 0, 0, ""},
                         std::string("cannot open the scenario file: ") + std::strerror(errno));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ScenarioError({path, 0, 0, ""}, "cannot read the scenario file");
-  return load_scenario_text(text.str(), path, overrides);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) {
+    throw ScenarioError({path, 0, 0, ""},
+                        std::string("cannot read the scenario file: ") + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) {
+    throw ScenarioError({path, 0, 0, ""}, "is a directory; expected a scenario .yaml file");
+  }
+  if (!S_ISREG(info.st_mode)) {
+    const char* what = S_ISFIFO(info.st_mode)   ? "a FIFO"
+                       : S_ISCHR(info.st_mode)  ? "a character device"
+                       : S_ISBLK(info.st_mode)  ? "a block device"
+                       : S_ISSOCK(info.st_mode) ? "a socket"
+                                                : "not a regular file";
+    throw ScenarioError({path, 0, 0, ""}, std::string("is ") + what +
+                                              ", not a regular file; expected a scenario .yaml "
+                                              "file");
+  }
+  const auto too_large = [&](std::uint64_t bytes) {
+    return ScenarioError({path, 0, 0, ""}, "the file is " + std::to_string(bytes) +
+                                               " bytes, more than the limit of " +
+                                               std::to_string(io::kMaxScenarioBytes >> 20) +
+                                               " MiB for a scenario file");
+  };
+  if (static_cast<std::uint64_t>(info.st_size) > io::kMaxScenarioBytes) {
+    throw too_large(static_cast<std::uint64_t>(info.st_size));
+  }
+  // Read at most one byte past the limit: a file that grows while it is read is refused too.
+  std::string text;
+  text.resize(static_cast<std::size_t>(info.st_size) + 1);
+  std::size_t used = 0;
+  while (true) {
+    if (used == text.size()) {
+      if (text.size() > io::kMaxScenarioBytes) throw too_large(text.size());
+      text.resize(std::min(text.size() * 2 + 4096, io::kMaxScenarioBytes + 1));
+    }
+    const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      throw ScenarioError({path, 0, 0, ""},
+                          std::string("cannot read the scenario file: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    used += static_cast<std::size_t>(n);
+  }
+  if (used > io::kMaxScenarioBytes) throw too_large(used);
+  text.resize(used);
+  return load_scenario_text(text, path, overrides);
 }
 
 ScenarioSpec load_scenario(const std::string& path_or_name, std::span<const Override> overrides) {

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <unordered_map>
 
 namespace cohort::io {
 namespace {
@@ -133,6 +135,8 @@ MapReader::MapReader(const Value& value, std::string_view what) : self_(value) {
     value.fail("expected " + std::string(what) + " (key: value pairs), got " +
                describe(value.node));
   }
+  // Where each key was first given: one hash lookup per key keeps a map of n keys O(n).
+  std::unordered_map<std::string, std::size_t> seen;
   for (auto it = value.node.begin(); it != value.node.end(); ++it) {
     // Copies: `it->` yields a proxy that does not outlive the statement.
     const YAML::Node key = it->first;
@@ -142,13 +146,12 @@ MapReader::MapReader(const Value& value, std::string_view what) : self_(value) {
       entry.fail("expected a plain key, got " + describe(key));
     }
     entry.path = child_path(value.path, key.Scalar());
-    for (const auto& [name, earlier] : entries_) {
-      if (name == key.Scalar()) {
-        const int line = earlier.mark.line + 1;
-        entry.fail("duplicate key '" + name + "'" +
-                   (line > 0 ? " (first given at line " + std::to_string(line) + ")" : "") +
-                   "; give each key once");
-      }
+    const auto [first, inserted] = seen.emplace(key.Scalar(), entries_.size());
+    if (!inserted) {
+      const int line = entries_[first->second].second.mark.line + 1;
+      entry.fail("duplicate key '" + key.Scalar() + "'" +
+                 (line > 0 ? " (first given at line " + std::to_string(line) + ")" : "") +
+                 "; give each key once");
     }
     entries_.emplace_back(key.Scalar(), std::move(entry));
   }
@@ -212,6 +215,9 @@ std::string Range::describe() const {
 }
 
 double read_number(const Value& value, const Range& range) {
+  if (!range.lo || !range.hi) {
+    throw std::logic_error("read_number at " + value.path + ": the range must be finite");
+  }
   const YAML::Node& node = value.node;
   const std::string want = expected_number(range);
   const std::string want_finite = expected_number(range, true);
@@ -249,17 +255,22 @@ std::uint64_t read_uint64(const Value& value) {
              describe(node));
 }
 
-int read_int(const Value& value, int min) {
+int read_int(const Value& value, int min, int max) {
   const YAML::Node& node = value.node;
-  const std::string want = "an integer >= " + std::to_string(min);
+  const std::string want =
+      "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (node.IsScalar() && is_plain(node)) {
     std::string_view digits = node.Scalar();
     if (digits.starts_with('+')) digits.remove_prefix(1);
     int x = 0;
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
-    if (ec == std::errc() && end == digits.data() + digits.size() && !digits.empty()) {
-      if (x >= min) return x;
+    const bool whole = end == digits.data() + digits.size() && !digits.empty();
+    if (ec == std::errc() && whole) {
+      if (x >= min && x <= max) return x;
       value.fail("expected " + want + ", got " + node.Scalar());
+    }
+    if (ec == std::errc::result_out_of_range && whole) {
+      value.fail("expected " + want + ", got " + node.Scalar() + " (out of range)");
     }
   }
   value.fail("expected " + want + ", got " + describe(node));
@@ -308,6 +319,37 @@ Vec3 read_vec3(const Value& value, const Range& range) {
   v.y = read_number(items[1], range);
   if (items.size() == 3) v.z = read_number(items[2], range);
   return v;
+}
+
+void check_tree(const YAML::Node& root, const std::string& source) {
+  // Depth first with an explicit stack: the walk itself must not recurse as deep as the input.
+  std::vector<std::pair<YAML::Node, int>> stack;
+  stack.emplace_back(root, 0);
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const auto [node, depth] = stack.back();
+    stack.pop_back();
+    const YAML::Mark mark = node.Mark();
+    const SourceLocation where{source, mark.line + 1, mark.column + 1, ""};
+    if (++visited > kMaxNodes) {
+      throw ScenarioError(where, "the scenario has more than " + std::to_string(kMaxNodes) +
+                                     " values once its aliases (*name) are expanded; write "
+                                     "fewer or expand fewer aliases");
+    }
+    if (depth > kMaxNesting) {
+      throw ScenarioError(where, "maps and lists nested more than " + std::to_string(kMaxNesting) +
+                                     " deep here; a scenario needs a few levels (see "
+                                     "docs/scenarios.md)");
+    }
+    if (node.IsMap()) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        stack.emplace_back(it->second, depth + 1);
+        stack.emplace_back(it->first, depth + 1);
+      }
+    } else if (node.IsSequence()) {
+      for (auto it = node.begin(); it != node.end(); ++it) stack.emplace_back(*it, depth + 1);
+    }
+  }
 }
 
 std::string format_number(double x) {

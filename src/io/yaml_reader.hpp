@@ -94,7 +94,8 @@ class MapReader {
 // Every element of a list, with its path "parent[i]".
 std::vector<Value> read_list(const Value& value, std::string_view what);
 
-// Bounds of a number. Open bounds are strict.
+// Bounds of a number. Open bounds are strict. Every number a scenario gives is read against a
+// finite range (docs/scenarios.md "Ranges"), so nothing downstream meets 1e300 or an overflow.
 struct Range {
   std::optional<double> lo;
   bool lo_open = false;
@@ -104,17 +105,44 @@ struct Range {
   bool contains(double x) const;
   std::string describe() const;  // "> 0", ">= 0", "in (0, 1]", "" when unbounded
 };
-inline constexpr Range kAnyNumber{};
-inline constexpr Range kPositive{0.0, true, std::nullopt, false};
-inline constexpr Range kNonNegative{0.0, false, std::nullopt, false};
 
-double read_number(const Value& value, const Range& range = kAnyNumber);
+// The ranges of docs/scenarios.md "Ranges" (SI units).
+inline constexpr double kMaxCoordinate = 1e6;  // m: |x|, |y|, |z| of any point
+inline constexpr Range kCoordinate{-kMaxCoordinate, false, kMaxCoordinate, false};
+inline constexpr Range kAngle{-1e3, false, 1e3, false};          // rad
+inline constexpr Range kBodySize{0.0, true, 1e3, false};         // m: radii of bodies
+inline constexpr Range kBodySizeOrZero{0.0, false, 1e3, false};  // m: safety buffers
+inline constexpr Range kLength{0.0, true, 1e6, false};           // m: ranges, sizes, tolerances
+inline constexpr Range kLengthOrZero{0.0, false, 1e6, false};    // m
+inline constexpr Range kSpeed{0.0, true, 1e4, false};            // m/s
+inline constexpr Range kSpeedOrZero{0.0, false, 1e4, false};     // m/s
+inline constexpr Range kVelocity{-1e4, false, 1e4, false};       // m/s, per component
+inline constexpr Range kRate{0.0, true, 1e4, false};             // 1/s, m/s^2, rad/s: gains, rates
+inline constexpr Range kRateOrZero{0.0, false, 1e4, false};
+inline constexpr Range kFrequency{0.0, false, 1e3, false};    // Hz
+inline constexpr Range kTime{0.0, true, 1e7, false};          // s
+inline constexpr Range kTimeOrZero{0.0, false, 1e7, false};   // s
+inline constexpr Range kFinite{-1e300, false, 1e300, false};  // any finite value (expect bounds)
+
+// Limits on the file itself (docs/scenarios.md "Limits").
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{16} << 20;  // 16 MiB
+inline constexpr int kMaxNesting = 64;                                   // maps and lists deep
+inline constexpr std::size_t kMaxNodes = std::size_t{4} << 20;           // after aliases expand
+
+// Refuses a tree nested deeper than kMaxNesting or with more than kMaxNodes nodes once aliases
+// are expanded (a few lines of aliases can stand for billions of nodes), naming the node's line
+// and column in `source`. Stops as soon as a limit is passed, so its cost is bounded too.
+void check_tree(const YAML::Node& root, const std::string& source);
+
+// Throws std::logic_error unless both ends of `range` are given: an unbounded read is a bug.
+double read_number(const Value& value, const Range& range);
 std::uint64_t read_uint64(const Value& value);
-int read_int(const Value& value, int min);
+// An integer in [min, max].
+int read_int(const Value& value, int min, int max);
 bool read_bool(const Value& value);
 std::string read_string(const Value& value);
 // [x, y] or [x, y, z] of finite numbers, each within `range`.
-Vec3 read_vec3(const Value& value, const Range& range = kAnyNumber);
+Vec3 read_vec3(const Value& value, const Range& range);
 
 // Shortest text that reads back as the same double (std::to_chars).
 std::string format_number(double x);
@@ -141,12 +169,12 @@ std::size_t read_choice(const Value& value, std::span<const std::string_view> ch
 
 // Optional fields: leave `out` alone when `key` is absent.
 inline void read_field(const MapReader& map, std::string_view key, double& out,
-                       const Range& range = kAnyNumber) {
+                       const Range& range) {
   if (auto v = map.get(key)) out = read_number(*v, range);
 }
-// Integers >= `min` (counts, steps).
-inline void read_field(const MapReader& map, std::string_view key, int& out, int min) {
-  if (auto v = map.get(key)) out = read_int(*v, min);
+// Integers in [min, max] (counts, steps).
+inline void read_field(const MapReader& map, std::string_view key, int& out, int min, int max) {
+  if (auto v = map.get(key)) out = read_int(*v, min, max);
 }
 inline void read_field(const MapReader& map, std::string_view key, bool& out) {
   if (auto v = map.get(key)) out = read_bool(*v);
@@ -154,8 +182,8 @@ inline void read_field(const MapReader& map, std::string_view key, bool& out) {
 inline void read_field(const MapReader& map, std::string_view key, std::string& out) {
   if (auto v = map.get(key)) out = read_string(*v);
 }
-inline void read_field(const MapReader& map, std::string_view key, Vec3& out) {
-  if (auto v = map.get(key)) out = read_vec3(*v);
+inline void read_field(const MapReader& map, std::string_view key, Vec3& out, const Range& range) {
+  if (auto v = map.get(key)) out = read_vec3(*v, range);
 }
 template <class E>
 void read_enum_field(const MapReader& map, std::string_view key, E& out) {
