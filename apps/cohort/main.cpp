@@ -118,8 +118,10 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;  // usage error
+    if (e.get_exit_code() == 0) return app.exit(e);
+    // A usage error: one line, like every other error.
+    cohort::cli::print_error(std::string(e.what()) + " (run with --help for the options)");
+    return cohort::cli::kExitBadInput;
   }
 
   if (no_replay) options.overrides.emplace_back("output.replay=false");

@@ -1072,9 +1072,9 @@ ScenarioSpec load_scenario_text(const std::string& text, const std::string& sour
   } catch (const YAML::DeepRecursion& e) {
     // yaml-cpp's own guard (its message is only "bad file"): say what is wrong.
     throw ScenarioError({source, e.mark.line + 1, e.mark.column + 1, ""},
-                        "YAML nested too deep (" + std::to_string(e.depth()) +
-                            " levels of maps and lists); a scenario may nest at most " +
-                            std::to_string(io::kMaxNesting));
+                        "YAML nested too deep for the parser (maps and lists inside each other); "
+                        "a scenario may nest at most " +
+                            std::to_string(io::kMaxNesting) + " levels");
   } catch (const YAML::ParserException& e) {
     throw ScenarioError({source, e.mark.line + 1, e.mark.column + 1, ""},
                         "YAML syntax error: " + e.msg);
