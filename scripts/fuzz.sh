@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer target on the scenario loader with clang (AddressSanitizer and
 # UndefinedBehaviorSanitizer on) into build-fuzz/ and runs it for COHORT_FUZZ_SECONDS (default 60)
-# from the built-in scenarios as seeds. Fails on a crash, a leak or a sanitizer report.
+# from the built-in scenarios as seeds: each input is loaded, compiled and stepped a few steps
+# (fuzz/scenario_loader_fuzz.cpp). Fails on a crash, a leak, a sanitizer report or a timeout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${COHORT_FUZZ_SECONDS:-60}
@@ -12,5 +13,5 @@ corpus=build-fuzz/corpus
 mkdir -p "$corpus"
 cp scenarios/*.yaml "$corpus"/
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
-  build-fuzz/bin/cohort_scenario_fuzz -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=2048 \
+  build-fuzz/bin/cohort_scenario_fuzz -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
   -timeout=10 -print_final_stats=1 -artifact_prefix=build-fuzz/ "$corpus" 2>&1 | tail -n 12

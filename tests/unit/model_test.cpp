@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/simulation.hpp"
 
@@ -162,6 +163,76 @@ TEST(Compile, AMovedModelRunsAsTheOriginal) {
               0)
         << name;
   }
+}
+
+// --- Bodies that overlap at t = 0 ---
+
+constexpr const char* kPair = R"(name: pair
+agents:
+  - {id: A, role: leader, control: none, start: [0, 0], radius: 0.5}
+  - {id: B, role: leader, control: none, start: [1.01, 0], radius: 0.5}
+)";
+
+TEST(InitialOverlap, BodiesJustApartPassAndJustOverlappingFail) {
+  EXPECT_NO_THROW(compile_text(kPair));  // 1.01 m apart, radii sum to 1.0 m
+  const std::string text = std::string(kPair) + "obstacles: []\n";
+  ScenarioSpec spec = load_scenario_text(text, "t.yaml");
+  spec.agents[1].start = Vec3{0.99, 0.0, 0.0};
+  try {
+    compile(spec);
+    ADD_FAILURE() << "overlapping bodies compiled";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::strstr(e.what(), "'A' overlaps the body of 'B'"), nullptr) << e.what();
+    EXPECT_EQ(e.where().key, spec.agents[0].where.key + ".start");
+  }
+  spec.allow_initial_overlap = true;
+  EXPECT_NO_THROW(compile(spec));
+}
+
+TEST(InitialOverlap, AStartInsideAnObstacleFailsWhateverItsHeight) {
+  // A cylinder of unbounded height overlaps a body 50 m above its centre; a sphere does not.
+  const std::string base = std::string(kPair);
+  EXPECT_NE(error_of(base + "obstacles:\n  - {id: C, shape: cylinder, center: [3, 0, -50], "
+                            "radius: 2.1}\n")
+                .find("'B' overlaps obstacle 'C'"),
+            std::string::npos);
+  EXPECT_EQ(error_of(base + "obstacles:\n  - {id: S, shape: sphere, center: [3, 0, -50], "
+                            "radius: 2.1}\n"),
+            "");
+  // A yawed box: the body at (1.01, 0) is inside a box along the diagonal through it.
+  EXPECT_NE(error_of(base + "obstacles:\n  - {id: W, shape: box, center: [2, 1], "
+                            "half_extents: [1.5, 0.1, 1], yaw: 0.7854}\n")
+                .find("overlaps obstacle 'W'"),
+            std::string::npos);
+  // Targets have no body: one on top of an obstacle is fine.
+  EXPECT_EQ(error_of("name: t\nagents:\n  - {id: T, role: target, start: [0, 0]}\n"
+                     "obstacles:\n  - {shape: sphere, center: [0, 0], radius: 1}\n"),
+            "");
+}
+
+TEST(InitialOverlap, NoBuiltinScenarioOverlapsAndGeneratedFieldsAreClear) {
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    SCOPED_TRACE(b.name);
+    EXPECT_NO_THROW(compile(load_scenario(std::string(b.name))));
+  }
+  // A generated field far larger than the built-in one: still no overlap found.
+  EXPECT_NO_THROW(compile(load_scenario("scale_swarms", {{"generate.swarms", "400"}})));
+}
+
+TEST(Compile, StepCountIs64BitAndChecked) {
+  ScenarioSpec spec = load_scenario_text(kPair, "t.yaml");
+  spec.duration = 1e6;
+  spec.dt = 0.01;
+  EXPECT_EQ(compile(spec).steps, 100'000'000);
+  // A spec built in code meets the same limits as a file: compile refuses it too.
+  spec.dt = 1e-300;
+  EXPECT_THROW(compile(spec), ScenarioError);
+  spec.dt = 0.01;
+  spec.duration = 0.001;
+  EXPECT_THROW(compile(spec), ScenarioError);
+  spec.duration = 1.0;
+  spec.generate.swarms = 2'000'000;  // 2e7 agents, before any of them is allocated
+  EXPECT_THROW(compile(spec), ScenarioError);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "cohort/io/builtin_scenarios.hpp"
+#include "cohort/model.hpp"
 
 namespace cohort {
 namespace {
@@ -1496,6 +1498,182 @@ TEST(ScenarioLoad, BuiltinsLoadByName) {
     EXPECT_EQ(to_resolved_yaml(load_scenario_text(yaml, b.path)), yaml);
   }
   EXPECT_EQ(find_builtin("no_such_scenario_anywhere"), nullptr);
+}
+
+// --- Every input is bounded ---
+
+TEST(Bounds, CoordinatesHaveAFiniteRange) {
+  // 1e6 is the last accepted value, the next representable step beyond it is refused.
+  EXPECT_NO_THROW(load(kMinimal, {{"agents.L1.start", "[1e6, -1e6, 1e6]"}}));
+  for (const char* value : {"[1e300, 0]", "[0, -1e300]", "[1000000.0001, 0]"}) {
+    const ScenarioError e = load_error(kMinimal, {{"agents.L1.start", value}});
+    EXPECT_TRUE(contains(e.message(), "[-1e+06, 1e+06]")) << e.what();
+  }
+  const ScenarioError region = load_error(
+      "name: t\nagents:\n  - {id: A, role: leader, start_region: {min: [-1e300, 0], max: [1, "
+      "1]}}\n");
+  EXPECT_EQ(region.where().key, "agents[0].start_region.min[0]");
+}
+
+TEST(Bounds, GainsTimesAndRangesHaveAFiniteRange) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"controller.k_f", "1e5"},
+      {"apf.k_rep", "1e300"},
+      {"network.delay", "1e300"},
+      {"duration", "1e18"},
+      {"duration", "42949673"},
+      {"metrics.settling_tolerance", "2e6"},
+      {"output.replay_samples", "2147483647"}};
+  for (const auto& [key, value] : cases) {
+    const ScenarioError e = load_error(kMinimal, {{key, value}});
+    EXPECT_EQ(e.where().key, key) << e.what();
+    EXPECT_TRUE(contains(e.message(), "expected")) << e.what();
+  }
+  const ScenarioError sensor = load_error(kMinimal, {{"agents.L1.sensor_range", "1e308"}});
+  EXPECT_EQ(sensor.where().key, "agents[0].sensor_range");
+  // An integer beyond int: out of range, not a parse failure and not a wrap-around.
+  const ScenarioError wide = load_error(kMinimal, {{"output.trajectory_every", "99999999999"}});
+  EXPECT_TRUE(contains(wide.message(), "out of range")) << wide.what();
+}
+
+TEST(Bounds, StepsAreCountedIn64BitsAndLimited) {
+  // 0 steps and more than kMaxSteps are refused at duration; 1 and kMaxSteps are fine.
+  EXPECT_TRUE(contains(load_error(kMinimal, {{"duration", "0.004"}}).message(), "0 steps"));
+  const ScenarioError tiny_dt = load_error(kMinimal, {{"dt", "1e-300"}});
+  EXPECT_TRUE(contains(tiny_dt.message(), "more than the limit of 100000000")) << tiny_dt.what();
+  EXPECT_NO_THROW(load(kMinimal, {{"duration", "0.01"}}));
+  EXPECT_NO_THROW(load(kMinimal, {{"duration", "1e6"}, {"dt", "0.01"}}));  // exactly 1e8 steps
+  EXPECT_THROW(load(kMinimal, {{"duration", "1000000.01"}, {"dt", "0.01"}}), ScenarioError);
+  // The case the 32-bit count got wrong (4 steps): now 4294967300 steps, refused.
+  EXPECT_THROW(load(kMinimal, {{"duration", "4294967.3"}, {"dt", "0.001"}}), ScenarioError);
+}
+
+TEST(Bounds, AgentCountsAndMemoryAreEstimatedAtLoad) {
+  const std::string gen = "name: g\ngenerate: {swarms: 4}\n";
+  EXPECT_NO_THROW(load(gen));
+  // 1e6 swarms of 10 = 1e7 agents: over kMaxAgents; 700000 of 10 = 7e6 agents, ~6.7 GiB: fine
+  // by agents and memory; 500000 swarms of 2001 leaders and followers is over the agent limit.
+  const ScenarioError many = load_error(gen, {{"generate.swarms", "1000001"}});
+  EXPECT_EQ(many.where().key, "generate.swarms") << many.what();
+  EXPECT_TRUE(contains(many.message(), "limit of 10000000")) << many.what();
+  EXPECT_NO_THROW(load(gen, {{"generate.swarms", "700000"}}));
+  EXPECT_THROW(load(gen, {{"generate.swarms", "9000"}, {"generate.followers", "1000"}}),
+               ScenarioError);
+  // The delay ring: delay / dt steps of every agent's published state.
+  const ScenarioError ring = load_error(kMinimal, {{"network.delay", "5000"}});
+  EXPECT_EQ(ring.where().key, "network.delay") << ring.what();
+  const ScenarioError memory =
+      load_error(gen, {{"generate.swarms", "100000"}, {"network.delay", "100"}, {"dt", "0.01"}});
+  EXPECT_TRUE(contains(memory.message(), "GiB of memory")) << memory.what();
+  EXPECT_EQ(memory.where().key, "network.delay") << memory.what();
+}
+
+TEST(Bounds, EstimateMatchesTheDocumentedFormula) {
+  ScenarioSpec spec = load(kMinimal);
+  spec.network.delay = 0.5;  // 50 steps of delay at dt 0.01
+  const RunSize size = estimate_run_size(spec);
+  EXPECT_DOUBLE_EQ(size.steps, 1000.0);
+  EXPECT_DOUBLE_EQ(size.agents, 1.0);
+  EXPECT_DOUBLE_EQ(size.delay_steps, 50.0);
+  // (50 + 1) ring entries of one agent's position, velocity and memory.
+  EXPECT_DOUBLE_EQ(size.ring_bytes, 51.0 * (2.0 * sizeof(Vec3) + sizeof(AgentMemory)));
+  EXPECT_GT(size.bytes, kBytesPerAgent + size.ring_bytes);  // + the replay's samples
+}
+
+TEST(Bounds, ExpectPathsNameSummaryValues) {
+  const std::string text = kMinimal + "expect:\n  formation.final_eror: {max: 1}\n";
+  const ScenarioError e = load_error(text);
+  EXPECT_EQ(e.where().line, line_of(text, "final_eror")) << e.what();
+  EXPECT_TRUE(contains(e.message(), "did you mean 'formation.final_error'?")) << e.what();
+  // Paths into arrays, the mission and the faults are known although this scenario has none.
+  for (const char* path : {"formation.final_error", "containment.per_follower.3.inside",
+                           "mission.success", "faults.detected", "scaling.min_factor",
+                           "safety.collision_pairs.0.1", "status", "assumptions.2.holds"}) {
+    SCOPED_TRACE(path);
+    EXPECT_NO_THROW(load(kMinimal + "expect:\n  " + path + ": {equals: x}\n"));
+  }
+  for (const char* path :
+       {"formation.final_error.x", "containment.per_follower.x.inside", "nothing", "safety."}) {
+    SCOPED_TRACE(path);
+    EXPECT_THROW(load(kMinimal + "expect:\n  " + path + ": {equals: x}\n"), ScenarioError);
+  }
+}
+
+TEST(Bounds, DeepNestingIsRefusedWithItsPosition) {
+  const std::string deep = "name: t\nx: " + std::string(100, '[') + std::string(100, ']') + "\n";
+  const ScenarioError e = load_error(deep);
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_GT(e.where().column, 64);
+  EXPECT_TRUE(contains(e.message(), "nested more than 64")) << e.what();
+  // yaml-cpp's own guard at depth 2000 used to say only "bad file".
+  const std::string deeper = "name: t\nx: " + std::string(10000, '[') + "\n";
+  const ScenarioError parser = load_error(deeper);
+  EXPECT_EQ(parser.where().line, 2);
+  EXPECT_TRUE(contains(parser.message(), "nested too deep")) << parser.what();
+  EXPECT_FALSE(contains(parser.message(), "bad file")) << parser.what();
+}
+
+TEST(Bounds, AliasExpansionIsBounded) {
+  std::string text = "name: t\na: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  std::string previous = "a";
+  for (const char* name : {"b", "c", "d", "e", "f", "g", "h"}) {
+    text += std::string(name) + ": &" + name + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", *" : "*") + previous;
+    text += "]\n";
+    previous = name;
+  }
+  EXPECT_TRUE(contains(load_error(text).message(), "aliases")) << text;
+}
+
+TEST(Bounds, ManyKeysLoadInLinearTime) {
+  // 200k duplicate-free unknown keys: the old pairwise duplicate check took minutes here.
+  std::string text = "name: t\n";
+  for (int k = 0; k < 200000; ++k) text += "k" + std::to_string(k) + ": 1\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const ScenarioError e = load_error(text);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(e.where().key, "k0");
+  EXPECT_LT(seconds, 20.0);
+  // A duplicate among them is still found, with the line of the first.
+  const ScenarioError dup = load_error(text + "k7: 2\n");
+  EXPECT_TRUE(contains(dup.message(), "duplicate key 'k7' (first given at line 9)")) << dup.what();
+}
+
+TEST(Bounds, FilesMustBeRegularAndSmall) {
+  const ScenarioError zero = [] {
+    try {
+      load_scenario_file("/dev/zero");
+    } catch (const ScenarioError& e) {
+      return e;
+    }
+    return ScenarioError({}, "");
+  }();
+  EXPECT_TRUE(contains(zero.message(), "character device")) << zero.what();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  EXPECT_THROW(load_scenario_file(dir.string()), ScenarioError);
+  const std::filesystem::path big = dir / "cohort_bounds_big.yaml";
+  {
+    std::ofstream out(big);
+    out << "name: t\n" << std::string((16u << 20) + 1, ' ');
+  }
+  try {
+    load_scenario_file(big.string());
+    ADD_FAILURE() << "a file over 16 MiB was read";
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(contains(e.message(), "16 MiB")) << e.what();
+  }
+  std::filesystem::remove(big);
+  EXPECT_THROW(load(std::string((16u << 20) + 1, ' ')), ScenarioError);
+}
+
+TEST(Bounds, EveryBuiltinScenarioIsWithinTheLimits) {
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    SCOPED_TRACE(b.name);
+    const ScenarioSpec spec = load_scenario(std::string(b.name));
+    EXPECT_TRUE(check_run_size(spec).key.empty());
+    EXPECT_FALSE(spec.allow_initial_overlap);
+  }
 }
 
 }  // namespace
