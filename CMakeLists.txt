@@ -110,9 +110,16 @@ if(COHORT_BUILD_APPS)
                      COMMAND ${CMAKE_COMMAND} -E copy ${COHORT_FIGURES_SCRIPT} ${COHORT_FIGURES_COPY}
                      DEPENDS ${COHORT_FIGURES_SCRIPT}
                      COMMENT "Copying the figure script to share/cohort")
-  add_custom_target(cohort_figures_script ALL DEPENDS ${COHORT_FIGURES_COPY})
+  set(COHORT_SWEEP_FIGURES_COPY ${CMAKE_BINARY_DIR}/share/cohort/cohort_sweep_figures.py)
+  add_custom_command(OUTPUT ${COHORT_SWEEP_FIGURES_COPY}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/plot/cohort_sweep_figures.py
+                             ${COHORT_SWEEP_FIGURES_COPY}
+                     DEPENDS ${PROJECT_SOURCE_DIR}/plot/cohort_sweep_figures.py
+                     COMMENT "Copying the sweep figure script to share/cohort")
+  add_custom_target(cohort_figures_script ALL DEPENDS ${COHORT_FIGURES_COPY} ${COHORT_SWEEP_FIGURES_COPY})
   add_dependencies(cohort_cli cohort_figures_script)
   target_compile_definitions(cohort_cli PRIVATE COHORT_FIGURES_SOURCE="${COHORT_FIGURES_SCRIPT}")
+  target_compile_definitions(cohort_cli PRIVATE COHORT_VERSION="${PROJECT_VERSION}")
   if(COHORT_HAVE_DDS)
     target_link_libraries(cohort_cli PRIVATE cohort::dds)
     target_compile_definitions(cohort_cli PRIVATE COHORT_HAVE_DDS)

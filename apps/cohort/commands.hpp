@@ -46,6 +46,7 @@ struct SweepOptions {
   int jobs = 0;         // 0 = every core
   std::string out_dir;  // "" = out/<scenario>-sweep
   std::vector<std::string> overrides;
+  std::vector<std::string> grid;  // --grid KEY=V1,V2,... or KEY=START:STOP:STEP, one per axis
 };
 
 int list_scenarios();

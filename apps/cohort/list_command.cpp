@@ -1,4 +1,8 @@
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
@@ -6,7 +10,10 @@
 
 namespace cohort::cli {
 
+// Names in one column as wide as the longest, descriptions after them.
 int list_scenarios() {
+  std::vector<std::pair<std::string, std::string>> rows;
+  std::size_t width = 0;
   for (const BuiltinScenario& b : builtin_scenarios()) {
     std::string description;
     try {
@@ -14,7 +21,11 @@ int list_scenarios() {
     } catch (const ScenarioError& e) {
       description = std::string("(does not load: ") + e.what() + ")";
     }
-    std::cout << b.name << "  " << description << '\n';
+    rows.emplace_back(b.name, description);
+    width = std::max(width, rows.back().first.size());
+  }
+  for (const auto& [name, description] : rows) {
+    std::cout << name << std::string(width + 2 - name.size(), ' ') << description << '\n';
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "suggest.hpp"
 #ifdef COHORT_HAVE_DDS
 #include "dds/dds_commands.hpp"
 #endif
@@ -10,6 +11,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"cohort: distributed formation-containment control of robot swarms"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("cohort ") + COHORT_VERSION);
 
   app.add_subcommand("list", "List the built-in scenarios");
 
@@ -34,9 +36,9 @@ int main(int argc, char** argv) {
   run->add_flag("--plots", options.plots,
                 "Also write the figures (PNG and PDF) into the run folder, as `cohort plot`");
 
-  auto* plot = app.add_subcommand("plot", "Write the figures of a finished run (PNG and PDF)");
+  auto* plot = app.add_subcommand("plot", "Write the figures of a finished run or sweep (PNG and PDF)");
   cohort::cli::PlotOptions plot_options;
-  plot->add_option("run_dir", plot_options.run_dir, "A folder `cohort run` wrote")->required();
+  plot->add_option("run_dir", plot_options.run_dir, "A folder `cohort run` or `cohort sweep` wrote")->required();
   plot->add_option("--out", plot_options.out_dir, "Write the figures here (default: RUN_DIR)");
   plot->add_option("--times", plot_options.times, "Snapshot times, s (default: chosen per run)")
       ->delimiter(',');
@@ -67,12 +69,21 @@ int main(int argc, char** argv) {
       ->required();
   sweep->add_option("--seeds", sweep_options.seeds, "How many seeds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v.find_first_not_of("0123456789") == std::string::npos && v.find_first_not_of('0') != std::string::npos
+                       ? std::string()
+                       : "must be a whole number, at least 1 (got " + v + ")";
+          },
+          "N >= 1", ""));
   sweep->add_option("--first-seed", sweep_options.first_seed, "The first seed")
       ->capture_default_str();
   sweep->add_option("--jobs", sweep_options.jobs, "Runs at once (0 = every core)");
   sweep->add_option("--out", sweep_options.out_dir, "Folder for sweep.csv and totals.json");
   sweep->add_option("--set", sweep_options.overrides, "Override a value: KEY=VALUE");
+  sweep->add_option("--grid", sweep_options.grid,
+                    "A grid axis: KEY=V1,V2,... or KEY=START:STOP:STEP (any --set key; repeat "
+                    "for a Cartesian grid)");
 
   // One configuration in this process (what `bench` runs in each child).
   auto* bench_one = app.add_subcommand("bench-one", "")->group("");
@@ -96,7 +107,13 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const std::string hint = cohort::cli::usage_hint(app, argc, argv); !hint.empty()) {
+      std::cerr << "error: " << hint << '\n';
+      return 2;
+    }
     app.exit(e);
     return 2;  // usage error
   }

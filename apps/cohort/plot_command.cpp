@@ -24,16 +24,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kScriptName = "cohort_figures.py";
+constexpr const char* kRunScript = "cohort_figures.py";
+constexpr const char* kSweepScript = "cohort_sweep_figures.py";  // a sweep folder's figures
 
-// Where the figure script is: next to the binary (<prefix>/share/cohort, the build copies it
-// there), else in the source tree the binary was built from.
-fs::path find_script(std::vector<fs::path>& tried) {
+// Where a figure script is: next to the binary (<prefix>/share/cohort, the build copies it
+// there), else in the source tree the binary was built from (plot/, beside cohort_figures.py).
+fs::path find_script(const char* name, std::vector<fs::path>& tried) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "cohort" / kScriptName);
+  if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "cohort" / name);
 #ifdef COHORT_FIGURES_SOURCE
-  tried.emplace_back(COHORT_FIGURES_SOURCE);
+  tried.push_back(fs::path(COHORT_FIGURES_SOURCE).parent_path() / name);
 #endif
   for (const fs::path& p : tried) {
     if (fs::is_regular_file(p, ec)) return p;
@@ -79,17 +80,28 @@ int plot_run(const PlotOptions& options) {
     std::cerr << "error: " << options.run_dir << ": no such run folder\n";
     return 2;
   }
+  // A sweep folder (cohort sweep): its own figures, docs/sweeps.md.
+  const bool is_sweep = !fs::is_regular_file(run_dir / "summary.json", ec) &&
+                        fs::is_regular_file(run_dir / "sweep.csv", ec);
+  if (is_sweep && !fs::is_regular_file(run_dir / "totals.json", ec)) {
+    std::cerr << "error: " << options.run_dir
+              << " is not a finished sweep folder: no totals.json (make one with: cohort sweep "
+                 "SCENARIO --out DIR)\n";
+    return 2;
+  }
   for (const char* name : {"summary.json", "metrics.csv", "trajectory.csv"}) {
-    if (!fs::is_regular_file(run_dir / name, ec)) {
+    if (!is_sweep && !fs::is_regular_file(run_dir / name, ec)) {
       std::cerr << "error: " << options.run_dir << " is not a finished run folder: no " << name
-                << " (make one with: cohort run SCENARIO --out DIR)\n";
+                << " (make one with: cohort run SCENARIO --out DIR, or a sweep folder with "
+                   "cohort sweep SCENARIO --out DIR)\n";
       return 2;
     }
   }
   std::vector<fs::path> tried;
-  const fs::path script = find_script(tried);
+  const char* script_name = is_sweep ? kSweepScript : kRunScript;
+  const fs::path script = find_script(script_name, tried);
   if (script.empty()) {
-    std::cerr << "error: the figure script " << kScriptName << " is not installed; looked in:\n";
+    std::cerr << "error: the figure script " << script_name << " is not installed; looked in:\n";
     for (const fs::path& p : tried) std::cerr << "  " << p.string() << '\n';
     return 2;
   }
@@ -99,6 +111,11 @@ int plot_run(const PlotOptions& options) {
 
   std::vector<std::string> args{python, script.string(), options.run_dir};
   if (!options.out_dir.empty()) args.insert(args.end(), {"--out", options.out_dir});
+  if (is_sweep && (!options.times.empty() || options.links || options.no_links)) {
+    std::cerr << "error: --times, --links and --no-links are for a run folder; " << options.run_dir
+              << " is a sweep\n";
+    return 2;
+  }
   if (!options.times.empty()) {
     std::ostringstream times;
     for (std::size_t k = 0; k < options.times.size(); ++k) {
@@ -109,6 +126,10 @@ int plot_run(const PlotOptions& options) {
   if (options.links) args.emplace_back("--links");
   if (options.no_links) args.emplace_back("--no-links");
 
+  // matplotlib takes seconds (tens for a long 3D run): say so before the silence.
+  if (!options.quiet) {
+    std::cout << "  making the figures of " << options.run_dir << " (matplotlib) ..." << std::endl;
+  }
   std::string error;
   const int code = run_process(args, options.quiet, error);
   if (code == -1) {

@@ -5,32 +5,57 @@
 #include "cohort/io/run_writer.hpp"
 #include "cohort/io/summary.hpp"
 #include "commands.hpp"
+#include "format.hpp"
 #include "load.hpp"
 #include "progress.hpp"
 
 namespace cohort::cli {
 namespace {
 
-void print_summary(const Json& j) {
-  const auto text = [](const Json& v) { return v.is_null() ? std::string("n/a") : v.dump(); };
-  std::cout << j["scenario"].get<std::string>() << ": " << j["steps"] << " steps, " << j["sim_time"]
-            << " s simulated in " << j["wall_time_s"].get<double>() << " s\n"
-            << "  formation   final " << text(j["formation"]["final_error"]) << " m, max "
-            << text(j["formation"]["max_error"]) << " m, settled at "
-            << text(j["formation"]["settling_time"]) << " s\n"
-            << "  containment " << j["containment"]["followers_inside"] << "/"
-            << j["containment"]["followers"] << " inside, final "
-            << text(j["containment"]["final_error"]) << " m\n"
-            << "  safety      min margins obstacle " << text(j["safety"]["min_obstacle_margin"])
-            << " m, agent " << text(j["safety"]["min_agent_margin"]) << " m; violations "
-            << j["safety"]["obstacle_violations"] << "+" << j["safety"]["agent_violations"]
-            << ", collisions " << j["safety"]["collisions"] << '\n';
+// What a person reads after a run: 3 significant digits with units, times on the step grid, each
+// "none" said with its meaning, lines only for what the scenario has (summary.json keeps it all).
+void print_summary(const Json& j, const ScenarioSpec& spec) {
+  const double dt = j["dt"].get<double>();
+  const auto metres = [](const Json& v) { return sig(v.get<double>()) + " m"; };
+  const auto time = [dt](const Json& v) { return step_time(v.get<double>(), dt); };
+  std::cout << j["scenario"].get<std::string>() << ": " << j["steps"] << " steps, "
+            << time(j["sim_time"]) << " s simulated in " << sig(j["wall_time_s"].get<double>())
+            << " s\n";
+  const Json& f = j["formation"];
+  if (f["slots"].get<long>() > 0) {
+    const std::string tolerance = sig(spec.metrics.settling_tolerance) + " m";
+    std::cout << "  formation   error final " << metres(f["final_error"]) << ", max "
+              << metres(f["max_error"]) << ", "
+              << (f["settling_time"].is_null()
+                      ? "never settled within " + tolerance
+                      : "settled within " + tolerance + " at " + time(f["settling_time"]) + " s")
+              << '\n';
+  }
+  const Json& c = j["containment"];
+  if (c["followers"].get<long>() > 0) {
+    std::cout << "  containment " << c["followers_inside"] << "/" << c["followers"]
+              << " followers inside their leaders' hull, distance to it at the end "
+              << (c["final_error"].is_null() ? std::string("unknown (no leader heard)")
+                                             : metres(c["final_error"]))
+              << '\n';
+  }
+  const Json& s = j["safety"];
+  std::cout << "  safety      min margin to obstacles "
+            << (s["min_obstacle_margin"].is_null() ? std::string("- (no obstacles)")
+                                                   : metres(s["min_obstacle_margin"]))
+            << ", between agents "
+            << (s["min_agent_margin"].is_null() ? std::string("- (one agent)")
+                                                : metres(s["min_agent_margin"]))
+            << "\n              inside the margin d_safe: " << s["obstacle_violations"]
+            << " agent-obstacle pairs, " << s["agent_violations"] << " agent pairs; collisions "
+            << s["collisions"] << '\n';
   if (!j["mission"].is_null()) {
     std::cout << "  mission     " << (j["mission"]["success"].get<bool>() ? "success" : "failed")
               << ": " << j["mission"]["rescued"] << "/" << j["mission"]["lost"]
-              << " lost robots home, phases";
+              << " lost robots home; phases";
     for (const auto& phase : j["mission"]["phases"]) {
-      std::cout << ' ' << phase["name"].get<std::string>() << '@' << phase["t"].get<double>();
+      std::cout << ' ' << phase["name"].get<std::string>() << " at " << time(phase["t"]) << " s"
+                << (&phase == &j["mission"]["phases"].back() ? "" : ",");
     }
     std::cout << '\n';
   }
@@ -76,7 +101,7 @@ int run_scenario(const RunOptions& options) {
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
     writer.commit(summary, to_resolved_yaml(model.spec));
     if (!options.quiet) {
-      print_summary(summary);
+      print_summary(summary, model.spec);
       std::cout << "  results in " << out.string() << '\n';
     }
     if (options.plots) {

@@ -1,4 +1,5 @@
-// cohort sweep: one scenario over many seeds, in parallel; a row per run and the totals.
+// cohort sweep: one scenario over a grid of values times many seeds, in parallel; a row per run
+// (sweep.csv) and the statistics per grid point (totals.json), docs/sweeps.md.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -8,42 +9,26 @@
 #include <thread>
 
 #include "cohort/io/summary.hpp"
+#include "cohort/io/sweep.hpp"
 #include "commands.hpp"
 #include "load.hpp"
 
 namespace cohort::cli {
 namespace {
 
-// The summary's scalar values by dotted path, in the summary's order (lists are left out).
-void flatten(const Json& j, const std::string& prefix,
-             std::vector<std::pair<std::string, Json>>& out) {
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (it->is_object()) {
-      flatten(*it, key, out);
-    } else if (!it->is_array()) {
-      out.emplace_back(key, *it);
-    }
-  }
-}
-
-std::string cell(const Json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
-}
-
-struct Outcome {
-  Json summary;
-  std::string error;  // the run could not be made (bad --set for this seed) or failed
+// One run: the scenario with --set, the grid point's values and the seed.
+struct Task {
+  std::vector<std::string> sets;
+  std::vector<std::string> grid_values;
+  std::uint64_t seed = 0;
 };
 
-Outcome run_seed(const SweepOptions& o, std::uint64_t seed) {
-  Outcome out;
+SweepRun run_task(const SweepOptions& o, const Task& task) {
+  SweepRun out;
+  out.grid_values = task.grid_values;
+  out.seed = task.seed;
   try {
-    std::vector<std::string> sets = o.overrides;
-    sets.push_back("seed=" + std::to_string(seed));
-    const Model model = load_model(o.scenario, sets);
+    const Model model = load_model(o.scenario, task.sets);
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model, {1});
     sim.run();
@@ -52,6 +37,7 @@ Outcome run_seed(const SweepOptions& o, std::uint64_t seed) {
     out.summary = summarize(sim, wall);
     check_expectations(model.spec, out.summary);
   } catch (const std::exception& e) {
+    out.summary = nullptr;
     out.error = e.what();
   }
   return out;
@@ -61,90 +47,79 @@ Outcome run_seed(const SweepOptions& o, std::uint64_t seed) {
 
 int sweep(const SweepOptions& o) {
   try {
-    // Fail early, with the usual message, if the scenario itself is bad.
+    std::vector<GridAxis> axes;
+    for (const std::string& g : o.grid) {
+      axes.push_back(parse_grid_axis(g));
+      for (std::size_t a = 0; a + 1 < axes.size(); ++a) {
+        if (axes[a].key == axes.back().key) {
+          throw ScenarioError({"--grid " + g, 0, 0, axes.back().key},
+                              "this key is already a grid axis; give all its values in one --grid");
+        }
+      }
+    }
+    const std::vector<std::vector<Override>> points = grid_points(axes);
+    if (static_cast<double>(points.size()) * o.seeds > static_cast<double>(kMaxSweepRuns)) {
+      throw ScenarioError({"--grid", 0, 0, ""},
+                          std::to_string(points.size()) + " grid points times " +
+                              std::to_string(o.seeds) + " seeds is more than " +
+                              std::to_string(kMaxSweepRuns) + " runs");
+    }
+    // Fail early, with the usual message, if the scenario or a grid value is bad: every grid
+    // point is loaded once (cheap next to running it).
     const Model probe = load_model(o.scenario, o.overrides);
+    std::vector<Task> tasks;
+    tasks.reserve(points.size() * static_cast<std::size_t>(o.seeds));
+    for (const std::vector<Override>& point : points) {
+      Task task;
+      task.sets = o.overrides;
+      for (const Override& v : point) {
+        task.sets.push_back(v.path + "=" + v.value);
+        task.grid_values.push_back(v.value);
+      }
+      if (!point.empty()) {
+        try {
+          (void)load_model(o.scenario, task.sets);
+        } catch (const ScenarioError& e) {
+          rethrow_as_grid_error(e, axes);
+        }
+      }
+      for (int k = 0; k < o.seeds; ++k) {
+        task.seed = o.first_seed + static_cast<std::uint64_t>(k);
+        tasks.push_back(task);
+        tasks.back().sets.push_back("seed=" + std::to_string(task.seed));
+      }
+    }
     const std::filesystem::path dir =
         o.out_dir.empty() ? std::filesystem::path("out") / (probe.spec.name + "-sweep")
                           : std::filesystem::path(o.out_dir);
 
-    std::vector<Outcome> outcomes(static_cast<std::size_t>(o.seeds));
-    std::atomic<int> next{0};
+    // Each run writes only its own slot: the rows come out in task order for any --jobs.
+    std::vector<SweepRun> runs(tasks.size());
+    std::atomic<std::size_t> next{0};
     const int jobs =
         std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;
     pool.reserve(static_cast<std::size_t>(jobs));
     for (int w = 0; w < jobs; ++w) {
       pool.emplace_back([&] {
-        for (int k = next++; k < o.seeds; k = next++) {
-          outcomes[static_cast<std::size_t>(k)] =
-              run_seed(o, o.first_seed + static_cast<std::uint64_t>(k));
-        }
+        for (std::size_t k = next++; k < tasks.size(); k = next++) runs[k] = run_task(o, tasks[k]);
       });
     }
     for (std::thread& t : pool) t.join();
 
-    // Columns: the first completed run's summary, flattened.
-    std::vector<std::string> columns;
-    for (const Outcome& r : outcomes) {
-      if (r.error.empty()) {
-        std::vector<std::pair<std::string, Json>> flat;
-        flatten(r.summary, "", flat);
-        for (const auto& [key, value] : flat) columns.push_back(key);
-        break;
-      }
-    }
     std::filesystem::create_directories(dir);
-    std::ofstream csv(dir / "sweep.csv");
-    csv << "seed";
-    for (const std::string& c : columns) {
-      if (c != "seed") csv << ',' << c;
-    }
-    csv << ",sweep_error\n";
-    long failed = 0, errors = 0, obstacle_violations = 0, agent_violations = 0, collisions = 0;
-    long violating_runs = 0, colliding_runs = 0;
-    for (std::size_t k = 0; k < outcomes.size(); ++k) {
-      const Outcome& r = outcomes[k];
-      csv << o.first_seed + k;
-      std::vector<std::pair<std::string, Json>> flat;
-      if (r.error.empty()) flatten(r.summary, "", flat);
-      for (const std::string& c : columns) {
-        if (c == "seed") continue;
-        const auto it =
-            std::find_if(flat.begin(), flat.end(), [&](const auto& p) { return p.first == c; });
-        csv << ',' << (it == flat.end() ? "" : cell(it->second));
-      }
-      std::string error = r.error;
-      std::replace(error.begin(), error.end(), ',', ';');
-      csv << ',' << error << '\n';
-      if (!r.error.empty()) {
-        ++errors;
-        continue;
-      }
-      const Json& s = r.summary;
-      if (!s["expect"]["passed"].get<bool>()) ++failed;
-      const long ov = s["safety"]["obstacle_violations"].get<long>();
-      const long av = s["safety"]["agent_violations"].get<long>();
-      const long co = s["safety"]["collisions"].get<long>();
-      obstacle_violations += ov;
-      agent_violations += av;
-      collisions += co;
-      violating_runs += (ov + av) > 0 ? 1 : 0;
-      colliding_runs += co > 0 ? 1 : 0;
-    }
-    const Json totals = {{"scenario", probe.spec.name},
-                         {"runs", o.seeds},
-                         {"first_seed", o.first_seed},
-                         {"errors", errors},
-                         {"expectation_failures", failed},
-                         {"obstacle_violations", obstacle_violations},
-                         {"agent_violations", agent_violations},
-                         {"runs_with_violations", violating_runs},
-                         {"collisions", collisions},
-                         {"runs_with_collisions", colliding_runs}};
+    std::ofstream(dir / "sweep.csv") << sweep_csv(sweep_table(axes, runs));
+    const Json totals = sweep_totals(probe.spec.name, axes, o.first_seed, o.seeds, runs);
     std::ofstream(dir / "totals.json") << totals.dump(2) << '\n';
-    std::cout << probe.spec.name << ": " << o.seeds << " runs, " << o.seeds - failed - errors
-              << " met every expectation, " << failed << " did not, " << errors << " errors; "
-              << violating_runs << " runs with violations, " << colliding_runs
+
+    const long n = totals["runs"].get<long>();
+    const long failed = totals["expectation_failures"].get<long>();
+    const long errors = totals["errors"].get<long>();
+    std::cout << probe.spec.name << ": " << n << " runs";
+    if (!axes.empty()) std::cout << " (" << points.size() << " grid points x " << o.seeds << " seeds)";
+    std::cout << ", " << n - failed - errors << " met every expectation, " << failed
+              << " did not, " << errors << " errors; " << totals["runs_with_violations"]
+              << " runs with violations, " << totals["runs_with_collisions"]
               << " with collisions -> " << (dir / "sweep.csv").string() << '\n';
     return 0;
   } catch (const ScenarioError& e) {

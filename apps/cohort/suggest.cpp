@@ -1,0 +1,97 @@
+#include "suggest.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace cohort::cli {
+namespace {
+
+// Levenshtein distance (insert, delete, substitute), for the nearest name.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The nearest of `names` to `word` when it is close enough to be a typo (at most a third of its
+// letters off, and at least one), else "".
+std::string nearest(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 3) + 1;
+  for (const std::string& n : names) {
+    const std::size_t d = edit_distance(word, n);
+    if (d < best_distance) {
+      best_distance = d;
+      best = n;
+    }
+  }
+  return best;
+}
+
+// Top-level scenario keys a user may write as an option by mistake.
+constexpr const char* kScenarioKeys[] = {"seed", "dt", "duration", "name", "description"};
+
+}  // namespace
+
+std::string usage_hint(const CLI::App& app, int argc, const char* const* argv) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App* s) {
+         return !s->get_group().empty();
+       })) {
+    commands.push_back(sub->get_name());
+  }
+  // The first word that is not an option names the command.
+  int first = 1;
+  while (first < argc && argv[first][0] == '-') ++first;
+  if (first >= argc) return "";
+  const std::string word = argv[first];
+  const CLI::App* command = nullptr;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == word) command = sub;
+  }
+  if (command == nullptr) {
+    const std::string near = nearest(word, commands);
+    std::string hint = "unknown command '" + word + "'";
+    if (!near.empty()) return hint + "; did you mean " + near + "?";
+    std::string list;
+    for (const std::string& c : commands) list += (list.empty() ? "" : ", ") + c;
+    return hint + "; the commands are " + list + " (cohort --help)";
+  }
+  // An option the command does not have.
+  std::vector<std::string> options;
+  for (const CLI::Option* o : command->get_options()) {
+    for (const std::string& n : o->get_lnames()) options.push_back(n);
+  }
+  for (int k = first + 1; k < argc; ++k) {
+    std::string arg = argv[k];
+    if (arg.rfind("--", 0) != 0 || arg.size() < 3) continue;
+    std::string value = k + 1 < argc ? argv[k + 1] : "VALUE";
+    const auto eq = arg.find('=');
+    if (eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+    }
+    const std::string name = arg.substr(2);
+    if (std::find(options.begin(), options.end(), name) != options.end()) continue;
+    const bool has_set = std::find(options.begin(), options.end(), "set") != options.end();
+    if (has_set && std::find(std::begin(kScenarioKeys), std::end(kScenarioKeys), name) !=
+                       std::end(kScenarioKeys)) {
+      return arg + " is not an option of " + word + "; to set the scenario's " + name +
+             " write --set " + name + "=" + value;
+    }
+    const std::string near = nearest(name, options);
+    if (!near.empty()) return arg + " is not an option of " + word + "; did you mean --" + near + "?";
+  }
+  return "";
+}
+
+}  // namespace cohort::cli
