@@ -36,9 +36,11 @@ int main(int argc, char** argv) {
   run->add_flag("--plots", options.plots,
                 "Also write the figures (PNG and PDF) into the run folder, as `cohort plot`");
 
-  auto* plot = app.add_subcommand("plot", "Write the figures of a finished run or sweep (PNG and PDF)");
+  auto* plot =
+      app.add_subcommand("plot", "Write the figures of a finished run or sweep (PNG and PDF)");
   cohort::cli::PlotOptions plot_options;
-  plot->add_option("run_dir", plot_options.run_dir, "A folder `cohort run` or `cohort sweep` wrote")->required();
+  plot->add_option("run_dir", plot_options.run_dir, "A folder `cohort run` or `cohort sweep` wrote")
+      ->required();
   plot->add_option("--out", plot_options.out_dir, "Write the figures here (default: RUN_DIR)");
   plot->add_option("--times", plot_options.times, "Snapshot times, s (default: chosen per run)")
       ->delimiter(',');
@@ -71,7 +73,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Validator(
           [](const std::string& v) {
-            return v.find_first_not_of("0123456789") == std::string::npos && v.find_first_not_of('0') != std::string::npos
+            return v.find_first_not_of("0123456789") == std::string::npos &&
+                           v.find_first_not_of('0') != std::string::npos
                        ? std::string()
                        : "must be a whole number, at least 1 (got " + v + ")";
           },

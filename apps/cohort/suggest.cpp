@@ -44,9 +44,8 @@ constexpr const char* kScenarioKeys[] = {"seed", "dt", "duration", "name", "desc
 
 std::string usage_hint(const CLI::App& app, int argc, const char* const* argv) {
   std::vector<std::string> commands;
-  for (const CLI::App* sub : app.get_subcommands([](const CLI::App* s) {
-         return !s->get_group().empty();
-       })) {
+  for (const CLI::App* sub :
+       app.get_subcommands([](const CLI::App* s) { return !s->get_group().empty(); })) {
     commands.push_back(sub->get_name());
   }
   // The first word that is not an option names the command.
@@ -89,7 +88,8 @@ std::string usage_hint(const CLI::App& app, int argc, const char* const* argv) {
              " write --set " + name + "=" + value;
     }
     const std::string near = nearest(name, options);
-    if (!near.empty()) return arg + " is not an option of " + word + "; did you mean --" + near + "?";
+    if (!near.empty())
+      return arg + " is not an option of " + word + "; did you mean --" + near + "?";
   }
   return "";
 }

@@ -116,9 +116,10 @@ int sweep(const SweepOptions& o) {
     const long failed = totals["expectation_failures"].get<long>();
     const long errors = totals["errors"].get<long>();
     std::cout << probe.spec.name << ": " << n << " runs";
-    if (!axes.empty()) std::cout << " (" << points.size() << " grid points x " << o.seeds << " seeds)";
-    std::cout << ", " << n - failed - errors << " met every expectation, " << failed
-              << " did not, " << errors << " errors; " << totals["runs_with_violations"]
+    if (!axes.empty())
+      std::cout << " (" << points.size() << " grid points x " << o.seeds << " seeds)";
+    std::cout << ", " << n - failed - errors << " met every expectation, " << failed << " did not, "
+              << errors << " errors; " << totals["runs_with_violations"]
               << " runs with violations, " << totals["runs_with_collisions"]
               << " with collisions -> " << (dir / "sweep.csv").string() << '\n';
     return 0;

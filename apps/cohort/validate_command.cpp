@@ -103,7 +103,8 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
       for (const std::complex<double>& l : eigen) {
         if (std::abs(l) < 1e-9) ++zeros;
         std::cout << ' ' << sig(l.real(), 4);
-        if (l.imag() != 0.0) std::cout << (l.imag() > 0 ? "+" : "-") << sig(std::abs(l.imag()), 4) << 'i';
+        if (l.imag() != 0.0)
+          std::cout << (l.imag() > 0 ? "+" : "-") << sig(std::abs(l.imag()), 4) << 'i';
       }
       std::cout << "\nzero eigenvalues: " << zeros
                 << (has_directed_spanning_tree(g)
@@ -121,8 +122,8 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
                  "fails, allowed: graph.allow lists it | FAILS):\n";
     std::vector<std::vector<std::string>> rows;
     for (const AssumptionCheck* c : checks) {
-      const std::string verdict = !c->applies ? "does not apply"
-                                  : c->holds  ? "holds"
+      const std::string verdict = !c->applies  ? "does not apply"
+                                  : c->holds   ? "holds"
                                   : c->allowed ? "fails, allowed"
                                                : "FAILS";
       std::string first("  ");

@@ -124,8 +124,8 @@ long count_at(const Json& summary, const char* group, const char* key) {
 }
 
 Json distribution_json(const std::string& key, const Distribution& d, long nulls) {
-  Json out = {{"count", d.count}, {"null", nulls},    {"mean", d.mean}, {"median", d.median},
-              {"p5", d.p5},       {"p95", d.p95},     {"min", d.min},   {"max", d.max}};
+  Json out = {{"count", d.count}, {"null", nulls}, {"mean", d.mean}, {"median", d.median},
+              {"p5", d.p5},       {"p95", d.p95},  {"min", d.min},   {"max", d.max}};
   if (d.min != d.max) {
     const bool smallest = higher_is_better(key);
     out["worst"] = {{"seed", smallest ? d.min_seed : d.max_seed},
@@ -342,9 +342,8 @@ std::string sweep_csv(const SweepTable& table) {
 bool higher_is_better(const std::string& key) {
   const auto last = key.rfind('.');
   const std::string leaf = last == std::string::npos ? key : key.substr(last + 1);
-  static const char* const kGood[] = {"followers_inside", "reached", "rescued",
-                                      "detected",         "passed",  "success",
-                                      "min_factor"};
+  static const char* const kGood[] = {"followers_inside", "reached", "rescued",   "detected",
+                                      "passed",           "success", "min_factor"};
   if (leaf.size() >= 6 && leaf.compare(leaf.size() - 6, 6, "margin") == 0) return true;
   return std::any_of(std::begin(kGood), std::end(kGood), [&](const char* g) { return leaf == g; });
 }
@@ -378,9 +377,8 @@ Json sweep_totals(const std::string& scenario, std::span<const GridAxis> axes,
   // Grid points in order of first appearance.
   std::vector<std::vector<const SweepRun*>> groups;
   for (const SweepRun& r : runs) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) {
-      return g.front()->grid_values == r.grid_values;
-    });
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& g) { return g.front()->grid_values == r.grid_values; });
     if (it == groups.end()) {
       groups.push_back({&r});
     } else {

@@ -19,9 +19,9 @@ TEST(SweepStats, WilsonIntervalMatchesTheTable) {
     long s, n;
     double low, high;
   };
-  for (const Case& c : {Case{8, 10, 0.4902, 0.9433}, Case{5, 10, 0.2366, 0.7634},
-                        Case{0, 10, 0.0, 0.2775}, Case{10, 10, 0.7225, 1.0},
-                        Case{81, 263, 0.2553, 0.3662}}) {
+  for (const Case& c :
+       {Case{8, 10, 0.4902, 0.9433}, Case{5, 10, 0.2366, 0.7634}, Case{0, 10, 0.0, 0.2775},
+        Case{10, 10, 0.7225, 1.0}, Case{81, 263, 0.2553, 0.3662}}) {
     const Interval ci = wilson_interval(c.s, c.n);
     EXPECT_NEAR(ci.low, c.low, 5e-5) << c.s << "/" << c.n;
     EXPECT_NEAR(ci.high, c.high, 5e-5) << c.s << "/" << c.n;
@@ -32,9 +32,9 @@ TEST(SweepStats, WilsonIntervalEdges) {
   const Interval none = wilson_interval(0, 0);
   EXPECT_EQ(none.low, 0.0);
   EXPECT_EQ(none.high, 1.0);
-  // One success in one trial: [z²/(1+z²), 1] = [0.2065, 1].
+  // One success in one trial: p = 1, half = z²/2(1+z²), so [1/(1+z²), 1] = [0.2065, 1].
   const Interval one = wilson_interval(1, 1);
-  EXPECT_NEAR(one.low, kZ95 * kZ95 / (1.0 + kZ95 * kZ95), 1e-12);
+  EXPECT_NEAR(one.low, 1.0 / (1.0 + kZ95 * kZ95), 1e-12);
   EXPECT_EQ(one.high, 1.0);
   // A symmetric count gives a symmetric interval around 1/2.
   const Interval half = wilson_interval(50, 100);
@@ -158,7 +158,8 @@ TEST(SweepTotals, PerPointStatisticsAndWorstSeeds) {
   runs.push_back({{"1"}, 2, run_summary(true, 0.40, 0.05, nullptr), ""});
   runs.push_back({{"1"}, 3, run_summary(false, 0.20, 0.20, 3.0), ""});
   runs.push_back({{"1"}, 4, run_summary(true, 0.30, 0.10, 4.0), ""});
-  for (std::uint64_t s = 1; s <= 3; ++s) runs.push_back({{"2"}, s, run_summary(true, 0.0, 1, 1), ""});
+  for (std::uint64_t s = 1; s <= 3; ++s)
+    runs.push_back({{"2"}, s, run_summary(true, 0.0, 1, 1), ""});
   runs.push_back({{"2"}, 4, nullptr, "--set x: bad"});
 
   const Json t = sweep_totals("s", axes, 1, 4, runs);
@@ -214,7 +215,7 @@ TEST(SweepTable, GridColumnsAfterTheSeedAndCellsAsWritten) {
   EXPECT_EQ(t.columns.back(), "sweep_error");
   const std::string csv = sweep_csv(t);
   const std::string second = csv.substr(csv.find('\n') + 1);
-  EXPECT_EQ(second.substr(0, second.find(',', 10)), "7,0.1,tanh,s");
+  EXPECT_EQ(second.rfind("7,0.1,tanh,s,", 0), 0u) << second;
   EXPECT_NE(csv.find("\n8,0.1,tanh,,"), std::string::npos);
   EXPECT_NE(csv.find(",\"bad, very\"\n"), std::string::npos);
 }
