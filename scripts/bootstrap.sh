@@ -16,6 +16,7 @@ packages=(
   python3-numpy
   python3-pytest
   python3-matplotlib
+  python3-distributed
   python3-venv
   python3-pip
   python3-setuptools

@@ -5,9 +5,11 @@
     summary = sim.run()              # the dict summary.json holds
     m = sim.metrics()                # metrics.csv columns as numpy arrays
     traj = sim.trajectory()          # positions (frames, agents, 3), ...
+    study = cohort.sweep("formation_hexagon", seeds=20, grid={"controller.k_f": [1, 2, 4]})
 
 Everything runs in the compiled extension cohort._cohort (the library itself); this file only
-re-exports it and adds plot(). See docs/python.md.
+re-exports it and adds plot() and sweep() (locally or on a Dask cluster). See docs/python.md
+and docs/sweeps.md.
 """
 
 from ._cohort import (
@@ -28,6 +30,7 @@ from ._cohort import (
     switching_term,
 )
 from ._plot import PlotUnavailableError, plot
+from ._sweep import SweepResult, sweep
 
 __version__ = "0.1.0"
 
@@ -36,6 +39,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Simulation",
+    "SweepResult",
     "agent_effective_distance",
     "apf_force",
     "apf_potential",
@@ -48,5 +52,6 @@ __all__ = [
     "formation_error",
     "obstacle_effective_distance",
     "plot",
+    "sweep",
     "switching_term",
 ]

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_cohort, m) {
   cohort::python::bind_scenario(m);
   cohort::python::bind_simulation(m);
   cohort::python::bind_controllers(m);
+  cohort::python::bind_sweep(m);
 }
