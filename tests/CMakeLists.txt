@@ -38,6 +38,10 @@ if(COHORT_BUILD_APPS)
   add_test(NAME figures.script
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/figures_test.py
                    $<TARGET_FILE:cohort_cli> ${CMAKE_BINARY_DIR}/test-out/figures)
+  # The figures of a sweep (plot/cohort_sweep_figures.py through `cohort plot SWEEP_DIR`).
+  add_test(NAME figures.sweep
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/sweep_figures_test.py
+                   $<TARGET_FILE:cohort_cli> ${CMAKE_BINARY_DIR}/test-out/figures-sweep)
 endif()
 
 # The distributed runtime over DDS (docs/distributed.md): each test on a DDS domain of its own

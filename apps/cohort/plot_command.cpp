@@ -126,9 +126,10 @@ int plot_run(const PlotOptions& options) {
   if (options.links) args.emplace_back("--links");
   if (options.no_links) args.emplace_back("--no-links");
 
-  // matplotlib takes seconds (tens for a long 3D run): say so before the silence.
-  if (!options.quiet) {
-    std::cout << "  making the figures of " << options.run_dir << " (matplotlib) ..." << std::endl;
+  // matplotlib takes seconds (tens for a long 3D run): say so before the silence, on a terminal
+  // only (stdout lists the files written, for scripts).
+  if (!options.quiet && isatty(STDERR_FILENO) == 1) {
+    std::cerr << "making the figures of " << options.run_dir << " (matplotlib) ..." << std::endl;
   }
   std::string error;
   const int code = run_process(args, options.quiet, error);

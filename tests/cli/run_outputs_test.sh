@@ -11,7 +11,7 @@ done
 
 expect_exit 0 "validate" -- "$COHORT" validate formation_containment_sine
 expect_text "Laplacian eigenvalues" "$WORK/stdout" "validate prints the spectrum"
-expect_text "ok +Assumption 2" "$WORK/stdout" "validate reports Assumption 2"
+expect_text "holds +Assumption 2" "$WORK/stdout" "validate reports Assumption 2"
 
 for k in 1 2; do
   expect_exit 0 "run $k" -- "$COHORT" run formation_containment_sine --out "$WORK/run$k" --quiet

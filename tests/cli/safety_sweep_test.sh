@@ -4,7 +4,7 @@
 # no violation, no collision, no infeasible step. docs/safety.md has the 1,000-seed numbers.
 source "$(dirname "$0")/lib.sh"
 
-total() { grep -o "\"$1\": [0-9]*" "$2/totals.json" | grep -o '[0-9]*$'; }
+total() { grep -o "\"$1\": [0-9]*" "$2/totals.json" | head -1 | grep -o '[0-9]*$'; }  # the study's, not a grid point's
 check_clean() {  # NAME DIR
   local v c e
   v=$(total runs_with_violations "$2"); c=$(total runs_with_collisions "$2"); e=$(total errors "$2")
