@@ -26,12 +26,21 @@ std::string ros_type(const std::string& dds) {
          dds.substr(at + mid.size(), dds.size() - at - mid.size() - 1);
 }
 
+// The DDS name of a pose topic given as ROS 2 spells it (/cohort/L1/pose) or as DDS does
+// (rt/cohort/L1/pose).
+std::string dds_topic(const std::string& name) {
+  if (name.rfind("rt/", 0) == 0) return name;
+  if (!name.empty() && name.front() == '/') return "rt" + name;
+  return "rt/" + name;
+}
+
 }  // namespace
 
 int run_topics(const TopicsOptions& options) {
   install_stop_handlers();
   try {
     Domain domain(options.network);
+    const std::string echo_topic = options.echo.empty() ? "" : dds_topic(options.echo);
     const dds_entity_t reader =
         check(dds_create_reader(domain.participant(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr,
                                 nullptr),
@@ -39,9 +48,10 @@ int run_topics(const TopicsOptions& options) {
     std::unique_ptr<Reader<PoseStampedMsg>> echo;
     if (!options.echo.empty()) {
       echo = std::make_unique<Reader<PoseStampedMsg>>(
-          domain, &geometry_msgs_msg_dds__PoseStamped__desc, options.echo, Profile::kRosPose);
+          domain, &geometry_msgs_msg_dds__PoseStamped__desc, echo_topic, Profile::kRosPose);
     }
     std::set<std::pair<std::string, std::string>> seen;
+    long echoed = 0;
     const double until = mono_s() + options.seconds;
     while (!g_stop.load() && mono_s() < until) {
       void* samples[64] = {nullptr};
@@ -54,7 +64,8 @@ int run_topics(const TopicsOptions& options) {
       }
       if (n > 0) dds_return_loan(reader, samples, n);
       if (echo) {
-        echo->take([](const PoseStampedMsg& p) {
+        echo->take([&echoed](const PoseStampedMsg& p) {
+          ++echoed;
           std::printf("pose %d.%09u %s %.17g %.17g %.17g\n", p.header.stamp.sec,
                       p.header.stamp.nanosec, p.header.frame_id, p.pose.position.x,
                       p.pose.position.y, p.pose.position.z);
@@ -67,6 +78,31 @@ int run_topics(const TopicsOptions& options) {
       const std::string rt = ros_topic(topic), rtype = ros_type(type);
       if (!rt.empty() && !rtype.empty()) std::cout << "  ros2: " << rt << ' ' << rtype;
       std::cout << '\n';
+    }
+    // An echo that heard nothing says why it might be: no such topic, another type, or no
+    // publisher on this domain.
+    if (echo && echoed == 0) {
+      std::cout.flush();
+      std::string type;
+      for (const auto& [topic, t] : seen) {
+        if (topic == echo_topic) type = t;
+      }
+      std::cerr << "cohort topics: no samples on " << echo_topic << " in " << options.seconds
+                << " s: ";
+      if (type.empty()) {
+        std::cerr << "nobody publishes it on domain " << options.network.domain
+                  << (seen.empty() ? " (no topics at all: is a run going, on this domain and "
+                                     "interface?)"
+                                   : " (the topics seen are listed above)");
+      } else if (ros_type(type) != "geometry_msgs/msg/PoseStamped") {
+        std::cerr << "it is a " << (ros_type(type).empty() ? type : ros_type(type))
+                  << " topic; --echo reads pose topics (/cohort/ID/pose)";
+      } else {
+        std::cerr << "it is published but no sample arrived (the run may have ended; listen "
+                     "longer with --seconds)";
+      }
+      std::cerr << '\n';
+      return 1;
     }
     return 0;
   } catch (const std::runtime_error& e) {

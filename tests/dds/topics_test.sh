@@ -7,7 +7,7 @@ SCENARIO=formation_containment_sine
 
 "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --set duration=8 --out "$WORK/run" >"$WORK/launch.log" 2>&1 &
 launch=$!
-expect_exit 0 "cohort topics" -- "$COHORT" topics --domain "$DOMAIN" --seconds 4 --echo rt/cohort/L1/pose
+expect_exit 0 "cohort topics" -- "$COHORT" topics --domain "$DOMAIN" --seconds 4 --echo /cohort/L1/pose
 cp "$WORK/stdout" "$WORK/topics.txt"
 wait $launch || { failures=$((failures + 1)); echo "FAIL: launch"; cat "$WORK/launch.log"; }
 expect_text '^rt/cohort/L1/pose geometry_msgs::msg::dds_::PoseStamped_  ros2: /cohort/L1/pose geometry_msgs/msg/PoseStamped$' \
@@ -25,5 +25,9 @@ else passes=$((passes + 1)); fi
 # The pose samples arrived, with a stamp, the frame and finite numbers.
 if [[ $(grep -cE '^pose [0-9]+\.[0-9]{9} world -?[0-9]' "$WORK/topics.txt") -ge 10 ]]; then passes=$((passes + 1))
 else failures=$((failures + 1)); echo "FAIL: too few pose samples:"; grep '^pose' "$WORK/topics.txt" | head -3; fi
+# Nothing published: said, with exit 1 (the ROS 2 name mapped to its DDS topic).
+expect_exit 1 "echo with nothing published" -- "$COHORT" topics --domain "$DOMAIN" --seconds 1 --echo /cohort/L1/pose
+expect_text '^cohort topics: no samples on rt/cohort/L1/pose in 1 s: nobody publishes it on domain' \
+  "$WORK/stderr" "an echo that hears nothing says so"
 no_group_left "after the run" "$WORK/launch.log"
 finish

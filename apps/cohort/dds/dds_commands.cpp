@@ -99,7 +99,9 @@ DdsCommands* add_dds_commands(CLI::App& app) {
       ->capture_default_str();
   d->topics->add_option("--peer", d->topics_options.network.peers, "Unicast discovery peer");
   d->topics->add_option("--echo", d->topics_options.echo,
-                        "Also print the samples of this pose topic (ROS 2 default QoS)");
+                        "Also print the samples of this pose topic, as ROS 2 names it "
+                        "(/cohort/ID/pose) or DDS does (rt/cohort/ID/pose), with ROS 2's default "
+                        "QoS; exit 1 when none arrives");
   d->topics->add_option("--seconds", d->topics_options.seconds, "How long to listen")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

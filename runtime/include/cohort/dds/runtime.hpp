@@ -62,8 +62,9 @@ struct LaunchOptions {
 struct TopicsOptions {
   NetworkOptions network;
   double seconds = 3.0;  // how long to listen to discovery
-  // A pose topic (rt/cohort/<id>/pose) to print as well, read with ROS 2's default QoS as a
-  // `ros2 topic echo` would: one line per sample, "sec.nanosec frame x y z".
+  // A pose topic to print as well, as ROS 2 names it (/cohort/<id>/pose) or DDS does
+  // (rt/cohort/<id>/pose), read with ROS 2's default QoS as `ros2 topic echo` would: one line
+  // per sample, "sec.nanosec frame x y z". No sample in `seconds`: a line saying why, exit 1.
   std::string echo;
 };
 
