@@ -142,7 +142,8 @@ def _numbers(cells):
 def sweep_figure_data(sweep):
     """What the figures plot, as plain arrays:
     {"success": {axis: [(label, x values, rate, low, high)]},
-     "distributions": {metric: [(point label, values)]}}"""
+     "distributions": {metric: [(point label, values)]},
+     "missing": {metric: [runs without a value, per point]}}"""
     _require_libraries()
     success = {}
     axes = sweep.axes or [None]
@@ -161,14 +162,16 @@ def sweep_figure_data(sweep):
                            np.array([p["success_interval"][1] for p in points], dtype=float)))
         success[axis if axis is not None else ""] = series
     distributions = {}
+    missing = {}  # per metric and point: runs without a value (e.g. never settled)
     for metric, _ in MAIN_METRICS:
         if not sweep.rows or metric not in sweep.rows[0]:
             continue
-        per_point = [(_label(p["grid"]), _numbers(r[metric] for r in sweep.point_rows(p)))
-                     for p in sweep.points]
-        if any(len(v) for _, v in per_point):
-            distributions[metric] = per_point
-    return {"success": success, "distributions": distributions}
+        per_point = [(_label(p["grid"]), _numbers(r[metric] for r in sweep.point_rows(p)),
+                      len(sweep.point_rows(p))) for p in sweep.points]
+        if any(len(v) for _, v, _ in per_point):
+            distributions[metric] = [(label, v) for label, v, _ in per_point]
+            missing[metric] = [n - len(v) for _, v, n in per_point]
+    return {"success": success, "distributions": distributions, "missing": missing}
 
 
 def worst_seed_lines(sweep):
@@ -197,24 +200,30 @@ def _x_positions(values):
 
 def figure_success(sweep, data):
     axes_names = list(data["success"])
-    fig = Figure(figsize=(COLUMN_WIDTH, 1.9 * len(axes_names) + 0.4), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH, 1.8 * len(axes_names) + 0.5), layout="constrained")
+    n = sweep.totals.get("seeds", "?")
+    fig.suptitle(f"{sweep.scenario}: success rate, Wilson 95 % interval, {n} seeds a point",
+                 fontsize=7)
     for k, axis in enumerate(axes_names):
         ax = fig.add_subplot(len(axes_names), 1, k + 1)
-        for label, x, rate, low, high in data["success"][axis]:
+        series = data["success"][axis]
+        for j, (label, x, rate, low, high) in enumerate(series):
             pos, ticks = _x_positions(list(x))
-            line = ax.errorbar(pos, rate, yerr=[rate - low, high - rate], marker="o",
+            # Lines that coincide (equal rates) are set slightly apart so each stays visible.
+            span = (pos.max() - pos.min()) if len(pos) > 1 and ticks is None else 1.0
+            shift = (j - (len(series) - 1) / 2) * 0.015 * span
+            line = ax.errorbar(pos + shift, rate, yerr=[rate - low, high - rate], marker="o",
                                markersize=3, capsize=2, label=label if label != axis else None)
             line.lines[0].set_gid(f"success:{axis}:{label}")
             if ticks is not None:
                 ax.set_xticks(pos, ticks)
+                ax.set_xlim(-0.5, len(pos) - 0.5)
         ax.set_ylim(-0.03, 1.03)
         ax.set_xlabel(axis if axis else "")
         ax.set_ylabel("success rate")
         if axis == "":
             ax.set_xticks([0], ["all runs"])
-        n = sweep.totals.get("seeds", "?")
-        ax.set_title(f"{sweep.scenario}: success with Wilson 95 % interval ({n} seeds per point)")
-        if any(label != axis for label, *_ in data["success"][axis]) and len(sweep.axes) > 1:
+        if len(sweep.axes) > 1:
             ax.legend(loc="best")
     return fig
 
@@ -225,10 +234,18 @@ def figure_distributions(sweep, data):
         return None
     labels = dict(MAIN_METRICS)
     fig = Figure(figsize=(COLUMN_WIDTH * 2, 1.8 * len(metrics) + 0.5), layout="constrained")
+    first = None
     for k, metric in enumerate(metrics):
-        ax = fig.add_subplot(len(metrics), 1, k + 1)
+        ax = fig.add_subplot(len(metrics), 1, k + 1, sharex=first)
+        first = first or ax
         per_point = data["distributions"][metric]
         for j, (label, values) in enumerate(per_point):
+            if data["missing"][metric][j]:
+                # Runs without a value are not in the box: say how many (never settled, ...).
+                what = "never settled" if metric == "formation.settling_time" else "without a value"
+                ax.text(j, 0.04, f"{data['missing'][metric][j]} {what}",
+                        transform=ax.get_xaxis_transform(), ha="center", fontsize=5.5,
+                        color="0.35")
             if len(values) == 0:
                 continue
             q1, med, q3 = np.percentile(values, [25, 50, 75])
@@ -241,10 +258,13 @@ def figure_distributions(sweep, data):
             jitter = (np.arange(len(values)) % 7 - 3) * 0.03
             ax.plot(j + jitter, values, linestyle="none", marker=".", markersize=2.5, alpha=0.6,
                     color="C0", gid=f"values:{metric}:{label}")
-        ax.set_xticks(range(len(per_point)), [label for label, _ in per_point],
-                      rotation=20 if len(per_point) > 4 else 0, ha="right" if len(per_point) > 4
-                      else "center")
         ax.set_xlim(-0.6, len(per_point) - 0.4)
+        if k + 1 < len(metrics):
+            ax.tick_params(labelbottom=False)
+        else:
+            ax.set_xticks(range(len(per_point)), [label for label, _ in per_point],
+                          rotation=20 if len(per_point) > 4 else 0,
+                          ha="right" if len(per_point) > 4 else "center")
         ax.set_ylabel(labels[metric])
     fig.suptitle(f"{sweep.scenario}: per grid point (box 25-75 %, whiskers 5-95 %, a dot a run)",
                  fontsize=7.5)

@@ -118,7 +118,7 @@ line = next(l for l in worst if "safety.min_agent_margin" in l)
 command = shlex.split(line.split(": ", 2)[2])
 check(command[:3] == ["cohort", "run", "formation_hexagon"], f"a rerun command: {command}")
 rerun = os.path.join(WORK, "rerun")
-r = cohort(*command[2:], "--set", "duration=4", "--set", "expect.formation.final_error.max=0.3",
+r = cohort(*command[1:], "--set", "duration=4", "--set", "expect.formation.final_error.max=0.3",
            "--out", rerun, "--quiet", "--no-replay")
 check(r.returncode == 0, f"rerun: {r.stderr.strip()}")
 value = float(line.split("smallest ")[1].split(" ")[0])
