@@ -49,8 +49,10 @@ void check_point(const std::string& scenario, const std::string& text,
                  const std::vector<std::string>& sets,
                  const std::vector<std::pair<std::string, std::vector<std::string>>>& axes) {
   std::vector<GridAxis> grid;
+  grid.reserve(axes.size());
   for (const auto& [key, values] : axes) grid.push_back({key, values});
   std::vector<Override> overrides;
+  overrides.reserve(sets.size());
   for (const std::string& s : sets) overrides.push_back(parse_override(s));
   try {
     (void)compile(text.empty() ? load_scenario(scenario, overrides)
@@ -67,6 +69,7 @@ py::dict tables(const std::string& name,
                 const std::vector<std::tuple<std::vector<std::string>, std::uint64_t, std::string,
                                              std::string>>& runs) {
   std::vector<GridAxis> grid;
+  grid.reserve(axes.size());
   for (const auto& [key, values] : axes) grid.push_back({key, values});
   std::vector<SweepRun> rows;
   rows.reserve(runs.size());

@@ -100,7 +100,7 @@ void flatten(const Json& j, const std::string& prefix,
 
 std::string csv_cell(const Json& v) {
   if (v.is_null()) return "";
-  const std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+  std::string s = v.is_string() ? v.get<std::string>() : v.dump();
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string quoted(1, '"');
   for (const char c : s) {
