@@ -11,6 +11,7 @@
 #include "cohort/io/summary.hpp"
 #include "cohort/io/sweep.hpp"
 #include "commands.hpp"
+#include "format.hpp"
 #include "load.hpp"
 
 namespace cohort::cli {
@@ -122,6 +123,20 @@ int sweep(const SweepOptions& o) {
               << errors << " errors; " << totals["runs_with_violations"]
               << " runs with violations, " << totals["runs_with_collisions"]
               << " with collisions -> " << (dir / "sweep.csv").string() << '\n';
+    // Per grid point: the success count and its interval, so the table reads at a glance.
+    if (!axes.empty()) {
+      for (const Json& p : totals["points"]) {
+        std::string label;
+        for (const auto& [key, value] : p["grid"].items()) {
+          if (!label.empty()) label += ' ';
+          label.append(key).append("=").append(value.is_string() ? value.get<std::string>()
+                                                                 : value.dump());
+        }
+        std::cout << "  " << label << ": " << p["successes"] << "/" << p["runs"]
+                  << " succeeded (95 % interval " << sig(p["success_interval"][0].get<double>())
+                  << " to " << sig(p["success_interval"][1].get<double>()) << ")\n";
+      }
+    }
     return 0;
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -7,6 +7,8 @@ source "$(dirname "$0")/lib.sh"
 expect_exit 0 "grid sweep" -- "$COHORT" sweep formation_hexagon --seeds 3 --jobs 2 \
   --grid controller.k_f=1,2 --grid network.drop=0:0.2:0.1 --set duration=8 --out "$WORK/grid"
 expect_text "formation_hexagon: 18 runs \(6 grid points x 3 seeds\)" "$WORK/stdout" "the one-line table"
+expect_text '^  controller\.k_f=2 network\.drop=0\.1: [0-3]/3 succeeded \(95 % interval [0-9.]+ to [0-9.]+\)$' \
+  "$WORK/stdout" "a line per grid point with its interval"
 expect_text '^seed,controller\.k_f,network\.drop,scenario,' <(head -1 "$WORK/grid/sweep.csv") \
   "the grid values are the columns after the seed"
 # The range 0:0.2:0.1 is 0, 0.1, 0.2 (not 0.30000000000000004-style noise), k_f slowest.
