@@ -1,13 +1,15 @@
 cmake_minimum_required(VERSION 3.22)
 project(cohort VERSION 0.1.0 LANGUAGES CXX)
 
+include(GNUInstallDirs)
+include(GenerateExportHeader)
+include(CMakePackageConfigHelpers)
+
 # Tests, apps and benchmarks are built only when cohort is the top-level project.
-set(COHORT_TOP_LEVEL OFF)
-if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
-  set(COHORT_TOP_LEVEL ON)
-endif()
-option(COHORT_BUILD_TESTS "Build cohort's tests" ${COHORT_TOP_LEVEL})
-option(COHORT_BUILD_APPS "Build the cohort CLI" ${COHORT_TOP_LEVEL})
+option(COHORT_BUILD_TESTS "Build cohort's tests" ${PROJECT_IS_TOP_LEVEL})
+option(COHORT_BUILD_APPS "Build the cohort CLI" ${PROJECT_IS_TOP_LEVEL})
+option(BUILD_SHARED_LIBS "Build libcohort as a shared library (the default is static)" OFF)
+option(COHORT_INSTALL "Install the library, its headers, the CLI and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(COHORT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COHORT_FUZZ "Build the libFuzzer target on the scenario loader (clang; implies COHORT_SANITIZE)" OFF)
 if(COHORT_FUZZ)
@@ -18,7 +20,7 @@ endif()
 # headers are found, and not in the sanitizer build (the interpreter is not instrumented). Debian's
 # pybind11 and numpy are for Debian's own interpreter, so that one is preferred when present.
 set(COHORT_PYTHON_DEFAULT OFF)
-if(COHORT_TOP_LEVEL AND NOT COHORT_SANITIZE)
+if(PROJECT_IS_TOP_LEVEL AND NOT COHORT_SANITIZE)
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the cohort module")
   endif()
@@ -40,6 +42,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# An installed CLI finds an installed shared libcohort next to it (bin/../lib).
+file(RELATIVE_PATH COHORT_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${COHORT_BIN_TO_LIB}")
 
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -60,6 +65,7 @@ if(COHORT_FUZZ)
   target_compile_options(cohort_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
+include(cmake/test_labels.cmake)
 include(cmake/embed_scenarios.cmake)
 include(cmake/embed_replay.cmake)
 
@@ -70,13 +76,26 @@ add_library(cohort::cohort ALIAS cohort)
 # the inlining site, so the system-header exemption does not apply): silence it for the readers.
 file(GLOB COHORT_YAML_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
 set_source_files_properties(${COHORT_YAML_SOURCES} PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-dangling-pointer>")
+# cohort/export.hpp: COHORT_API marks what a shared libcohort exports (everything else stays
+# hidden); a static build defines COHORT_STATIC_DEFINE for itself and its users, so it is empty.
+set(COHORT_GENERATED_INCLUDE ${CMAKE_BINARY_DIR}/generated/include)
+generate_export_header(cohort BASE_NAME cohort EXPORT_MACRO_NAME COHORT_API
+                       EXPORT_FILE_NAME ${COHORT_GENERATED_INCLUDE}/cohort/export.hpp)
+if(NOT BUILD_SHARED_LIBS)
+  target_compile_definitions(cohort PUBLIC COHORT_STATIC_DEFINE)
+endif()
 target_include_directories(cohort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:include>
+                                         $<BUILD_INTERFACE:${COHORT_GENERATED_INCLUDE}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cohort PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-                             PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX $<BUILD_INTERFACE:cohort_options>)
+# nlohmann::json is in the public headers (the summary and replay data); yaml-cpp and Eigen are
+# not. Eigen is header-only, so nothing of it reaches a static library's users either.
+target_link_libraries(cohort PUBLIC nlohmann_json::nlohmann_json
+                             PRIVATE yaml-cpp $<BUILD_INTERFACE:Eigen3::Eigen> OpenMP::OpenMP_CXX
+                                     $<BUILD_INTERFACE:cohort_options>)
 set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-                                        POSITION_INDEPENDENT_CODE ON)
+                                        POSITION_INDEPENDENT_CODE ON
+                                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
 # The distributed runtime (runtime/, docs/distributed.md): only where Cyclone DDS is installed.
 option(COHORT_WITH_DDS "Build the DDS runtime (world, agent, launch) when CycloneDDS is found" ON)
@@ -117,6 +136,10 @@ if(COHORT_BUILD_APPS)
     target_link_libraries(cohort_cli PRIVATE cohort::dds)
     target_compile_definitions(cohort_cli PRIVATE COHORT_HAVE_DDS)
   endif()
+endif()
+
+if(COHORT_INSTALL)
+  include(cmake/install.cmake)
 endif()
 
 if(COHORT_BUILD_TESTS)

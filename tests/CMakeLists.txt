@@ -1,3 +1,4 @@
+cmake_language(DEFER CALL cohort_label_tests)  # the test tiers (cmake/test_labels.cmake)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -8,7 +9,7 @@ target_link_libraries(cohort_tests PRIVATE cohort::cohort Eigen3::Eigen GTest::g
                                            cohort_options)
 target_include_directories(cohort_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(cohort_tests PRIVATE COHORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(cohort_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cohort_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(COHORT_BUILD_APPS)
   # Every built-in scenario must meet its own `expect:` block.
@@ -78,7 +79,7 @@ if(COHORT_HAVE_DDS)
   target_link_libraries(cohort_dds_tests PRIVATE cohort::dds cohort_msgs GTest::gtest
                                                  GTest::gtest_main cohort_options)
   target_include_directories(cohort_dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
-  gtest_discover_tests(cohort_dds_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(cohort_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;dds")
 endif()
 
 # Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not
@@ -87,5 +88,16 @@ if(NOT COHORT_SANITIZE)
   add_executable(cohort_alloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/alloc/no_alloc_test.cpp)
   target_link_libraries(cohort_alloc_tests PRIVATE cohort::cohort GTest::gtest GTest::gtest_main
                                                    cohort_options)
-  gtest_discover_tests(cohort_alloc_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(cohort_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()
+
+# The installed package: a separate project (tests/cmake_export) found with find_package(cohort)
+# in a scratch install of this build, then run. Not under the sanitizers, whose flags the
+# package does not carry to its users.
+if(COHORT_INSTALL AND COHORT_BUILD_APPS AND NOT COHORT_SANITIZE)
+  add_test(NAME package.cmake_export
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/cmake_export_test.sh
+                   ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-out/cmake-export
+                   ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
+  set_tests_properties(package.cmake_export PROPERTIES TIMEOUT 600)
 endif()

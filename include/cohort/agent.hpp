@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/resilience/corridor.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
@@ -26,7 +27,7 @@ struct ControlProfile {
 };
 
 // The profile a default-constructed AgentParams points at (the scenario defaults).
-const ControlProfile& default_profile();
+COHORT_API const ControlProfile& default_profile();
 
 struct AgentParams;
 
@@ -47,12 +48,12 @@ struct MissionPlan {
 
 // The mission phases an explorer goes through (its memory's `phase`).
 enum class MissionPhase : std::uint8_t { kFormation, kSearch, kRescue, kReturn, kDone };
-const char* to_string(MissionPhase phase);
+COHORT_API const char* to_string(MissionPhase phase);
 
 // A formation: its reference agent (leader or virtual target) and the agents holding slots
 // around it. The group's make-up is configuration every member knows; which members are alive
 // each one learns from the heartbeats it hears (Algorithm 1, SPEC "Reconfiguration").
-struct FormationGroup {
+struct COHORT_API FormationGroup {
   std::vector<int> members;    // agent indices: [0] the reference, then the slot holders ascending
   std::vector<Vec3> original;  // [members] their offsets h as configured (reference: 0), m
   const AgentParams* reference = nullptr;  // the reference's own record (its motion, for election)
@@ -202,18 +203,19 @@ struct Decision {
 };
 
 // The initial memory of an agent (gains from the scenario).
-AgentMemory initial_memory(const AgentParams& self);
+COHORT_API AgentMemory initial_memory(const AgentParams& self);
 
 // (28): nominal law by the law in use, plus the APF forces of what it senses, saturated to u_max.
 // With a formation group it also merges the heartbeat tables it heard into `heartbeats_out` (its
 // table for the next step, [group size]), and from them reconfigures, elects and scales.
 // Pure: the same inputs give the same bits.
-Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
-                std::span<double> heartbeats_out = {});
+COHORT_API Decision decide(const AgentParams& self, const AgentMemory& memory,
+                           const Observation& obs, std::span<double> heartbeats_out = {});
 
 // The same decision with the next memory written into `next` (the step's own buffer; must not
 // alias `memory`).
-Command decide_into(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
-                    AgentMemory& next, std::span<double> heartbeats_out = {});
+COHORT_API Command decide_into(const AgentParams& self, const AgentMemory& memory,
+                               const Observation& obs, AgentMemory& next,
+                               std::span<double> heartbeats_out = {});
 
 }  // namespace cohort

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 // Where in a scenario a value came from: file (or "--set KEY=VALUE"), 1-based line and column,
@@ -17,7 +19,7 @@ struct SourceLocation {
 };
 
 // A scenario that cannot be used as written. what() reads "file:line:col: key: message".
-class ScenarioError : public std::runtime_error {
+class COHORT_API ScenarioError : public std::runtime_error {
  public:
   ScenarioError(SourceLocation where, const std::string& message);
   const SourceLocation& where() const { return where_; }

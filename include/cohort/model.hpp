@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/graph/digraph.hpp"
 #include "cohort/spatial/point_grid.hpp"
@@ -29,7 +30,7 @@ struct AssumptionCheck {
 
 // Move-only: the per-agent records point into the Model's own tables (profiles, motions,
 // dynamics), whose buffers a move keeps in place.
-struct Model {
+struct COHORT_API Model {
   Model() = default;
   Model(Model&&) = default;
   Model& operator=(Model&&) = default;
@@ -120,21 +121,21 @@ struct Model {
 // Validates the scenario as a whole and builds the Model. Throws ScenarioError (naming the
 // offending agent's location) when a formation agent has no reference, a path asks for more than
 // u_max, or a report assumption fails that the scenario does not allow in graph.allow.
-Model compile(ScenarioSpec spec);
+COHORT_API Model compile(ScenarioSpec spec);
 
 // Draws the starts: given ones as they are; start regions uniformly, in agent order, from the
 // scenario's seed, redrawing a sample that overlaps an earlier agent (with 2 d_safe) or an
 // obstacle (with d_safe). Throws ScenarioError when a region has no room after 1000 draws.
-std::vector<Vec3> draw_starts(const ScenarioSpec& spec);
+COHORT_API std::vector<Vec3> draw_starts(const ScenarioSpec& spec);
 
 // The graph of the links present when agents are at `positions`: the fixed edges plus, for every
 // agent i with comm_range > 0, every agent j within that range (receiver's range). In-neighbours
 // ascending.
-Digraph communication_graph(const Model& model, const std::vector<Vec3>& positions);
+COHORT_API Digraph communication_graph(const Model& model, const std::vector<Vec3>& positions);
 
 // The same into `out`, reusing its buffers. With range links, `grid` must index `positions`
 // (any cell size), or be null for the all-pairs search.
-void communication_graph(const Model& model, std::span<const Vec3> positions, const PointGrid* grid,
-                         Digraph& out);
+COHORT_API void communication_graph(const Model& model, std::span<const Vec3> positions,
+                                    const PointGrid* grid, Digraph& out);
 
 }  // namespace cohort

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/graph/digraph.hpp"
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/model.hpp"
@@ -69,7 +70,7 @@ struct RunRecord {
   double done_at = -1.0;  // when every explorer was done
 };
 
-class Simulation {
+class COHORT_API Simulation {
  public:
   // The model must outlive the simulation.
   explicit Simulation(const Model& model, SimulationOptions options = {});

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cohort/error.hpp"
+#include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
@@ -343,13 +344,13 @@ struct ScenarioSpec {
 };
 
 // Names used in YAML and in outputs.
-const char* to_string(Role role);
-const char* to_string(ControlLaw law);
-const char* to_string(Switching switching);
-const char* to_string(DynamicsType type);
-const char* to_string(PathType type);
-const char* to_string(ObstacleShape shape);
-const char* to_string(FaultMode mode);
-const char* to_string(SafetyFilter filter);
+COHORT_API const char* to_string(Role role);
+COHORT_API const char* to_string(ControlLaw law);
+COHORT_API const char* to_string(Switching switching);
+COHORT_API const char* to_string(DynamicsType type);
+COHORT_API const char* to_string(PathType type);
+COHORT_API const char* to_string(ObstacleShape shape);
+COHORT_API const char* to_string(FaultMode mode);
+COHORT_API const char* to_string(SafetyFilter filter);
 
 }  // namespace cohort

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
@@ -27,10 +28,10 @@ struct State {
 
 // Uniform double in [0, 1) from 53 random bits: the same on every standard library, unlike
 // std::uniform_real_distribution.
-double uniform01(std::mt19937_64& rng);
+COHORT_API double uniform01(std::mt19937_64& rng);
 
 // The state at t = 0: starts as given, or drawn from each start region in agent order from
 // `seed`.
-State initial_state(const Model& model);
+COHORT_API State initial_state(const Model& model);
 
 }  // namespace cohort

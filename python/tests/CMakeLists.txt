@@ -1,3 +1,4 @@
+cmake_language(DEFER CALL cohort_label_tests)  # the test tiers (cmake/test_labels.cmake)
 # The Python tests (pytest under the interpreter the module was built for), one ctest per file so
 # they run in parallel. They need the CLI (its runs are what the module's runs are compared with)
 # and the C++ reference program below.

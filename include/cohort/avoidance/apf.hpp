@@ -3,6 +3,7 @@
 // the potential (20)/(24): k_rep (1/d - 1/d_max) (1/d^2) grad d. The report prints the bracket
 // squared in (22)/(25), which is not the gradient of (20); see docs/equations.md.
 
+#include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
 
@@ -22,7 +23,7 @@ inline double agent_effective_distance(double center_distance, double r_i, doubl
 
 // (20)/(24): U = 1/2 k_rep (1/d - 1/d_max)^2 for 0 < d <= d_max, else 0. Below d_min the
 // potential is continued with the force at d_min (linear in d), so it stays finite.
-double apf_potential(double d, const ApfSpec& apf);
+COHORT_API double apf_potential(double d, const ApfSpec& apf);
 
 struct ApfForce {
   Vec3 force;            // -grad U, m/s (added to the velocity command (27))
@@ -32,6 +33,6 @@ struct ApfForce {
 // (21)-(22) corrected: force for effective distance d with unit gradient grad_d (pointing from the
 // obstacle or other agent towards agent i). Zero beyond d_max; for d <= d_min (including d <= 0,
 // inside the buffer) the magnitude is capped at its value at d_min and the direction kept.
-ApfForce apf_force(double d, const Vec3& grad_d, const ApfSpec& apf);
+COHORT_API ApfForce apf_force(double d, const Vec3& grad_d, const ApfSpec& apf);
 
 }  // namespace cohort

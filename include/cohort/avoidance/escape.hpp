@@ -13,6 +13,7 @@
 // the line to a rescuer's slot makes the same trap).
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
 
@@ -20,7 +21,7 @@ namespace cohort {
 
 // What to add to the command this step (after the pull and the repulsion); reads the stall
 // fields of `memory`, writes those of `next`.
-Vec3 escape_term(const AgentParams& self, const Observation& obs, const Vec3& pull,
-                 const Vec3& repulsion, const AgentMemory& memory, AgentMemory& next);
+COHORT_API Vec3 escape_term(const AgentParams& self, const Observation& obs, const Vec3& pull,
+                            const Vec3& repulsion, const AgentMemory& memory, AgentMemory& next);
 
 }  // namespace cohort

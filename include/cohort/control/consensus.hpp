@@ -5,6 +5,7 @@
 #include <span>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
@@ -13,16 +14,17 @@ namespace cohort {
 // (p_i - h_i) - (p_j - h_j), plus over reference neighbours (target, path-driven leader) of
 // (p_i - h_i) - p_k. Messages from containment agents are ignored: (15) sums over leaders and the
 // target only. The message's `offset` is h_j (0 for a reference).
-Vec3 formation_error(const Vec3& p_i, const Vec3& h_i, std::span<const Message> inbox);
+COHORT_API Vec3 formation_error(const Vec3& p_i, const Vec3& h_i, std::span<const Message> inbox);
 
 // (13)/(16): sum over neighbours j of (p_i - p_j). Messages from virtual targets are ignored:
 // (16) sums over leaders and followers only.
-Vec3 containment_error(const Vec3& p_i, std::span<const Message> inbox);
+COHORT_API Vec3 containment_error(const Vec3& p_i, std::span<const Message> inbox);
 
 // (9)/(14): u = -k e - c * switching(e).
-Vec3 consensus_control(const Vec3& error, double k, double c, Switching kind, double eps);
+COHORT_API Vec3 consensus_control(const Vec3& error, double k, double c, Switching kind,
+                                  double eps);
 
 // True when a message from `sender` enters agent i's (7)/(15) sum.
-bool counts_for_formation(const Message& message);
+COHORT_API bool counts_for_formation(const Message& message);
 
 }  // namespace cohort

@@ -1,6 +1,7 @@
 #pragma once
 // Prescribed motions (18): the virtual target's f(t), a path-driven leader, a moving obstacle.
 
+#include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
 
@@ -10,9 +11,9 @@ namespace cohort {
 // sinusoid: origin + [v t, A sin(2 pi f t + phase), 0]; waypoints: along the polyline
 // origin -> w_1 -> ... at `speed`, stopping at the last (or looping back to w_1); velocity:
 // origin + v t; static: origin.
-Vec3 path_position(const PathSpec& path, const Vec3& origin, double t);
+COHORT_API Vec3 path_position(const PathSpec& path, const Vec3& origin, double t);
 
 // The largest speed the path asks for, m/s (for the check against u_max).
-double path_max_speed(const PathSpec& path);
+COHORT_API double path_max_speed(const PathSpec& path);
 
 }  // namespace cohort

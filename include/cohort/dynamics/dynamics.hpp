@@ -7,6 +7,7 @@
 //   input-output feedback linearisation: [v; w] = [cos t, sin t; -sin t / l, cos t / l] u.
 // The agent's position is the controlled point (for the unicycle, the point ahead of the axle).
 
+#include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
 
@@ -19,7 +20,7 @@ struct BodyState {
 };
 
 // One explicit-Euler step of length dt under command u. Planar bodies keep their z.
-BodyState integrate(const DynamicsSpec& dynamics, double u_max, bool planar, const BodyState& body,
-                    const Vec3& u, double dt);
+COHORT_API BodyState integrate(const DynamicsSpec& dynamics, double u_max, bool planar,
+                               const BodyState& body, const Vec3& u, double dt);
 
 }  // namespace cohort

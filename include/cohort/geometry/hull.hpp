@@ -6,12 +6,13 @@
 
 #include <span>
 
+#include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
 
 // Distance from `point` to conv(vertices); 0 when the point is inside or on the boundary (up to a
 // relative tolerance of about 1e-12 of the hull's size). Precondition: !vertices.empty().
-double distance_to_hull(const Vec3& point, std::span<const Vec3> vertices);
+COHORT_API double distance_to_hull(const Vec3& point, std::span<const Vec3> vertices);
 
 }  // namespace cohort

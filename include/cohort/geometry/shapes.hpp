@@ -3,6 +3,7 @@
 // agent's obstacle sensor reports; the APF (19) uses d = distance - (r_i + d_safe), which for a
 // sphere equals the report's |p_i - p_o| - (r_i + r_o + d_safe).
 
+#include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
 
@@ -19,7 +20,7 @@ struct ObstacleGeometry {
   double sin_yaw = 0.0;
 };
 
-ObstacleGeometry make_geometry(const ObstacleSpec& spec);
+COHORT_API ObstacleGeometry make_geometry(const ObstacleSpec& spec);
 
 struct SurfacePoint {
   double distance = 0.0;  // signed: > 0 outside, < 0 inside the obstacle, m
@@ -29,7 +30,7 @@ struct SurfacePoint {
 // Exact signed distance from `point` to the surface of the obstacle centred at `center`, and its
 // gradient. Where the gradient is not unique (the point on the axis of a cylinder, at the
 // center of a sphere, on a box's medial surface) a deterministic unit vector is returned.
-SurfacePoint surface_distance(const ObstacleGeometry& geometry, const Vec3& center,
-                              const Vec3& point);
+COHORT_API SurfacePoint surface_distance(const ObstacleGeometry& geometry, const Vec3& center,
+                                         const Vec3& point);
 
 }  // namespace cohort

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 struct Digraph {
@@ -23,20 +25,20 @@ struct Digraph {
 
 // Builds the graph from (receiver, sender) pairs; duplicates and self-loops are dropped.
 // Precondition: every index in [0, nodes).
-Digraph make_digraph(int nodes, std::span<const std::pair<int, int>> receiver_sender);
+COHORT_API Digraph make_digraph(int nodes, std::span<const std::pair<int, int>> receiver_sender);
 
 // Row-major dense Laplacian L = D - A with d_ii = sum_j a_ij (in-degree). [nodes * nodes]
-std::vector<double> laplacian(const Digraph& graph);
+COHORT_API std::vector<double> laplacian(const Digraph& graph);
 
 // Eigenvalues of the Laplacian (Eigen's general eigen-solver), in no particular order.
-std::vector<std::complex<double>> laplacian_eigenvalues(const Digraph& graph);
+COHORT_API std::vector<std::complex<double>> laplacian_eigenvalues(const Digraph& graph);
 
 // marks[v] is true when information from one of `roots` reaches v along directed edges
 // (sender -> receiver); roots themselves are marked.
-std::vector<bool> reachable_from(const Digraph& graph, std::span<const int> roots);
+COHORT_API std::vector<bool> reachable_from(const Digraph& graph, std::span<const int> roots);
 
 // True when some node reaches every node: the graph has a directed spanning tree. The report
 // (§2.1) states the equivalent spectral test: L has a simple zero eigenvalue.
-bool has_directed_spanning_tree(const Digraph& graph);
+COHORT_API bool has_directed_spanning_tree(const Digraph& graph);
 
 }  // namespace cohort

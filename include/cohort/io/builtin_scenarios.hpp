@@ -4,6 +4,8 @@
 #include <span>
 #include <string_view>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 struct BuiltinScenario {
@@ -13,9 +15,9 @@ struct BuiltinScenario {
 };
 
 // All built-in scenarios, sorted by name.
-std::span<const BuiltinScenario> builtin_scenarios();
+COHORT_API std::span<const BuiltinScenario> builtin_scenarios();
 
 // The built-in scenario called `name`, or nullptr.
-const BuiltinScenario* find_builtin(std::string_view name);
+COHORT_API const BuiltinScenario* find_builtin(std::string_view name);
 
 }  // namespace cohort

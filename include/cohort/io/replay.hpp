@@ -10,13 +10,14 @@
 #include <string_view>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/io/summary.hpp"
 #include "cohort/simulation.hpp"
 
 namespace cohort {
 
 // The bundled page; holds kReplayPlaceholder exactly once (generated at build time).
-std::string_view replay_template();
+COHORT_API std::string_view replay_template();
 inline constexpr std::string_view kReplayPlaceholder = "__COHORT_REPLAY_DATA__";
 inline constexpr const char* kReplayFormat = "cohort-replay/1";
 
@@ -30,7 +31,7 @@ struct ReplayLimits {
 // Collects what the page shows while the run goes: every frame-stride-th row group of
 // trajectory.csv (and the last one), positions as float32; the links when they change; every
 // metrics-stride-th metrics row (and the last one).
-class ReplayRecorder {
+class COHORT_API ReplayRecorder {
  public:
   ReplayRecorder(const Model& model, ReplayLimits limits);
 
@@ -65,9 +66,9 @@ class ReplayRecorder {
 
 // The page with `data` embedded: the template's placeholder replaced by the JSON text with every
 // '<' written as \u003c, so nothing in the data can close the <script> element it sits in.
-std::string replay_html(std::string_view page_template, const Json& data);
+COHORT_API std::string replay_html(std::string_view page_template, const Json& data);
 
 // Standard base64 (RFC 4648, with padding).
-std::string base64(std::string_view bytes);
+COHORT_API std::string base64(std::string_view bytes);
 
 }  // namespace cohort

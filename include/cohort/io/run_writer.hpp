@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "cohort/export.hpp"
 #include "cohort/io/replay.hpp"
 #include "cohort/io/scene_writer.hpp"
 #include "cohort/io/summary.hpp"
@@ -20,7 +21,7 @@
 
 namespace cohort {
 
-class RunWriter {
+class COHORT_API RunWriter {
  public:
   // Creates the staging folder; throws std::runtime_error when it cannot.
   RunWriter(std::filesystem::path out_dir, const Model& model);
@@ -60,9 +61,10 @@ inline constexpr std::array<const char*, 11> kMetricsColumns = {"t",
                                                                 "apf_clamped",
                                                                 "scale",
                                                                 "filter_active"};
-std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const StepMetrics& m);
+COHORT_API std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(
+    const StepMetrics& m);
 
 // Shortest text that reads back as the same double (std::to_chars); "0" for -0.
-void append_number(std::string& out, double value);
+COHORT_API void append_number(std::string& out, double value);
 
 }  // namespace cohort

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 
 namespace cohort {
@@ -20,22 +21,23 @@ struct Override {
 };
 
 // Parses "KEY=VALUE"; throws ScenarioError (file "--set") when there is no '=' or KEY is empty.
-Override parse_override(const std::string& text);
+COHORT_API Override parse_override(const std::string& text);
 
 // Loads `text` as a scenario; `source` names it in messages (a path or "scenarios/x.yaml").
-ScenarioSpec load_scenario_text(const std::string& text, const std::string& source,
-                                std::span<const Override> overrides = {});
+COHORT_API ScenarioSpec load_scenario_text(const std::string& text, const std::string& source,
+                                           std::span<const Override> overrides = {});
 
 // Loads a YAML file; throws ScenarioError when it cannot be read.
-ScenarioSpec load_scenario_file(const std::string& path, std::span<const Override> overrides = {});
+COHORT_API ScenarioSpec load_scenario_file(const std::string& path,
+                                           std::span<const Override> overrides = {});
 
 // A path to a .yaml/.yml file or the name of a built-in scenario. Throws ScenarioError naming the
 // built-in scenarios when it is neither.
-ScenarioSpec load_scenario(const std::string& path_or_name,
-                           std::span<const Override> overrides = {});
+COHORT_API ScenarioSpec load_scenario(const std::string& path_or_name,
+                                      std::span<const Override> overrides = {});
 
 // The scenario with every value written out, defaults included: loading it again gives an equal
 // spec. This is what a run writes as scenario.resolved.yaml.
-std::string to_resolved_yaml(const ScenarioSpec& spec);
+COHORT_API std::string to_resolved_yaml(const ScenarioSpec& spec);
 
 }  // namespace cohort

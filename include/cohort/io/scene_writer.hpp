@@ -18,12 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/io/summary.hpp"
 #include "cohort/simulation.hpp"
 
 namespace cohort {
 
-class SceneWriter {
+class COHORT_API SceneWriter {
  public:
   // Opens the CSV files in `folder`; throws std::runtime_error when it cannot.
   SceneWriter(const std::filesystem::path& folder, const Model& model);

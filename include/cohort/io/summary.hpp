@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/simulation.hpp"
 
 namespace cohort {
@@ -13,10 +14,10 @@ using Json = nlohmann::ordered_json;
 
 // The summary of a finished (or stopped) run, with "expect" filled in by check_expectations.
 // Keys that do not apply are null, not absent.
-Json summarize(const Simulation& sim, double wall_time_s);
+COHORT_API Json summarize(const Simulation& sim, double wall_time_s);
 
 // Evaluates the scenario's `expect:` block against `summary`, writes summary["expect"] =
 // {"passed", "failed": [...]} and returns the failures, one readable line each.
-std::vector<std::string> check_expectations(const ScenarioSpec& spec, Json& summary);
+COHORT_API std::vector<std::string> check_expectations(const ScenarioSpec& spec, Json& summary);
 
 }  // namespace cohort

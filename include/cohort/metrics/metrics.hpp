@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/graph/digraph.hpp"
 #include "cohort/state.hpp"
 
@@ -58,23 +59,25 @@ struct SafetyRecord {
 // The leaders whose state reaches `follower` over `graph` through other followers (targets do
 // not count, (16)), ascending, into `out`; `queue` is scratch. Small graphs: cost grows with the
 // square of what it visits.
-void leaders_reaching(const Model& model, const Digraph& graph, int follower, std::vector<int>& out,
-                      std::vector<int>& queue);
+COHORT_API void leaders_reaching(const Model& model, const Digraph& graph, int follower,
+                                 std::vector<int>& out, std::vector<int>& queue);
 
 // (4)/(12): the positions of the leaders whose state reaches `follower` over `graph`, into
 // `hull`; their indices end up in `leaders` (`queue` is scratch). With fixed links the Model's
 // precomputed upstream lists, with range links a search of `graph`.
-void containment_hull(const Model& model, const State& state, const Digraph& graph, int follower,
-                      std::vector<Vec3>& hull, std::vector<int>& leaders, std::vector<int>& queue);
+COHORT_API void containment_hull(const Model& model, const State& state, const Digraph& graph,
+                                 int follower, std::vector<Vec3>& hull, std::vector<int>& leaders,
+                                 std::vector<int>& queue);
 
 // (2): the agent whose position agent i's slot is measured from, given the memories decided at
 // this step: its reference, or in a formation group the leader acting in its own view; -1 when
 // it holds no slot (failed, itself the acting leader, not in a formation).
-int slot_reference(const Model& model, const State& state, std::span<const AgentMemory> memory,
-                   int i);
+COHORT_API int slot_reference(const Model& model, const State& state,
+                              std::span<const AgentMemory> memory, int i);
 
 // Containment of every follower with control containment, over the links `graph`.
-std::vector<FollowerContainment> measure_containment(const Model& model, const State& state,
-                                                     const Digraph& graph);
+COHORT_API std::vector<FollowerContainment> measure_containment(const Model& model,
+                                                                const State& state,
+                                                                const Digraph& graph);
 
 }  // namespace cohort

@@ -5,6 +5,7 @@
 // formation (15)+(9).
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 
 namespace cohort {
 
@@ -14,7 +15,7 @@ namespace cohort {
 // Rescue: the lost robot; once it has been inside the hull of the rescuers the sensor sees for
 // rescued_hold, it is brought in and the sweep resumes (with search known: the nearest lost robot
 // left). Return: the safe zone; within half its radius the mission is done.
-Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
-                   AgentMemory& next);
+COHORT_API Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory,
+                              const Observation& obs, AgentMemory& next);
 
 }  // namespace cohort

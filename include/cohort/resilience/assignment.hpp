@@ -6,12 +6,14 @@
 #include <span>
 #include <vector>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 // cost is row-major [rows * cols], rows <= cols, every entry finite. Returns, for each row, the
 // column assigned to it (distinct columns) minimising the total cost. Ties are broken the same
 // way on every machine (the result depends only on the costs). Throws std::invalid_argument when
 // rows > cols or a cost is not finite.
-std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int cols);
+COHORT_API std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int cols);
 
 }  // namespace cohort

@@ -4,6 +4,7 @@
 
 #include <span>
 
+#include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/vec3.hpp"
 
@@ -26,7 +27,8 @@ struct CorridorReading {
 // the smallest free distance found on each side; a ray that meets nothing within `range` counts as
 // `range`. Rays march by the obstacles' exact signed distances (sphere tracing), so walls, boxes
 // and cylinders all work. `heading` need not be unit length but must not be zero in x-y.
-CorridorReading measure_corridor(const Vec3& from, const Vec3& heading, double ahead, double range,
-                                 int stations, std::span<const ObstacleView> obstacles);
+COHORT_API CorridorReading measure_corridor(const Vec3& from, const Vec3& heading, double ahead,
+                                            double range, int stations,
+                                            std::span<const ObstacleView> obstacles);
 
 }  // namespace cohort

@@ -9,28 +9,29 @@
 #include <vector>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 
 namespace cohort {
 
 // Members whose heartbeat is no older than `timeout` at time t (bit k = member k).
-std::uint64_t alive_members(std::span<const double> table, double t, double timeout);
+COHORT_API std::uint64_t alive_members(std::span<const double> table, double t, double timeout);
 
 // The acting leader: the reference (member 0) while alive; otherwise, with election, the live
 // member of lowest index; otherwise still member 0.
-int acting_leader(std::uint64_t alive, bool elect);
+COHORT_API int acting_leader(std::uint64_t alive, bool elect);
 
 // Offsets of the live followers (every live member except `leader`) relative to the leader:
 // their configured slots shifted to the leader's, or, when followers were lost and the
 // redundancy set has a formation for the count that remains, that formation's slots assigned by
 // minimum total travel from the configured slots (Hungarian). `slots[k]` is for member k; dead
 // members and the leader get 0. Returns true when the redundancy formation is in use.
-bool assign_slots(const FormationGroup& group, std::uint64_t alive, int leader,
-                  std::vector<Vec3>& slots);
+COHORT_API bool assign_slots(const FormationGroup& group, std::uint64_t alive, int leader,
+                             std::vector<Vec3>& slots);
 
 // (10)-(11) in the heading frame: the component of h across `heading` (rad, in x-y) scaled by s.
-Vec3 scale_across(const Vec3& h, double s, double heading);
+COHORT_API Vec3 scale_across(const Vec3& h, double s, double heading);
 
 // Half-width across `heading` of a set of offsets: max |h . n|.
-double half_width_across(std::span<const Vec3> offsets, double heading);
+COHORT_API double half_width_across(std::span<const Vec3> offsets, double heading);
 
 }  // namespace cohort

@@ -15,6 +15,7 @@
 #include <span>
 
 #include "cohort/agent.hpp"
+#include "cohort/export.hpp"
 #include "cohort/safety/qp.hpp"
 
 namespace cohort {
@@ -28,7 +29,7 @@ struct BarrierConditions {
 
 // The conditions agent `self` owes at obs.t, into `out` (only those that can bind within the
 // speed bound: the rest hold for every admissible command).
-BarrierConditions barrier_conditions(const AgentParams& self, const Observation& obs,
-                                     std::span<HalfSpace> out);
+COHORT_API BarrierConditions barrier_conditions(const AgentParams& self, const Observation& obs,
+                                                std::span<HalfSpace> out);
 
 }  // namespace cohort

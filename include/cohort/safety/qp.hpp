@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 
+#include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
@@ -28,12 +29,14 @@ struct Projection {
 };
 
 // The exact solution. No allocation; `constraints` at most kMaxHalfSpaces.
-Projection project_command(const Vec3& u_nom, std::span<const HalfSpace> constraints, double u_max);
+COHORT_API Projection project_command(const Vec3& u_nom, std::span<const HalfSpace> constraints,
+                                      double u_max);
 
 // A second, independent reading of the same problem for tests: every candidate of every active
 // set, the closest feasible one wins (no multipliers consulted). Exponential; small inputs only.
-Projection project_command_exhaustive(const Vec3& u_nom, std::span<const HalfSpace> constraints,
-                                      double u_max);
+COHORT_API Projection project_command_exhaustive(const Vec3& u_nom,
+                                                 std::span<const HalfSpace> constraints,
+                                                 double u_max);
 
 inline constexpr std::size_t kMaxHalfSpaces = 96;
 

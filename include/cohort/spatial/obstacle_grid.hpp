@@ -9,12 +9,13 @@
 #include <span>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
 
-class ObstacleGrid {
+class COHORT_API ObstacleGrid {
  public:
   static constexpr int kMaxCellsPerObstacle = 256;
 
@@ -54,6 +55,6 @@ class ObstacleGrid {
 };
 
 // The x-y bounding box of an obstacle: {x_lo, x_hi, y_lo, y_hi}.
-void obstacle_xy_bounds(const ObstacleGeometry& g, const Vec3& center, double out[4]);
+COHORT_API void obstacle_xy_bounds(const ObstacleGeometry& g, const Vec3& center, double out[4]);
 
 }  // namespace cohort

@@ -11,11 +11,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 
 namespace cohort {
 
-class PointGrid {
+class COHORT_API PointGrid {
  public:
   // Indexes `points` with cells at least `min_cell` wide (> 0). Cells grow when the points are
   // so spread out that there would be more than 2 * points + 64 of them. Large sets use up to

@@ -1,0 +1,33 @@
+# Installs libcohort, its public headers (include/cohort/** and the generated cohort/export.hpp),
+# the CMake package (find_package(cohort CONFIG) gives cohort::cohort), and, when built, the CLI
+# with its figure script. The built-in scenarios and the replay page are compiled into the
+# library, so an installed tree needs nothing from the source tree.
+set(COHORT_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cohort)
+
+install(TARGETS cohort EXPORT cohortTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cohort ${COHORT_GENERATED_INCLUDE}/cohort
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT cohortTargets NAMESPACE cohort:: DESTINATION ${COHORT_CMAKE_INSTALL_DIR})
+
+# What the package must find for its users: nlohmann_json always (public headers); yaml-cpp and
+# OpenMP only for a static libcohort, whose users link them.
+set(COHORT_SHARED ${BUILD_SHARED_LIBS})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/cohortConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/cohortConfig.cmake
+                              INSTALL_DESTINATION ${COHORT_CMAKE_INSTALL_DIR})
+# 0.x: a minor version may break the API, so only the same minor version is compatible.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cohortConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cohortConfig.cmake ${CMAKE_BINARY_DIR}/cohortConfigVersion.cmake
+        DESTINATION ${COHORT_CMAKE_INSTALL_DIR})
+
+if(COHORT_BUILD_APPS)
+  install(TARGETS cohort_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # `cohort plot` looks for the script in bin/../share/cohort (plot_command.cpp).
+  install(FILES ${COHORT_FIGURES_SCRIPT} DESTINATION ${CMAKE_INSTALL_DATADIR}/cohort)
+endif()
