@@ -7,7 +7,7 @@
 #   python    the Python module's tests (python.<name>)
 #   browser   replay.html in headless Chromium (replay.browser)
 #   figures   the figure script (figures.script)
-#   dds       the distributed runtime over Cyclone DDS (dds.<script>.<scenario>, the wire tests)
+#   dds       the distributed runtime over Cyclone DDS, processes talking (dds.<script>.<scenario>)
 #   package   a downstream project against the installed tree (package.cmake_export)
 #   slow      anything that takes more than about 20 s on its own
 #
@@ -16,13 +16,12 @@
 # rule (and has no LABELS of its own) stops the configure, so no test falls outside the tiers unnoticed.
 set(COHORT_TEST_LABEL_RULES
     "^scenario\\.=scenario"
-    "^scenario\\.rescue_mission$=slow"
     "^cli\\.=cli"
     "^cli\\.safety_sweep_test$=slow"
     "^python\\.=python"
     "^python\\.pip_install$=slow"
     "^replay\\.browser$=browser,slow"
-    "^figures\\.=figures"
+    "^figures\\.=figures,slow"
     "^dds\\.=dds,slow"
     "^package\\.=package,slow")
 

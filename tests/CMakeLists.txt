@@ -79,7 +79,8 @@ if(COHORT_HAVE_DDS)
   target_link_libraries(cohort_dds_tests PRIVATE cohort::dds cohort_msgs GTest::gtest
                                                  GTest::gtest_main cohort_options)
   target_include_directories(cohort_dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
-  gtest_discover_tests(cohort_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;dds")
+  # One label only: gtest_discover_tests (CMake < 3.30) splits a list given in PROPERTIES.
+  gtest_discover_tests(cohort_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()
 
 # Zero heap allocations in the step, counted by a replaced operator new (its own binary). Not

@@ -1,5 +1,6 @@
 // Loads a built-in scenario through the installed library, runs it step by step and checks what
 // a user would rely on; exits 1 with a line per failed check.
+#include <cmath>
 #include <cohort/error.hpp>
 #include <cohort/io/builtin_scenarios.hpp>
 #include <cohort/io/replay.hpp>
@@ -7,7 +8,6 @@
 #include <cohort/io/summary.hpp>
 #include <cohort/model.hpp>
 #include <cohort/simulation.hpp>
-#include <cmath>
 #include <cstdio>
 #include <string>
 #include <string_view>
