@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/io/output_dir.hpp"
 #include "cohort/io/replay.hpp"
 #include "cohort/io/scene_writer.hpp"
@@ -24,7 +25,7 @@
 
 namespace cohort {
 
-class RunWriter {
+class COHORT_API RunWriter {
  public:
   // Checks the target and creates the staging folder: throws OutputError when out_dir may not take
   // a run (output_dir.hpp), std::runtime_error when a file cannot be made. `command` goes into the
@@ -72,9 +73,10 @@ inline constexpr std::array<const char*, 11> kMetricsColumns = {"t",
                                                                 "apf_clamped",
                                                                 "scale",
                                                                 "filter_active"};
-std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const StepMetrics& m);
+COHORT_API std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(
+    const StepMetrics& m);
 
 // Shortest text that reads back as the same double (std::to_chars); "0" for -0.
-void append_number(std::string& out, double value);
+COHORT_API void append_number(std::string& out, double value);
 
 }  // namespace cohort

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/simulation.hpp"
 
 namespace cohort {
@@ -21,10 +22,10 @@ using Json = nlohmann::ordered_json;
 //              (interrupted), "error" (failed); "stopped_at": the simulated time it ended at, s
 // `interrupted_by` names what stopped an unfinished run ("SIGINT"), for "reason"; it is ignored
 // once the simulation is finished.
-Json summarize(const Simulation& sim, double wall_time_s, const std::string& interrupted_by = {});
+COHORT_API Json summarize(const Simulation& sim, double wall_time_s, const std::string& interrupted_by = {});
 
 // Evaluates the scenario's `expect:` block against `summary`, writes summary["expect"] =
 // {"passed", "failed": [...]} and returns the failures, one readable line each.
-std::vector<std::string> check_expectations(const ScenarioSpec& spec, Json& summary);
+COHORT_API std::vector<std::string> check_expectations(const ScenarioSpec& spec, Json& summary);
 
 }  // namespace cohort

@@ -8,13 +8,15 @@
 #include <span>
 #include <vector>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 // cost is row-major [rows * cols], rows <= cols, every entry finite. Returns, for each row, the
 // column assigned to it (distinct columns) minimising the total cost. Ties are broken the same
 // way on every machine (the result depends only on the costs). Throws std::invalid_argument when
 // rows > cols or a cost is not finite.
-std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int cols);
+COHORT_API std::vector<int> min_cost_assignment(std::span<const double> cost, int rows, int cols);
 
 // The largest problem the heap-free form below solves: a formation group that gossips heartbeats
 // has at most 64 members (compile), hence at most 63 followers and slots to match.
