@@ -24,3 +24,13 @@ add_library(cohort::dds ALIAS cohort_dds)
 target_include_directories(cohort_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cohort_dds PUBLIC cohort::cohort PRIVATE cohort_msgs cohort_options)
+
+# DDS Security (docs/security.md): Cyclone's authentication, access control and cryptography
+# plugins. Debian's libddsc0debian keeps them in a private folder, so the runtime names them by
+# full path; elsewhere Cyclone finds them by name on the library path.
+find_library(COHORT_DDS_SECURITY_AUTH NAMES dds_security_auth
+             PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian NO_DEFAULT_PATH)
+if(COHORT_DDS_SECURITY_AUTH)
+  get_filename_component(COHORT_DDS_SECURITY_DIR ${COHORT_DDS_SECURITY_AUTH} DIRECTORY)
+  target_compile_definitions(cohort_dds PRIVATE COHORT_DDS_SECURITY_DIR="${COHORT_DDS_SECURITY_DIR}")
+endif()

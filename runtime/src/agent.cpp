@@ -1,6 +1,7 @@
 // `cohort agent`: one robot. It knows its own parameters (compiled from the scenario, as every
 // robot is configured) and nothing of any other agent but what their state messages say.
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <iostream>
 #include <memory>
@@ -17,17 +18,15 @@ struct Inbox {
   int sender = 0;
   std::deque<StateRecord> states;  // ascending step
   void add(StateRecord r) {
-    if (!states.empty() && r.step <= states.back().step) {
-      // A duplicate or a late one: keep the order.
-      for (auto& s : states) {
-        if (s.step == r.step) {
-          s = r;
-          return;
-        }
-      }
+    // In step order; a late one still goes in its place (one sample from a far future must not
+    // shut out every real one after it: those are dropped before they get here).
+    auto it = states.begin();
+    while (it != states.end() && it->step < r.step) ++it;
+    if (it != states.end() && it->step == r.step) {
+      *it = std::move(r);
       return;
     }
-    states.push_back(std::move(r));
+    states.insert(it, std::move(r));
     while (states.size() > 8) states.pop_front();
   }
   const StateRecord* at(std::int64_t step) const {
@@ -74,17 +73,9 @@ int agent_loop(const AgentOptions& options) {
   const bool lockstep = common.lockstep;
 
   // Who it may hear: its `hears` list, or (with range links) anyone in radio range.
-  std::vector<int> possible;
-  if (model.has_range_links) {
-    for (int j = 0; j < model.agent_count; ++j) {
-      if (j != i) possible.push_back(j);
-    }
-  } else {
-    const auto in = model.fixed_graph.in_neighbours(i);
-    possible.assign(in.begin(), in.end());
-  }
+  const std::vector<int> possible = possible_senders(model, i);
 
-  Domain domain(common.network);
+  Domain domain(common.network, "", ros_name(id));
   const Profile step_profile = lockstep ? Profile::kStep : Profile::kLatest;
   Reader<SensorViewMsg> views(domain, &cohort_msgs_msg_dds__SensorView__desc,
                               agent_topic(id, "sensors"), Profile::kLatest);
@@ -122,17 +113,79 @@ int agent_loop(const AgentOptions& options) {
   std::int64_t decided = -1, published = -1;
   std::vector<Message> inbox;
   const double started = mono_s();
+  // How far ahead of its own view a neighbour's state may be: in lockstep the world is at most one
+  // step ahead of any agent's view (it waits for this agent's command); running free, a few
+  // steps of scheduling.
+  const std::int64_t margin = lockstep ? 2 : 10;
+  const double dt = model.spec.dt;
+  Rejections rejected;
+  const auto state_ok = [&](int j, const AgentStateMsg& m) {
+    if (m.sender != j) {
+      ++rejected.wrong_sender;
+      return false;
+    }
+    bool fin = std::isfinite(m.stamp) && std::isfinite(m.scale) && std::isfinite(m.scale_heading) &&
+               std::isfinite(m.scale_stamp);
+    for (double x : {m.position.x, m.position.y, m.position.z, m.velocity.x, m.velocity.y,
+                     m.velocity.z, m.offset.x, m.offset.y, m.offset.z}) {
+      fin = fin && std::isfinite(x);
+    }
+    for (std::uint32_t k = 0; k < m.heartbeats._length; ++k) {
+      fin = fin && std::isfinite(m.heartbeats._buffer[k]);
+    }
+    if (!fin) {
+      ++rejected.non_finite;
+      return false;
+    }
+    if (m.step < 0 || m.step > (view ? view->step : 0) + margin) {
+      ++rejected.future_step;
+      return false;
+    }
+    // A state is stamped with its step's time, t = step dt exactly (Simulation::step).
+    if (m.stamp != static_cast<double>(m.step) * dt) {
+      ++rejected.inconsistent;
+      return false;
+    }
+    return true;
+  };
+  const auto view_ok = [&](const SensorViewMsg& m) {
+    if (m.agent != i) {
+      ++rejected.wrong_sender;
+      return false;
+    }
+    if (!std::isfinite(m.t) || !std::isfinite(m.position.x) || !std::isfinite(m.position.y) ||
+        !std::isfinite(m.position.z) || !std::isfinite(m.velocity.x) ||
+        !std::isfinite(m.velocity.y) || !std::isfinite(m.velocity.z)) {
+      ++rejected.non_finite;
+      return false;
+    }
+    if (m.step < 0 || m.t != static_cast<double>(m.step) * dt) {
+      ++rejected.inconsistent;
+      return false;
+    }
+    return true;
+  };
+  // The world's `done` ends the agent only once it has decided the step the world ended at: the
+  // world publishes it after the last step, so it cannot come earlier from the world itself.
+  std::int64_t done_at = -1;
   while (!g_stop.load()) {
     waitset.wait(0.2);
-    bool done = false;
-    status.take([&](const WorldStatusMsg& s) { done = done || s.done; });
-    if (done) break;
     views.take([&](const SensorViewMsg& m) {
+      if (!view_ok(m)) return;
       if (!view || m.step >= view->step) view = from_msg(m);
     });
+    status.take([&](const WorldStatusMsg& s) {
+      if (s.done && s.step >= 0) done_at = std::max(done_at, s.step);
+    });
+    if (done_at >= 0 && (done_at <= decided || (view && !view->alive))) break;
     for (std::size_t k = 0; k < state_readers.size(); ++k) {
-      state_readers[k]->take([&](const AgentStateMsg& m) { inboxes[k].add(from_msg(m)); });
+      state_readers[k]->take([&](const AgentStateMsg& m) {
+        if (state_ok(inboxes[k].sender, m)) inboxes[k].add(from_msg(m));
+      });
     }
+    std::uint64_t foreign = views.foreign() + status.foreign();
+    for (const auto& r : state_readers) foreign += r->foreign();
+    heartbeat.rejected.store(rejected.total() + foreign);
     std::uint64_t received = views.received() + status.received();
     for (const auto& r : state_readers) received += r->received();
     heartbeat.received.store(received);

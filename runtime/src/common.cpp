@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 
 #include "cohort/io/scenario_loader.hpp"
 
@@ -11,7 +12,43 @@ Model load(const CommonOptions& options) {
   std::vector<Override> overrides;
   overrides.reserve(options.overrides.size());
   for (const std::string& s : options.overrides) overrides.push_back(parse_override(s));
-  return compile(load_scenario(options.scenario, overrides));
+  Model model = compile(load_scenario(options.scenario, overrides));
+  // Topics are named by ros_name(id): two ids that map to one name would share every topic.
+  std::map<std::string, std::size_t> owner;
+  const auto where = [&](std::size_t i) {
+    return i < model.spec.agents.size() ? model.spec.agents[i].where
+                                        : SourceLocation{model.spec.source, 0, 0, "agents"};
+  };
+  for (std::size_t i = 0; i < model.ids.size(); ++i) {
+    const std::string name = ros_name(model.ids[i]);
+    if (name == "world") {
+      throw ScenarioError(where(i), "agent id '" + model.ids[i] +
+                                        "' becomes DDS topics rt/cohort/world/*, the world's own; "
+                                        "give the agent another id");
+    }
+    const auto [it, fresh] = owner.emplace(name, i);
+    if (!fresh) {
+      throw ScenarioError(where(i), "agent ids '" + model.ids[it->second] + "' and '" +
+                                        model.ids[i] + "' both become DDS topics rt/cohort/" +
+                                        name +
+                                        "/* (ids map to letters, digits and '_'); give them ids "
+                                        "that differ in a letter or digit");
+    }
+  }
+  return model;
+}
+
+std::vector<int> possible_senders(const Model& model, int i) {
+  std::vector<int> out;
+  if (model.has_range_links) {
+    for (int j = 0; j < model.agent_count; ++j) {
+      if (j != i) out.push_back(j);
+    }
+  } else {
+    const auto in = model.fixed_graph.in_neighbours(i);
+    out.assign(in.begin(), in.end());
+  }
+  return out;
 }
 
 int find_agent(const Model& model, const std::string& id) {
@@ -47,6 +84,7 @@ void Heartbeater::loop() {
     m.stamp = ros_time(static_cast<double>(now_ns()) * 1e-9);
     m.written = written.load() + writer_.written();
     m.received = received.load();
+    m.rejected = rejected.load();
     try {
       writer_.write(m);
     } catch (const DdsError&) {

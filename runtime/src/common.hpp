@@ -12,7 +12,12 @@
 
 namespace cohort::dds {
 
+// Loads and compiles the scenario; also refuses ids that become the same topic name (two agents,
+// or an agent and the world), naming both (ScenarioError: exit 2).
 Model load(const CommonOptions& options);
+
+// The agents whose state agent i may hear: its `hears` list, or anyone with range links.
+std::vector<int> possible_senders(const Model& model, int i);
 
 // The agent index of `id` (an agent id, or a plain index); -1 when there is none.
 int find_agent(const Model& model, const std::string& id);
@@ -27,6 +32,7 @@ class Heartbeater {
   Heartbeater& operator=(const Heartbeater&) = delete;
   std::atomic<std::int64_t> step{-1};
   std::atomic<std::uint64_t> written{0}, received{0};
+  std::atomic<std::uint64_t> rejected{0};                   // samples it dropped before use
   std::uint64_t sent() const { return writer_.written(); }  // heartbeats written so far
 
  private:

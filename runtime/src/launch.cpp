@@ -7,10 +7,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -59,7 +61,18 @@ pid_t spawn(const std::vector<std::string>& args, pid_t group) {
 
 int run_launch(const LaunchOptions& options) {
   install_stop_handlers();
-  const CommonOptions& common = options.common;
+  CommonOptions common = options.common;
+  // A run id of its own: its world and agents never exchange a sample with another run's.
+  if (options.fresh_run_id) {
+    std::random_device rd;
+    char id[20];
+    std::snprintf(id, sizeof(id), "%08x%08x", rd(), rd());
+    common.network.run_id = id;
+  }
+  if (const std::string bad = check_run_id(common.network.run_id); !bad.empty()) {
+    std::cerr << "error: launch: " << bad << '\n';
+    return 2;
+  }
   Model model;
   try {
     model = load(common);
@@ -110,6 +123,10 @@ int run_launch(const LaunchOptions& options) {
   shared.insert(shared.end(), {"--domain", std::to_string(common.network.domain), "--iface",
                                common.network.iface});
   for (const std::string& p : common.network.peers) shared.insert(shared.end(), {"--peer", p});
+  shared.insert(shared.end(), {"--run-id", common.network.run_id});
+  if (!common.network.security.empty()) {
+    shared.insert(shared.end(), {"--security", common.network.security});
+  }
   const auto num = [](double x) {
     std::ostringstream o;
     o << x;
@@ -177,14 +194,16 @@ int run_launch(const LaunchOptions& options) {
   }
   if (!options.quiet) {
     std::cerr << "launch: world and " << model.agent_count << " agents started (process group "
-              << children.front().pid << ", DDS domain " << common.network.domain << ")\n";
+              << children.front().pid << ", DDS domain " << common.network.domain << ", run id "
+              << common.network.run_id
+              << (common.network.security.empty() ? "" : ", DDS Security on") << ")\n";
   }
 
   // Listens to the world's clock only to time the kills.
   std::unique_ptr<Domain> domain;
   std::unique_ptr<Reader<WorldStatusMsg>> status;
   if (!kills.empty()) {
-    domain = std::make_unique<Domain>(common.network);
+    domain = std::make_unique<Domain>(common.network, "", "launch");
     status = std::make_unique<Reader<WorldStatusMsg>>(
         *domain, &cohort_msgs_msg_dds__WorldStatus__desc, kWorldStatusTopic, Profile::kLatest);
   }

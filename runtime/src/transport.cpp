@@ -1,7 +1,10 @@
 #include "transport.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
+
+#include "security.hpp"
 
 namespace cohort::dds {
 
@@ -22,6 +25,17 @@ void install_stop_handlers() {
 dds_entity_t check(dds_entity_t rc, const char* what) {
   if (rc < 0) throw DdsError(std::string(what) + ": " + dds_strretcode(rc));
   return rc;
+}
+
+std::string run_partition(const std::string& run_id) { return "cohort_" + run_id; }
+
+std::string check_run_id(const std::string& id) {
+  const bool ok = !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+  if (ok) return "";
+  return "--run-id '" + id + "': expected 1-64 letters, digits, '_' or '-'";
 }
 
 std::string domain_config(const NetworkOptions& net) {
@@ -93,12 +107,33 @@ dds_qos_t* make_qos(Profile profile, int depth) {
   return q;
 }
 
-Domain::Domain(const NetworkOptions& net) {
+Domain::Domain(const NetworkOptions& net, const std::string& user_data,
+               const std::string& enclave) {
   if (net.domain < 0 || net.domain > 232) throw DdsError("DDS domain id must be in 0..232");
+  if (const std::string bad = check_run_id(net.run_id); !bad.empty()) throw DdsError(bad);
   const std::string xml = domain_config(net);
   const auto id = static_cast<dds_domainid_t>(net.domain);
   if (!xml.empty()) domain_ = check(dds_create_domain(id, xml.c_str()), "dds_create_domain");
-  participant_ = check(dds_create_participant(id, nullptr, nullptr), "dds_create_participant");
+  dds_qos_t* pq = dds_create_qos();
+  if (!user_data.empty()) dds_qset_userdata(pq, user_data.data(), user_data.size());
+  if (!net.security.empty()) set_security(pq, net.security, enclave);
+  participant_ = dds_create_participant(id, pq, nullptr);
+  dds_delete_qos(pq);
+  if (participant_ < 0 && !net.security.empty()) {
+    throw DdsError("dds_create_participant: " + std::string(dds_strretcode(participant_)) +
+                   " (DDS Security refused the keystore " + net.security + " for '" + enclave +
+                   "'; is it made by `cohort keys` for this scenario?)");
+  }
+  check(participant_, "dds_create_participant");
+  // Every sample of the run in its own partition.
+  const std::string partition = run_partition(net.run_id);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, partition.c_str());
+  publisher_ = dds_create_publisher(participant_, q, nullptr);
+  subscriber_ = dds_create_subscriber(participant_, q, nullptr);
+  dds_delete_qos(q);
+  check(publisher_, "dds_create_publisher");
+  check(subscriber_, "dds_create_subscriber");
 }
 
 Domain::~Domain() {

@@ -26,6 +26,32 @@ dds_entity_t check(dds_entity_t rc, const char* what);
 // The XML configuration for `net` (empty when CYCLONEDDS_URI is set: Cyclone reads that).
 std::string domain_config(const NetworkOptions& net);
 
+// The DDS partition a run's samples travel in: two runs on one domain never exchange a sample.
+std::string run_partition(const std::string& run_id);
+// A run id is 1-64 letters, digits, '_' or '-'; the message when `id` is none, else "".
+std::string check_run_id(const std::string& id);
+
+// Samples dropped before use, by why (docs/security.md): what the sender could not have
+// produced, or what a process that does not own the topic wrote.
+struct Rejections {
+  std::uint64_t foreign_writer = 0;  // a second writer on a topic that one process owns
+  std::uint64_t wrong_sender = 0;    // the sample's sender is not the topic's owner
+  std::uint64_t non_finite = 0;      // a NaN or infinity in a number
+  std::uint64_t future_step = 0;     // a step beyond what the sender could have reached
+  std::uint64_t inconsistent = 0;    // stamp not its step's, |u| above u_max, a view never sent
+  std::uint64_t total() const {
+    return foreign_writer + wrong_sender + non_finite + future_step + inconsistent;
+  }
+  Rejections& operator+=(const Rejections& o) {
+    foreign_writer += o.foreign_writer;
+    wrong_sender += o.wrong_sender;
+    non_finite += o.non_finite;
+    future_step += o.future_step;
+    inconsistent += o.inconsistent;
+    return *this;
+  }
+};
+
 // ROS 2 topic names: the `rt/` prefix for topics, names made of letters, digits and '_'.
 std::string ros_name(const std::string& id);
 std::string agent_topic(const std::string& id, const char* leaf);  // rt/cohort/<id>/<leaf>
@@ -42,19 +68,27 @@ enum class Profile {
 };
 dds_qos_t* make_qos(Profile profile, int depth = 8);
 
+// One participant on the run's domain, with a publisher and a subscriber in the run's
+// partition. `user_data` goes into the participant's USER_DATA (how a world finds another world
+// on its domain); `enclave` names its identity in the keystore `net.security` (when set).
 class Domain {
  public:
-  explicit Domain(const NetworkOptions& net);
+  explicit Domain(const NetworkOptions& net, const std::string& user_data = "",
+                  const std::string& enclave = "");
   ~Domain();
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
   dds_entity_t participant() const { return participant_; }
+  dds_entity_t publisher() const { return publisher_; }
+  dds_entity_t subscriber() const { return subscriber_; }
   // A topic of type `desc` named `name` (created once per name).
   dds_entity_t topic(const dds_topic_descriptor_t* desc, const std::string& name);
 
  private:
   dds_entity_t domain_ = 0;
   dds_entity_t participant_ = 0;
+  dds_entity_t publisher_ = 0;
+  dds_entity_t subscriber_ = 0;
   std::vector<std::pair<std::string, dds_entity_t>> topics_;
 };
 
@@ -65,7 +99,7 @@ class Writer {
   Writer(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8) {
     dds_qos_t* q = make_qos(p, depth);
-    w_ = dds_create_writer(d.participant(), d.topic(desc, name), q, nullptr);
+    w_ = dds_create_writer(d.publisher(), d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(w_, "dds_create_writer");
   }
@@ -95,13 +129,14 @@ class Reader {
   Reader(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8) {
     dds_qos_t* q = make_qos(p, depth);
-    r_ = dds_create_reader(d.participant(), d.topic(desc, name), q, nullptr);
+    r_ = dds_create_reader(d.subscriber(), d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(r_, "dds_create_reader");
     cond_ = check(dds_create_readcondition(r_, DDS_ANY_STATE), "dds_create_readcondition");
   }
   // Takes every sample there is, in order, calling f(const T&) on each valid one; returns how
-  // many.
+  // many. Every topic has one writer, its owner's: the first writer heard is the owner, and
+  // samples of any other writer are dropped and counted (foreign()), never handed to f.
   template <class F>
   int take(F&& f) {
     int total = 0;
@@ -112,6 +147,11 @@ class Reader {
       if (n <= 0) break;
       for (dds_return_t k = 0; k < n; ++k) {
         if (!infos[k].valid_data) continue;
+        if (owner_ == 0) owner_ = infos[k].publication_handle;
+        if (infos[k].publication_handle != owner_) {
+          ++foreign_;
+          continue;
+        }
         f(*static_cast<const T*>(samples[k]));
         ++total;
       }
@@ -124,11 +164,14 @@ class Reader {
   dds_entity_t entity() const { return r_; }
   dds_entity_t condition() const { return cond_; }
   std::uint64_t received() const { return received_; }
+  std::uint64_t foreign() const { return foreign_; }  // samples of another writer, dropped
 
  private:
   dds_entity_t r_ = 0;
   dds_entity_t cond_ = 0;
   std::uint64_t received_ = 0;
+  dds_instance_handle_t owner_ = 0;  // the writer that owns the topic (the first one heard)
+  std::uint64_t foreign_ = 0;
 };
 
 // Wakes when any attached reader has data, or after the timeout.

@@ -3,11 +3,15 @@
 // sensor view, collects the commands, supplies them and steps; it writes the same record as
 // `cohort run`, plus dds.json (timings, rates, faults seen).
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "cohort/io/run_writer.hpp"
@@ -32,7 +36,53 @@ struct Link {  // what the world has of one agent
   AgentMemory memory;
   std::int64_t view_sent_ns = 0;
   double received_at = 0.0;
+  std::int64_t commands = 0;  // commands taken and used
+  // The views sent it lately: a command must name one of them (its sent_ns), by step.
+  struct Sent {
+    std::int64_t step = -1, first_ns = 0, last_ns = 0;
+  };
+  std::array<Sent, 256> sent{};
 };
+
+bool finite(double x) { return std::isfinite(x); }
+
+// Another cohort world on the domain (its participant's USER_DATA, "cohort-world RUN START_NS"):
+// the one that started later refuses, so two runs never share a domain unknowingly.
+struct OtherWorld {
+  std::string run_id;
+  bool earlier = false;
+};
+std::optional<OtherWorld> other_world(dds_entity_t reader, const dds_guid_t& self,
+                                      std::int64_t started_ns, const std::string& run_id) {
+  std::optional<OtherWorld> found;
+  while (true) {
+    void* samples[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
+    if (n <= 0) break;
+    for (dds_return_t k = 0; k < n; ++k) {
+      if (!infos[k].valid_data) continue;
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[k]);
+      if (std::memcmp(p->key.v, self.v, sizeof(self.v)) == 0) continue;
+      void* data = nullptr;
+      std::size_t size = 0;
+      if (p->qos == nullptr || !dds_qget_userdata(p->qos, &data, &size) || data == nullptr) {
+        continue;
+      }
+      std::istringstream in(std::string(static_cast<const char*>(data), size));
+      dds_free(data);
+      std::string tag, id;
+      std::int64_t at = 0;
+      if (!(in >> tag >> id >> at) || tag != "cohort-world") continue;
+      // Ties (same nanosecond) go by run id, so exactly one of the two refuses.
+      const bool earlier = at < started_ns || (at == started_ns && id < run_id);
+      if (earlier || !found) found = OtherWorld{id, earlier};
+    }
+    dds_return_loan(reader, samples, n);
+    if (n < 16) break;
+  }
+  return found;
+}
 
 struct Stats {
   std::vector<double> step_s;     // lockstep: views out to the last command in, s
@@ -71,7 +121,16 @@ int run_world(const WorldOptions& options) {
     so.external_decisions = true;
     Simulation sim(model, so);
 
-    Domain domain(common.network);
+    const std::int64_t started_ns = now_ns();
+    Domain domain(common.network,
+                  "cohort-world " + common.network.run_id + " " + std::to_string(started_ns),
+                  "world");
+    dds_guid_t self_guid{};
+    check(dds_get_guid(domain.participant(), &self_guid), "dds_get_guid");
+    const dds_entity_t participants =
+        check(dds_create_reader(domain.participant(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
+                                nullptr),
+              "dds_create_reader(DCPSParticipant)");
     const Profile step_profile = common.lockstep ? Profile::kStep : Profile::kLatest;
     std::vector<Link> links(un);
     WaitSet waitset(domain);
@@ -92,16 +151,53 @@ int run_world(const WorldOptions& options) {
                                   kWorldStatusTopic, Profile::kLatest);
     Heartbeater heartbeat(domain, kWorldHeartbeatTopic, -1, common.heartbeat_period);
 
+    // Samples dropped before use (the world's own; the agents report theirs in heartbeats).
+    Rejections rejected;
+    std::vector<std::uint64_t> agent_rejected(un, 0);
+    const auto command_ok = [&](std::size_t i, const CommandMsg& c, std::int64_t step) {
+      const Link& l = links[i];
+      if (c.agent != static_cast<std::int32_t>(i)) {
+        ++rejected.wrong_sender;
+        return false;
+      }
+      if (!finite(c.u.x) || !finite(c.u.y) || !finite(c.u.z) || !finite(c.xi_sq) ||
+          !finite(c.zeta_sq)) {
+        ++rejected.non_finite;
+        return false;
+      }
+      // No one decides a step the world has not reached.
+      if (c.step > step) {
+        ++rejected.future_step;
+        return false;
+      }
+      // (28): the command is saturated to u_max; and it answers a view this world sent.
+      const double u_max = model.agents[i].u_max;
+      const double u2 = c.u.x * c.u.x + c.u.y * c.u.y + c.u.z * c.u.z;
+      const Link::Sent& v = l.sent[static_cast<std::size_t>(c.step) % l.sent.size()];
+      if (u2 > u_max * u_max * (1.0 + 1e-9) + 1e-300 || c.step < 0 || v.step != c.step ||
+          c.view_sent_ns < v.first_ns || c.view_sent_ns > v.last_ns) {
+        ++rejected.inconsistent;
+        return false;
+      }
+      return true;
+    };
     const auto poll = [&](std::int64_t step) {
       for (std::size_t i = 0; i < un; ++i) {
         Link& l = links[i];
         l.heartbeat->take([&](const HeartbeatMsg& h) {
+          if (h.sender != static_cast<std::int32_t>(i)) {
+            ++rejected.wrong_sender;
+            return;
+          }
           l.last_seen = mono_s();
           l.written = h.written;
           l.received = h.received;
+          agent_rejected[i] = h.rejected;
         });
         l.command->take([&](const CommandMsg& c) {
-          if (common.lockstep && c.step != step) return;  // an old one
+          if (common.lockstep && c.step < step) return;  // an old one
+          if (!command_ok(i, c, step)) return;
+          if (!common.lockstep && c.step < l.command_step) return;  // older than what it has
           l.has_command = true;
           l.command_step = c.step;
           l.decision = {{c.u.x, c.u.y, c.u.z},
@@ -116,13 +212,23 @@ int run_world(const WorldOptions& options) {
       }
     };
 
-    // Every agent must show up first.
+    // Every agent must show up first; meanwhile, no other world may be on this domain.
     const double start_wait = mono_s();
     while (!g_stop.load()) {
       poll(0);
+      if (const auto other =
+              other_world(participants, self_guid, started_ns, common.network.run_id);
+          other && other->earlier) {
+        std::cerr << "error: world: another cohort world (run " << other->run_id
+                  << ") is already on DDS domain " << common.network.domain
+                  << "; give this run a domain of its own with --domain N (0-232), on world, "
+                     "agents and launch alike\n";
+        return 2;
+      }
       const auto missing = std::count_if(links.begin(), links.end(),
                                          [](const Link& l) { return l.last_seen < 0.0; });
-      if (missing == 0) break;
+      // A short look at discovery first, so a world that started earlier is seen.
+      if (missing == 0 && mono_s() - start_wait > 0.5) break;
       if (mono_s() - start_wait > common.startup_timeout) {
         std::cerr << "error: world: " << missing << " of " << n << " agents did not show up in "
                   << common.startup_timeout << " s (first missing: ";
@@ -164,6 +270,9 @@ int run_world(const WorldOptions& options) {
         for (const Message& m : obs.inbox) v.senders.push_back(m.sender);
       }
       v.sent_ns = now_ns();
+      Link::Sent& sent = links[i].sent[static_cast<std::size_t>(v.step) % links[i].sent.size()];
+      if (sent.step != v.step) sent = {v.step, v.sent_ns, v.sent_ns};
+      sent.last_ns = v.sent_ns;
       links[i].view->write(to_msg(v, scratch));
     };
     const auto publish_status = [&](bool done) {
@@ -264,6 +373,7 @@ int run_world(const WorldOptions& options) {
           continue;
         }
         sim.supply(static_cast<int>(i), l.decision, l.memory);
+        ++l.commands;
         stats.command_s.push_back(l.received_at);
         if (!common.lockstep) stats.staleness.push_back(static_cast<double>(k - l.command_step));
       }
@@ -294,6 +404,48 @@ int run_world(const WorldOptions& options) {
     // A last look at the counters, then the record.
     poll(sim.state().step);
     Json summary = summarize(sim, wall);
+    // What the DDS run adds to the summary: who was lost, who never sent a command, which
+    // samples were dropped. A run that lost agents or never heard one is not completed.
+    Json lost = Json::array(), silent = Json::array();
+    for (const Death& d : deaths) lost.push_back(model.ids[static_cast<std::size_t>(d.agent)]);
+    for (std::size_t i = 0; i < un; ++i) {
+      if (links[i].commands == 0 && !links[i].dead) silent.push_back(model.ids[i]);
+    }
+    for (std::size_t i = 0; i < un; ++i)
+      rejected.foreign_writer += links[i].command->foreign() + links[i].heartbeat->foreign();
+    std::uint64_t agents_dropped = 0;
+    for (std::uint64_t r : agent_rejected) agents_dropped += r;
+    const Json rejected_json{{"foreign_writer", rejected.foreign_writer},
+                             {"wrong_sender", rejected.wrong_sender},
+                             {"non_finite", rejected.non_finite},
+                             {"future_step", rejected.future_step},
+                             {"inconsistent", rejected.inconsistent},
+                             {"by_world", rejected.total()},
+                             {"by_agents", agents_dropped}};
+    std::string problem;
+    if (!lost.empty()) {
+      problem = "lost " + std::to_string(lost.size()) + " agent process(es): ";
+      for (std::size_t k = 0; k < lost.size(); ++k) {
+        problem += (k ? ", " : "") + lost[k].get<std::string>();
+      }
+    }
+    if (!silent.empty()) {
+      problem += std::string(problem.empty() ? "" : "; ") + "never received a command from ";
+      for (std::size_t k = 0; k < silent.size(); ++k) {
+        problem += (k ? ", " : "") + silent[k].get<std::string>();
+      }
+    }
+    if (!problem.empty() && summary.value("status", "") == "completed") {
+      summary["status"] = "failed";
+      summary["error"] = problem;
+    }
+    summary["dds"] = {{"mode", common.lockstep ? "lockstep" : "free-running"},
+                      {"run_id", common.network.run_id},
+                      {"domain", common.network.domain},
+                      {"security", !common.network.security.empty()},
+                      {"lost_agents", lost},
+                      {"never_commanded", silent},
+                      {"rejected_samples", rejected_json}};
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
 
     std::uint64_t written = heartbeat.sent() + status.written(), received = 0;
@@ -330,11 +482,18 @@ int run_world(const WorldOptions& options) {
              {"samples_received", received + agents_received},
              {"samples_received_per_s", static_cast<double>(received + agents_received) / wall},
              {"dead_processes", deaths_json},
+             {"rejected_samples", rejected_json},
+             {"run_id", common.network.run_id},
              {"domain", common.network.domain}};
     writer.commit(summary, to_resolved_yaml(model.spec));
     {
       std::ofstream f(out / "dds.json");
       f << dds.dump(2) << '\n';
+    }
+    if (!problem.empty()) std::cerr << "world: the run failed: " << problem << '\n';
+    if (rejected.total() + agents_dropped > 0) {
+      std::cerr << "world: dropped " << rejected.total() << " samples (agents: " << agents_dropped
+                << ") that their senders could not have written (dds.json: rejected_samples)\n";
     }
     if (!options.quiet) {
       std::cout << model.spec.name << ": " << steps << " steps over DDS ("
@@ -348,7 +507,7 @@ int run_world(const WorldOptions& options) {
       for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';
       if (!failures.empty()) return 1;
     }
-    return 0;
+    return problem.empty() ? 0 : 1;
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

@@ -15,6 +15,10 @@ struct DdsCommands {
   CLI::App* agent = nullptr;
   CLI::App* launch = nullptr;
   CLI::App* topics = nullptr;
+  CLI::App* keys = nullptr;
+  CLI::App* rogue = nullptr;
+  dds::KeysOptions keys_options;
+  dds::RogueOptions rogue_options;
   dds::TopicsOptions topics_options;
   dds::WorldOptions world_options;
   dds::AgentOptions agent_options;
@@ -35,6 +39,12 @@ void add_common(CLI::App* c, dds::CommonOptions& o) {
                 "Network interface: lo = this machine only; another = multicast discovery on it")
       ->capture_default_str();
   c->add_option("--peer", o.network.peers, "Unicast discovery peer address (repeatable)");
+  c->add_option("--run-id", o.network.run_id,
+                "The run's identity: its samples travel in DDS partition cohort_<id> "
+                "(launch draws a fresh one)")
+      ->capture_default_str();
+  c->add_option("--security", o.network.security,
+                "DDS Security keystore made by `cohort keys` (docs/security.md)");
   c->add_option("--heartbeat-period", o.heartbeat_period, "Process heartbeat period, s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -89,6 +99,29 @@ DdsCommands* add_dds_commands(CLI::App& app) {
   d->launch->add_flag("--quiet", d->launch_options.quiet, "Print nothing but errors");
   d->launch->add_flag("--check", d->launch_options.check, "Exit 1 unless every expectation holds");
 
+  d->keys = app.add_subcommand(
+      "keys",
+      "DDS Security: a keystore with both CAs and each process's own key (docs/security.md)");
+  d->keys->add_option("dir", d->keys_options.dir, "Keystore folder (new, empty, or cohort's own)")
+      ->required();
+  d->keys->add_option("scenario", d->keys_options.common.scenario,
+                      "YAML file or built-in scenario: an enclave for its world and every agent");
+  d->keys->add_option("--set", d->keys_options.common.overrides,
+                      "Override a value: KEY=VALUE (dotted path)");
+  d->keys->add_flag("--quiet", d->keys_options.quiet, "Print nothing but errors");
+
+  // Hidden (no group): forges samples on a run's topics, for the security tests.
+  d->rogue = app.add_subcommand("rogue", "");
+  d->rogue->group("");
+  add_common(d->rogue, d->rogue_options.common);
+  d->rogue->add_option("--forge", d->rogue_options.forge, "state|command|heartbeat|done")
+      ->required();
+  d->rogue->add_option("--target", d->rogue_options.target, "Agent whose topic it forges");
+  d->rogue->add_option("--enclave", d->rogue_options.enclave,
+                       "With --security: the identity it uses (an enclave name)");
+  d->rogue->add_option("--seconds", d->rogue_options.seconds, "How long to forge")
+      ->check(CLI::PositiveNumber);
+
   d->topics = app.add_subcommand(
       "topics",
       "Over DDS: list the topics and types published on a domain, with their ROS 2 names");
@@ -111,8 +144,11 @@ int dispatch_dds(CLI::App& app, DdsCommands* d, const char* argv0) {
   if (d->world->parsed()) return dds::run_world(d->world_options);
   if (d->agent->parsed()) return dds::run_agent(d->agent_options);
   if (d->topics->parsed()) return dds::run_topics(d->topics_options);
+  if (d->keys->parsed()) return dds::run_keys(d->keys_options);
+  if (d->rogue->parsed()) return dds::run_rogue(d->rogue_options);
   if (d->launch->parsed()) {
     d->launch_options.self = self_path(argv0);
+    d->launch_options.fresh_run_id = d->launch->get_option("--run-id")->count() == 0;
     return dds::run_launch(d->launch_options);
   }
   return -1;

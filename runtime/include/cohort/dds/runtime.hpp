@@ -21,6 +21,12 @@ struct NetworkOptions {
   // CYCLONEDDS_URI is set (the configuration is then entirely the user's).
   std::string iface = "lo";
   std::vector<std::string> peers;  // unicast discovery peers (addresses), on top of multicast
+  // The run's identity: its samples travel in DDS partition cohort_<run_id>, so two runs on one
+  // domain never exchange a sample. 1-64 of [A-Za-z0-9_-]; launch draws a fresh one per run.
+  std::string run_id = "cohort";
+  // A keystore made by `cohort keys` (docs/security.md): "" = no DDS Security. With one, each
+  // process authenticates with its own certificate and may write only its own topics.
+  std::string security;
 };
 
 struct CommonOptions {
@@ -55,7 +61,8 @@ struct LaunchOptions {
   // Faults for real: SIGKILL agent ID once the world's time reaches T ("ID@T"); these deaths are
   // expected, any other death of a process stops the run.
   std::vector<std::string> kills;
-  std::string self;  // path of the cohort executable (argv[0] resolved)
+  std::string self;          // path of the cohort executable (argv[0] resolved)
+  bool fresh_run_id = true;  // draw a run id of its own (no --run-id given)
 };
 
 // What a ROS 2 tool would see: the topics and types published on the domain.
@@ -67,7 +74,27 @@ struct TopicsOptions {
   std::string echo;
 };
 
+// `cohort keys DIR [SCENARIO]`: a DDS Security keystore (docs/security.md).
+struct KeysOptions {
+  std::string dir;
+  CommonOptions common;  // its scenario ("" = the CAs, governance and launch's enclave only)
+  bool quiet = false;
+};
+
+// A process that forges samples on a run's topics, for the tests of docs/security.md (hidden).
+struct RogueOptions {
+  CommonOptions common;
+  // state | command | heartbeat | done: what it forges, as `target` (an agent id; the world for
+  // done) would have written it: future steps, huge values, a replayed step, the run's end.
+  std::string forge;
+  std::string target;
+  std::string enclave;   // with --security: whose identity it uses ("" = none: no credentials)
+  double seconds = 5.0;  // how long to keep forging
+};
+
 int run_world(const WorldOptions& options);
+int run_keys(const KeysOptions& options);
+int run_rogue(const RogueOptions& options);
 // Prints one line per topic seen: DDS topic, DDS type, and the ROS 2 names they map to.
 int run_topics(const TopicsOptions& options);
 int run_agent(const AgentOptions& options);
