@@ -53,7 +53,12 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
       "topics_test\;formation_containment_sine\;17"
       # The local-minimum escape and the safety filter over DDS (the filter alone keeps (5)).
       "lockstep_test\;concave_trap\;18"
-      "lockstep_test\;apf_single_agent\;19\;safety.filter=cbf\;apf.enabled=false")
+      "lockstep_test\;apf_single_agent\;19\;safety.filter=cbf\;apf.enabled=false"
+      # Trust and security (docs/security.md): isolation of runs, forged samples, ids as topics.
+      "isolation_test\;formation_containment_sine\;20"
+      "rogue_test\;formation_containment_sine\;21"
+      "ids_test\;topic_ids\;22"
+      "security_test\;formation_containment_sine\;23")
   foreach(entry IN LISTS COHORT_DDS_TESTS)
     list(GET entry 0 script)
     list(GET entry 1 scenario)

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Trust no sample blindly: a rogue process on the run's domain and partition forges samples on
+# its topics while a lockstep run goes on — a state of F2 from a far future step and one 50 m
+# off, commands that push F1 away (at u_max, and 1000 times too fast), the world's `done`, and
+# the heartbeats of an agent whose process was killed. Each topic has one writer, its owner's,
+# and every check drops what the sender could not have written: the run is `cohort run`'s to the
+# bit, the drops are counted in dds.json and summary.json, and the dead agent is still found.
+source "$(dirname "$0")/lib.sh"
+SCENARIO=${4:-formation_containment_sine}
+sets=(--set duration=10)
+rogue_args=("${sets[@]}")  # what the rogue needs to load the scenario as the run does
+
+expect_exit 0 "run $SCENARIO" -- "$COHORT" run "$SCENARIO" --quiet --out "$WORK/run" "${sets[@]}"
+
+# launch_with_rogue NAME SCENARIO FORGE TARGET [launch args...]: a launch with its own run id and,
+# once its agents are up, a rogue forging on its topics until the run ends. Sets $code.
+launch_with_rogue() {
+  local name=$1 scenario=$2 forge=$3 target=$4
+  shift 4
+  "$COHORT" launch "$scenario" --lockstep --domain "$DOMAIN" --run-id "rogue-$name" \
+    --out "$WORK/$name" "$@" >"$WORK/$name.log" 2>&1 &
+  local launch=$!
+  for _ in $(seq 300); do grep -q "agents up" "$WORK/$name.log" && break; sleep 0.1; done
+  "$COHORT" rogue "$scenario" --lockstep --domain "$DOMAIN" --run-id "rogue-$name" \
+    --forge "$forge" --target "$target" --seconds 120 "${rogue_args[@]}" >"$WORK/$name.rogue.log" 2>&1 &
+  local rogue=$!
+  wait $launch; code=$?
+  kill -INT $rogue 2>/dev/null; wait $rogue
+  expect_text "rogue: wrote [1-9][0-9]* forged $forge" "$WORK/$name.rogue.log" "$name: the rogue forged"
+  no_group_left "$name" "$WORK/$name.log"
+}
+
+for case in state:F2 command:F1 done:world; do
+  forge=${case%%:*} target=${case#*:}
+  launch_with_rogue "$forge" "$SCENARIO" "$forge" "$target" "${sets[@]}"
+  [[ $code -eq 0 ]] && passes=$((passes + 1)) ||
+    { failures=$((failures + 1)); echo "FAIL: $forge: launch exit $code"; tail -5 "$WORK/$forge.log"; }
+  if same_trajectory "$WORK/run/trajectory.csv" "$WORK/$forge/trajectory.csv" >"$WORK/compare"; then
+    passes=$((passes + 1)); sed "s/^/$forge: trajectory: /" "$WORK/compare"
+  else
+    failures=$((failures + 1)); sed "s/^/FAIL: $forge: the forgery changed the run: /" "$WORK/compare"
+  fi
+  cmp -s "$WORK/run/metrics.csv" "$WORK/$forge/metrics.csv" && passes=$((passes + 1)) ||
+    { failures=$((failures + 1)); echo "FAIL: $forge: metrics.csv differs"; }
+  expect_text '"status": "completed"' "$WORK/$forge/summary.json" "$forge: the run completed"
+  # Commands are dropped by the world, states and `done` by the agents (reported in heartbeats).
+  key=by_agents; [[ $forge == command ]] && key=by_world
+  expect_text "\"$key\": [1-9]" "$WORK/$forge/summary.json" "$forge: summary.json counts the dropped samples"
+  expect_text "\"$key\": [1-9]" "$WORK/$forge/dds.json" "$forge: dds.json counts the dropped samples"
+done
+expect_text '"foreign_writer": [1-9]' "$WORK/command/dds.json" "command: dropped as another writer's"
+
+# A killed agent's heartbeats, forged: the world still finds it dead, and says the run lost it.
+KILL=$(dirname "$0")/kill_reconfigure.yaml
+rogue_args=()
+launch_with_rogue heartbeat "$KILL" heartbeat F2 --kill F2@10 --liveness-timeout 1
+[[ $code -eq 1 ]] && passes=$((passes + 1)) ||
+  { failures=$((failures + 1)); echo "FAIL: heartbeat: launch exit $code, expected 1 (an agent was lost)"; tail -5 "$WORK/heartbeat.log"; }
+expect_text '"agent": "F2"' "$WORK/heartbeat/dds.json" "heartbeat: the world saw F2's process die"
+expect_text '"status": "failed"' "$WORK/heartbeat/summary.json" "heartbeat: the run is not completed"
+expect_text '"error": "lost 1 agent process\(es\): F2"' "$WORK/heartbeat/summary.json" "heartbeat: the summary names F2"
+expect_text '"foreign_writer": [1-9]' "$WORK/heartbeat/dds.json" "heartbeat: the forged heartbeats were dropped"
+finish
