@@ -37,6 +37,13 @@ int run_rogue(const RogueOptions& options) {
     } catch (const DdsError&) {
       // Not allowed to read it: forge blind.
     }
+    // Its own writer on the status topic comes after it has heard the world's step (else the
+    // reader would take the rogue's own samples for the world's).
+    std::int64_t step = 0;
+    for (const double wait_until = mono_s() + 3.0; status && mono_s() < wait_until;) {
+      if (status->take([&](const WorldStatusMsg& s) { step = std::max(step, s.step); }) > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     std::unique_ptr<Writer<AgentStateMsg>> state;
     std::unique_ptr<Writer<CommandMsg>> command;
     std::unique_ptr<Writer<HeartbeatMsg>> heartbeat;
@@ -68,7 +75,6 @@ int run_rogue(const RogueOptions& options) {
 
     const double dt = model.spec.dt;
     const double u_max = world_target ? 1.0 : model.agents[static_cast<std::size_t>(target)].u_max;
-    std::int64_t step = 0;
     std::uint64_t written = 0;
     std::uint32_t seq = 1000000;
     const double until = mono_s() + options.seconds;

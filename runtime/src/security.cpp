@@ -131,7 +131,7 @@ std::string governance_xml() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>230</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -174,7 +174,7 @@ std::string permissions_xml(const std::string& name, const std::vector<std::stri
                   subject(name) + R"(</subject_name>
       <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2120-01-01T00:00:00</not_after></validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <domains><id_range><min>0</min><max>230</max></id_range></domains>
 )";
   if (!pub.empty()) x += "        <publish>" + topics_xml(pub) + partitions + "</publish>\n";
   if (!sub.empty()) x += "        <subscribe>" + topics_xml(sub) + partitions + "</subscribe>\n";
