@@ -51,6 +51,9 @@ int run_agent(const AgentOptions& options) {
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;
+  } catch (const DdsUsageError& e) {
+    std::cerr << "error: agent " << options.id << ": " << e.what() << '\n';
+    return 2;
   } catch (const std::runtime_error& e) {
     std::cerr << "error: agent " << options.id << ": " << e.what() << '\n';
     return 1;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <random>
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include "common.hpp"
+#include "security.hpp"
 
 namespace cohort::dds {
 namespace {
@@ -107,6 +109,23 @@ int run_launch(const LaunchOptions& options) {
     kills.push_back({agent, t});
   }
 
+  // With DDS Security every process needs its own enclave: check them all before starting any.
+  if (!common.network.security.empty()) {
+    std::vector<std::string> names{"world"};
+    if (!options.kills.empty()) names.emplace_back("launch");
+    for (const std::string& id : model.ids) names.push_back(ros_name(id));
+    for (const std::string& name : names) {
+      const std::filesystem::path dir =
+          std::filesystem::path(common.network.security) / "enclaves" / "cohort" / name;
+      if (!std::filesystem::exists(dir / "permissions.p7s")) {
+        std::cerr << "error: launch: --security " << common.network.security << " has no enclave "
+                  << enclave_path(name) << " for " << model.spec.name
+                  << "; make it with `cohort keys " << common.network.security << " "
+                  << common.scenario << "`\n";
+        return 2;
+      }
+    }
+  }
   // Unicast discovery on loopback gives each process a participant index, 0-119.
   const int processes = model.agent_count + 1 + (kills.empty() ? 0 : 1);
   const char* uri = std::getenv("CYCLONEDDS_URI");

@@ -49,8 +49,8 @@ std::string plugin(const char* lib) {
 
 void need(const fs::path& p) {
   if (!fs::exists(p)) {
-    throw DdsError("--security: " + p.string() +
-                   " is missing (make the keystore with `cohort keys DIR SCENARIO`)");
+    throw DdsUsageError("--security: " + p.string() +
+                        " is missing (make the keystore with `cohort keys DIR SCENARIO`)");
   }
 }
 
@@ -61,8 +61,8 @@ std::string enclave_path(const std::string& name) { return "/cohort/" + name; }
 void set_security(dds_qos_t* qos, const std::string& keystore, const std::string& enclave) {
   const fs::path dir = fs::path(keystore) / "enclaves" / "cohort" / enclave;
   if (!fs::is_directory(dir)) {
-    throw DdsError("--security " + keystore + ": no enclave " + enclave_path(enclave) + " (" +
-                   dir.string() + "); make it with `cohort keys " + keystore + " SCENARIO`");
+    throw DdsUsageError("--security " + keystore + ": no enclave " + enclave_path(enclave) + " (" +
+                        dir.string() + "); make it with `cohort keys " + keystore + " SCENARIO`");
   }
   const auto file = [&](const char* leaf) {
     const fs::path p = fs::absolute(dir / leaf);

@@ -110,11 +110,11 @@ dds_qos_t* make_qos(Profile profile, int depth) {
 Domain::Domain(const NetworkOptions& net, const std::string& user_data,
                const std::string& enclave) {
   if (net.domain < 0 || net.domain > 232) throw DdsError("DDS domain id must be in 0..232");
-  if (const std::string bad = check_run_id(net.run_id); !bad.empty()) throw DdsError(bad);
+  if (const std::string bad = check_run_id(net.run_id); !bad.empty()) throw DdsUsageError(bad);
   // DDS Security's governance and permissions name domains 0-230 only.
   if (!net.security.empty() && net.domain > 230) {
-    throw DdsError("--security needs a DDS domain id in 0..230 (DDS Security's range), not " +
-                   std::to_string(net.domain));
+    throw DdsUsageError("--security needs a DDS domain id in 0..230 (DDS Security's range), not " +
+                        std::to_string(net.domain));
   }
   const std::string xml = domain_config(net);
   const auto id = static_cast<dds_domainid_t>(net.domain);

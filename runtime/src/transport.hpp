@@ -19,6 +19,11 @@ class DdsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// What the user gave cannot be used (a run id, a keystore, a domain): exit 2.
+class DdsUsageError : public DdsError {
+ public:
+  using DdsError::DdsError;
+};
 
 // Throws DdsError when `rc` is a DDS error code (negative).
 dds_entity_t check(dds_entity_t rc, const char* what);
