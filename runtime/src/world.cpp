@@ -439,13 +439,20 @@ int run_world(const WorldOptions& options) {
       summary["status"] = "failed";
       summary["error"] = problem;
     }
+    const Json step_latency = percentiles(stats.step_s);
+    const Json command_latency = percentiles(stats.command_s);
+    const Json staleness = percentiles(stats.staleness);
     summary["dds"] = {{"mode", common.lockstep ? "lockstep" : "free-running"},
                       {"run_id", common.network.run_id},
                       {"domain", common.network.domain},
                       {"security", !common.network.security.empty()},
                       {"lost_agents", lost},
                       {"never_commanded", silent},
-                      {"rejected_samples", rejected_json}};
+                      {"rejected_samples", rejected_json},
+                      // What running over the network did to the run (free-running above all).
+                      {"step_latency_s", step_latency},
+                      {"command_latency_s", command_latency},
+                      {"command_staleness_steps", staleness}};
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
 
     std::uint64_t written = heartbeat.sent() + status.written(), received = 0;
@@ -474,9 +481,9 @@ int run_world(const WorldOptions& options) {
              {"steps", sim.state().step + 1},
              {"wall_time_s", wall},
              {"steps_per_s", steps / wall},
-             {"step_latency_s", percentiles(stats.step_s)},
-             {"command_latency_s", percentiles(stats.command_s)},
-             {"command_staleness_steps", percentiles(stats.staleness)},
+             {"step_latency_s", step_latency},
+             {"command_latency_s", command_latency},
+             {"command_staleness_steps", staleness},
              {"samples_written", written + agents_written},
              {"samples_written_per_s", static_cast<double>(written + agents_written) / wall},
              {"samples_received", received + agents_received},
@@ -499,7 +506,18 @@ int run_world(const WorldOptions& options) {
       std::cout << model.spec.name << ": " << steps << " steps over DDS ("
                 << (common.lockstep ? "lockstep" : "free-running") << ", " << n << " agents) in "
                 << wall << " s; formation final " << summary["formation"]["final_error"].dump()
-                << " m\n  results in " << out.string() << '\n';
+                << " m\n";
+      if (command_latency.is_object()) {
+        std::cout << "  command latency p50 / p99 " << command_latency["p50"].get<double>() * 1e3
+                  << " / " << command_latency["p99"].get<double>() * 1e3 << " ms";
+        if (staleness.is_object()) {
+          std::cout << ", staleness mean / p99 / max " << staleness["mean"].get<double>() << " / "
+                    << staleness["p99"].get<double>() << " / " << staleness["max"].get<double>()
+                    << " steps";
+        }
+        std::cout << '\n';
+      }
+      std::cout << "  results in " << out.string() << '\n';
     }
     // Give the agents a moment to read `done` before this participant goes away.
     std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -21,6 +21,13 @@ for mode in lockstep free; do
   expect_text '"error": "lost 2 agent process\(es\): F[24], F[24]"' "$WORK/$mode/summary.json" \
     "$mode: the summary names the lost agents"
   expect_text "the run failed: lost 2 agent" "$WORK/stderr" "$mode: the world says so"
+  # The network's figures in summary.json and on the console (running free: staleness too).
+  expect_text '"command_latency_s": \{' "$WORK/$mode/summary.json" "$mode: latency in the summary"
+  if [[ $mode == free ]]; then
+    expect_text '"command_staleness_steps": \{' "$WORK/$mode/summary.json" "free: staleness in the summary"
+    expect_text "command latency p50 / p99 [0-9.]+ / [0-9.]+ ms, staleness mean / p99 / max" \
+      "$WORK/stdout" "free: latency and staleness on the console"
+  fi
   if [[ $mode == lockstep ]]; then
     # Every expectation of the scenario held but the run's completion.
     if /usr/bin/python3 -c 'import json,sys; f=json.load(open(sys.argv[1]))["expect"]["failed"]; sys.exit(not (len(f) == 1 and f[0].startswith("the run did not complete: lost 2")))' \
