@@ -22,6 +22,7 @@ packages=(
   python3-wheel
   nodejs chromium
   cyclonedds-dev cyclonedds-tools iproute2 procps
+  openssl  # `cohort keys` (DDS Security keystores)
 )
 # npm comes with some Node.js builds (NodeSource's) and is Debian's own package otherwise.
 command -v npm >/dev/null || packages+=(npm)

@@ -160,9 +160,11 @@ std::string topics_xml(const std::vector<std::string>& topics) {
   return x + "</topics>";
 }
 
-// One grant: `name` may publish `pub` and subscribe `sub`, in any run's partition, on any domain.
+// One grant: `name` may publish `pub` and subscribe `sub` in any run's partition, and publish
+// `ros_pub` in the default partition (ROS 2's), on any domain.
 std::string permissions_xml(const std::string& name, const std::vector<std::string>& pub,
-                            const std::vector<std::string>& sub) {
+                            const std::vector<std::string>& sub,
+                            const std::vector<std::string>& ros_pub) {
   const std::string partitions = "<partitions><partition>cohort_*</partition></partitions>";
   std::string x = R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -177,6 +179,7 @@ std::string permissions_xml(const std::string& name, const std::vector<std::stri
         <domains><id_range><min>0</min><max>230</max></id_range></domains>
 )";
   if (!pub.empty()) x += "        <publish>" + topics_xml(pub) + partitions + "</publish>\n";
+  if (!ros_pub.empty()) x += "        <publish>" + topics_xml(ros_pub) + "</publish>\n";
   if (!sub.empty()) x += "        <subscribe>" + topics_xml(sub) + partitions + "</subscribe>\n";
   x += R"(      </allow_rule>
       <default>DENY</default>
@@ -190,6 +193,7 @@ std::string permissions_xml(const std::string& name, const std::vector<std::stri
 struct Enclave {
   std::string name;
   std::vector<std::string> publish, subscribe;
+  std::vector<std::string> ros_publish;  // in the default partition: the pose
 };
 
 }  // namespace
@@ -211,22 +215,23 @@ int run_keys(const KeysOptions& options) {
     }
     // Who gets an enclave: the world, launch (it listens to the world's clock), every agent.
     std::vector<Enclave> enclaves;
-    enclaves.push_back({"launch", {}, {kWorldStatusTopic}});
+    enclaves.push_back({"launch", {}, {kWorldStatusTopic}, {}});
     std::string scenario_name;
     if (!options.common.scenario.empty()) {
       const Model model = load(options.common);
       scenario_name = model.spec.name;
-      Enclave world{"world", {"rt/cohort/world/*"}, {}};
+      Enclave world{"world", {"rt/cohort/world/*"}, {}, {}};
       for (int i = 0; i < model.agent_count; ++i) {
         const std::string& id = model.ids[static_cast<std::size_t>(i)];
         world.publish.push_back(agent_topic(id, "sensors"));
         world.subscribe.push_back(agent_topic(id, "command"));
         world.subscribe.push_back(agent_topic(id, "heartbeat"));
         // An agent writes what it says about itself, never its sensors (the world's).
-        Enclave a{ros_name(id),
-                  {agent_topic(id, "state"), agent_topic(id, "pose"), agent_topic(id, "command"),
-                   agent_topic(id, "heartbeat")},
-                  {agent_topic(id, "sensors"), kWorldStatusTopic}};
+        Enclave a{
+            ros_name(id),
+            {agent_topic(id, "state"), agent_topic(id, "command"), agent_topic(id, "heartbeat")},
+            {agent_topic(id, "sensors"), kWorldStatusTopic},
+            {agent_topic(id, "pose")}};
         for (int j : possible_senders(model, i)) {
           a.subscribe.push_back(agent_topic(model.ids[static_cast<std::size_t>(j)], "state"));
         }
@@ -289,7 +294,8 @@ int run_keys(const KeysOptions& options) {
                "-sha256", "-out", (ed / "cert.pem").string()},
               log);
       fs::remove(csr);
-      write_file(ed / "permissions.xml", permissions_xml(e.name, e.publish, e.subscribe));
+      write_file(ed / "permissions.xml",
+                 permissions_xml(e.name, e.publish, e.subscribe, e.ros_publish));
       sign(ed / "permissions.xml", ed / "permissions.p7s");
       fs::copy_file(id_cert, ed / "identity_ca.cert.pem", fs::copy_options::overwrite_existing);
       fs::copy_file(perm_cert, ed / "permissions_ca.cert.pem",

@@ -139,6 +139,10 @@ Domain::Domain(const NetworkOptions& net, const std::string& user_data,
   dds_delete_qos(q);
   check(publisher_, "dds_create_publisher");
   check(subscriber_, "dds_create_subscriber");
+  ros_publisher_ =
+      check(dds_create_publisher(participant_, nullptr, nullptr), "dds_create_publisher");
+  ros_subscriber_ =
+      check(dds_create_subscriber(participant_, nullptr, nullptr), "dds_create_subscriber");
 }
 
 Domain::~Domain() {

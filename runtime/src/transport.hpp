@@ -86,6 +86,10 @@ class Domain {
   dds_entity_t participant() const { return participant_; }
   dds_entity_t publisher() const { return publisher_; }
   dds_entity_t subscriber() const { return subscriber_; }
+  // In the default partition, where ROS 2 reads and writes (rmw_cyclonedds sets no partition):
+  // for the ROS 2 profile's topics (the poses), which no cohort process reads.
+  dds_entity_t ros_publisher() const { return ros_publisher_; }
+  dds_entity_t ros_subscriber() const { return ros_subscriber_; }
   // A topic of type `desc` named `name` (created once per name).
   dds_entity_t topic(const dds_topic_descriptor_t* desc, const std::string& name);
 
@@ -94,6 +98,8 @@ class Domain {
   dds_entity_t participant_ = 0;
   dds_entity_t publisher_ = 0;
   dds_entity_t subscriber_ = 0;
+  dds_entity_t ros_publisher_ = 0;
+  dds_entity_t ros_subscriber_ = 0;
   std::vector<std::pair<std::string, dds_entity_t>> topics_;
 };
 
@@ -104,7 +110,8 @@ class Writer {
   Writer(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8) {
     dds_qos_t* q = make_qos(p, depth);
-    w_ = dds_create_writer(d.publisher(), d.topic(desc, name), q, nullptr);
+    w_ = dds_create_writer(p == Profile::kRosPose ? d.ros_publisher() : d.publisher(),
+                           d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(w_, "dds_create_writer");
   }
@@ -134,7 +141,8 @@ class Reader {
   Reader(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8) {
     dds_qos_t* q = make_qos(p, depth);
-    r_ = dds_create_reader(d.subscriber(), d.topic(desc, name), q, nullptr);
+    r_ = dds_create_reader(p == Profile::kRosPose ? d.ros_subscriber() : d.subscriber(),
+                           d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(r_, "dds_create_reader");
     cond_ = check(dds_create_readcondition(r_, DDS_ANY_STATE), "dds_create_readcondition");

@@ -30,7 +30,9 @@ expect_text "CN ?= ?cohort_F1" "$WORK/subject" "F1's certificate names F1"
 # F1 publishes only its own topics, never its sensors (the world's), and hears only its neighbours.
 P=$KEYS/enclaves/cohort/F1/permissions.xml
 expect_text "<publish><topics><topic>rt/cohort/F1/state</topic>" "$P" "F1 publishes its state"
-if grep -o '<publish>.*</publish>' "$P" | grep -Eq 'sensors|rt/cohort/[^F]|rt/cohort/F[^1]'; then
+if grep -o '<publish>.*</publish>' "$P" | grep -Eq 'sensors|rt/cohort/[^F]|rt/cohort/F[^1]' ||
+  [[ $(grep -o '<topic>rt/cohort/F1/[a-z]*</topic>' <(grep '<publish>' "$P") | sort | tr -d '\n') != \
+    "<topic>rt/cohort/F1/command</topic><topic>rt/cohort/F1/heartbeat</topic><topic>rt/cohort/F1/pose</topic><topic>rt/cohort/F1/state</topic>" ]]; then
   failures=$((failures + 1)); echo "FAIL: F1 may publish more than its own topics"; grep publish "$P"
 else passes=$((passes + 1)); fi
 expect_text "<default>DENY</default>" "$P" "anything not granted is denied"
