@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "checks.hpp"
 #include "cohort/error.hpp"
 #include "common.hpp"
 
@@ -17,16 +18,16 @@ namespace {
 struct Inbox {
   int sender = 0;
   std::deque<StateRecord> states;  // ascending step
-  void add(StateRecord r) {
+  void add(const StateRecord& r) {
     // In step order; a late one still goes in its place (one sample from a far future must not
     // shut out every real one after it: those are dropped before they get here).
     auto it = states.begin();
     while (it != states.end() && it->step < r.step) ++it;
     if (it != states.end() && it->step == r.step) {
-      *it = std::move(r);
+      *it = r;
       return;
     }
-    states.insert(it, std::move(r));
+    states.insert(it, r);
     while (states.size() > 8) states.pop_front();
   }
   const StateRecord* at(std::int64_t step) const {
@@ -122,59 +123,13 @@ int agent_loop(const AgentOptions& options) {
   const std::int64_t margin = lockstep ? 2 : 10;
   const double dt = model.spec.dt;
   Rejections rejected;
-  const auto state_ok = [&](int j, const AgentStateMsg& m) {
-    if (m.sender != j) {
-      ++rejected.wrong_sender;
-      return false;
-    }
-    bool fin = std::isfinite(m.stamp) && std::isfinite(m.scale) && std::isfinite(m.scale_heading) &&
-               std::isfinite(m.scale_stamp);
-    for (double x : {m.position.x, m.position.y, m.position.z, m.velocity.x, m.velocity.y,
-                     m.velocity.z, m.offset.x, m.offset.y, m.offset.z}) {
-      fin = fin && std::isfinite(x);
-    }
-    for (std::uint32_t k = 0; k < m.heartbeats._length; ++k) {
-      fin = fin && std::isfinite(m.heartbeats._buffer[k]);
-    }
-    if (!fin) {
-      ++rejected.non_finite;
-      return false;
-    }
-    if (m.step < 0 || m.step > (view ? view->step : 0) + margin) {
-      ++rejected.future_step;
-      return false;
-    }
-    // A state is stamped with its step's time, t = step dt exactly (Simulation::step).
-    if (m.stamp != static_cast<double>(m.step) * dt) {
-      ++rejected.inconsistent;
-      return false;
-    }
-    return true;
-  };
-  const auto view_ok = [&](const SensorViewMsg& m) {
-    if (m.agent != i) {
-      ++rejected.wrong_sender;
-      return false;
-    }
-    if (!std::isfinite(m.t) || !std::isfinite(m.position.x) || !std::isfinite(m.position.y) ||
-        !std::isfinite(m.position.z) || !std::isfinite(m.velocity.x) ||
-        !std::isfinite(m.velocity.y) || !std::isfinite(m.velocity.z)) {
-      ++rejected.non_finite;
-      return false;
-    }
-    if (m.step < 0 || m.t != static_cast<double>(m.step) * dt) {
-      ++rejected.inconsistent;
-      return false;
-    }
-    return true;
-  };
   // The world's `done` ends the agent only once it has decided the step the world ended at: the
   // world publishes it after the last step, so it cannot come earlier from the world itself.
   std::int64_t done_at = -1;
   while (!g_stop.load()) {
     waitset.wait(0.2);
     views.take([&](const SensorViewMsg& m) {
-      if (!view_ok(m)) return;
+      if (!tally(check_view(m, i, dt), rejected)) return;
       if (!view || m.step >= view->step) view = from_msg(m);
     });
     status.take([&](const WorldStatusMsg& s) {
@@ -183,7 +138,8 @@ int agent_loop(const AgentOptions& options) {
     if (done_at >= 0 && (done_at <= decided || (view && !view->alive))) break;
     for (std::size_t k = 0; k < state_readers.size(); ++k) {
       state_readers[k]->take([&](const AgentStateMsg& m) {
-        if (state_ok(inboxes[k].sender, m)) inboxes[k].add(from_msg(m));
+        const Verdict v = check_state(m, inboxes[k].sender, view ? view->step : 0, margin, dt);
+        if (tally(v, rejected)) inboxes[k].add(from_msg(m));
       });
     }
     std::uint64_t foreign = views.foreign() + status.foreign();

@@ -93,6 +93,7 @@ void openssl(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> all{"openssl"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(all.size() + 1);
   for (std::string& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;

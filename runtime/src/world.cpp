@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "checks.hpp"
 #include "cohort/io/run_writer.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/io/summary.hpp"
@@ -37,14 +38,9 @@ struct Link {  // what the world has of one agent
   std::int64_t view_sent_ns = 0;
   double received_at = 0.0;
   std::int64_t commands = 0;  // commands taken and used
-  // The views sent it lately: a command must name one of them (its sent_ns), by step.
-  struct Sent {
-    std::int64_t step = -1, first_ns = 0, last_ns = 0;
-  };
-  std::array<Sent, 256> sent{};
+  // The views sent it lately, by step: a command must answer one of them (its view_sent_ns).
+  std::array<SentView, 256> sent{};
 };
-
-bool finite(double x) { return std::isfinite(x); }
 
 // Another cohort world on the domain (its participant's USER_DATA, "cohort-world RUN START_NS"):
 // the one that started later refuses, so two runs never share a domain unknowingly.
@@ -154,33 +150,6 @@ int run_world(const WorldOptions& options) {
     // Samples dropped before use (the world's own; the agents report theirs in heartbeats).
     Rejections rejected;
     std::vector<std::uint64_t> agent_rejected(un, 0);
-    const auto command_ok = [&](std::size_t i, const CommandMsg& c, std::int64_t step) {
-      const Link& l = links[i];
-      if (c.agent != static_cast<std::int32_t>(i)) {
-        ++rejected.wrong_sender;
-        return false;
-      }
-      if (!finite(c.u.x) || !finite(c.u.y) || !finite(c.u.z) || !finite(c.xi_sq) ||
-          !finite(c.zeta_sq)) {
-        ++rejected.non_finite;
-        return false;
-      }
-      // No one decides a step the world has not reached.
-      if (c.step > step) {
-        ++rejected.future_step;
-        return false;
-      }
-      // (28): the command is saturated to u_max; and it answers a view this world sent.
-      const double u_max = model.agents[i].u_max;
-      const double u2 = c.u.x * c.u.x + c.u.y * c.u.y + c.u.z * c.u.z;
-      const Link::Sent& v = l.sent[static_cast<std::size_t>(c.step) % l.sent.size()];
-      if (u2 > u_max * u_max * (1.0 + 1e-9) + 1e-300 || c.step < 0 || v.step != c.step ||
-          c.view_sent_ns < v.first_ns || c.view_sent_ns > v.last_ns) {
-        ++rejected.inconsistent;
-        return false;
-      }
-      return true;
-    };
     const auto poll = [&](std::int64_t step) {
       for (std::size_t i = 0; i < un; ++i) {
         Link& l = links[i];
@@ -196,7 +165,12 @@ int run_world(const WorldOptions& options) {
         });
         l.command->take([&](const CommandMsg& c) {
           if (common.lockstep && c.step < step) return;  // an old one
-          if (!command_ok(i, c, step)) return;
+          const SentView& v =
+              l.sent[static_cast<std::size_t>(std::max<std::int64_t>(c.step, 0)) % l.sent.size()];
+          if (!tally(check_command(c, static_cast<int>(i), step, model.agents[i].u_max, v),
+                     rejected)) {
+            return;
+          }
           if (!common.lockstep && c.step < l.command_step) return;  // older than what it has
           l.has_command = true;
           l.command_step = c.step;
@@ -270,7 +244,7 @@ int run_world(const WorldOptions& options) {
         for (const Message& m : obs.inbox) v.senders.push_back(m.sender);
       }
       v.sent_ns = now_ns();
-      Link::Sent& sent = links[i].sent[static_cast<std::size_t>(v.step) % links[i].sent.size()];
+      SentView& sent = links[i].sent[static_cast<std::size_t>(v.step) % links[i].sent.size()];
       if (sent.step != v.step) sent = {v.step, v.sent_ns, v.sent_ns};
       sent.last_ns = v.sent_ns;
       links[i].view->write(to_msg(v, scratch));

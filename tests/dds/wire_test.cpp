@@ -5,11 +5,13 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "checks.hpp"
 #include "codec.hpp"
 #include "transport.hpp"
 
@@ -113,5 +115,116 @@ TEST(Wire, MessageRoundTrip) {
   EXPECT_EQ(copy.message.heartbeats.data(), copy.heartbeats.data());  // owns its table
 }
 
+// The checks of docs/security.md on hand-built samples: what a sender could have produced
+// passes, each way of forging one fails for its own reason.
+AgentStateMsg good_state() {
+  AgentStateMsg m{};
+  m.sender = 3;
+  m.step = 40;
+  m.stamp = 40 * 0.05;  // t = step dt, as the world computes it
+  m.position = {1.0, 2.0, 0.0};
+  m.scale = 1.0;
+  m.scale_stamp = -1.0;
+  return m;
+}
+
+TEST(Checks, StateFromItsOwnerAtItsStepPasses) {
+  EXPECT_EQ(check_state(good_state(), 3, 40, 2, 0.05), Verdict::kOk);
+  // Up to `margin` steps ahead of the receiver's view (the world may be a step ahead of it).
+  EXPECT_EQ(check_state(good_state(), 3, 38, 2, 0.05), Verdict::kOk);
+}
+
+TEST(Checks, ForgedStatesFailEachForItsReason) {
+  AgentStateMsg m = good_state();
+  m.sender = 4;  // on 3's topic
+  EXPECT_EQ(check_state(m, 3, 40, 2, 0.05), Verdict::kWrongSender);
+  m = good_state();
+  m.position.y = std::nan("");
+  EXPECT_EQ(check_state(m, 3, 40, 2, 0.05), Verdict::kNonFinite);
+  m = good_state();
+  double table[2] = {0.5, HUGE_VAL};
+  m.heartbeats._buffer = table;
+  m.heartbeats._length = m.heartbeats._maximum = 2;
+  EXPECT_EQ(check_state(m, 3, 40, 2, 0.05), Verdict::kNonFinite);
+  m = good_state();
+  EXPECT_EQ(check_state(m, 3, 37, 2, 0.05), Verdict::kFutureStep);  // 3 steps ahead of the view
+  m.step = 1000000000;
+  m.stamp = static_cast<double>(m.step) * 0.05;
+  EXPECT_EQ(check_state(m, 3, 40, 2, 0.05), Verdict::kFutureStep);
+  m = good_state();
+  m.step = -1;
+  EXPECT_EQ(check_state(m, 3, 40, 2, 0.05), Verdict::kFutureStep);
+  m = good_state();
+  m.stamp += 0.05;  // the time of another step
+  EXPECT_EQ(check_state(m, 3, 40, 2, 0.05), Verdict::kInconsistent);
+}
+
+TEST(Checks, ViewsAreForTheirAgentAtTheirStepsTime) {
+  SensorViewMsg v{};
+  v.agent = 2;
+  v.step = 10;
+  v.t = 10 * 0.01;
+  EXPECT_EQ(check_view(v, 2, 0.01), Verdict::kOk);
+  EXPECT_EQ(check_view(v, 1, 0.01), Verdict::kWrongSender);
+  v.t = 0.2;
+  EXPECT_EQ(check_view(v, 2, 0.01), Verdict::kInconsistent);
+  v.t = 10 * 0.01;
+  v.velocity.z = -HUGE_VAL;
+  EXPECT_EQ(check_view(v, 2, 0.01), Verdict::kNonFinite);
+}
+
+TEST(Checks, CommandsMustAnswerAViewWithinUMax) {
+  const SentView sent{7, 1000, 1500};  // step 7's view went out at 1000 ns and again at 1500 ns
+  CommandMsg c{};
+  c.agent = 5;
+  c.step = 7;
+  c.u = {0.6, 0.8, 0.0};  // |u| = 1 = u_max
+  c.view_sent_ns = 1500;
+  EXPECT_EQ(check_command(c, 5, 7, 1.0, sent), Verdict::kOk);
+  c.view_sent_ns = 1000;
+  EXPECT_EQ(check_command(c, 5, 7, 1.0, sent), Verdict::kOk);
+  // Running free, an older step's command still passes while its view is on record.
+  EXPECT_EQ(check_command(c, 5, 9, 1.0, sent), Verdict::kOk);
+  CommandMsg f = c;
+  f.agent = 4;
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, sent), Verdict::kWrongSender);
+  f = c;
+  f.u.x = 600.0;  // 40 m out of the hull in a few steps
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, sent), Verdict::kInconsistent);
+  f = c;
+  f.xi_sq = std::nan("");
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, sent), Verdict::kNonFinite);
+  f = c;
+  f.step = 8;  // a step the world has not reached
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, sent), Verdict::kFutureStep);
+  f = c;
+  f.view_sent_ns = 1200000;  // a view never sent
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, sent), Verdict::kInconsistent);
+  f = c;
+  f.view_sent_ns = 999;
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, sent), Verdict::kInconsistent);
+  f = c;
+  EXPECT_EQ(check_command(f, 5, 7, 1.0, SentView{263, 1000, 1500}), Verdict::kInconsistent)
+      << "the slot holds another step's views";
+  Rejections r;
+  EXPECT_FALSE(tally(Verdict::kInconsistent, r));
+  EXPECT_FALSE(tally(Verdict::kFutureStep, r));
+  EXPECT_TRUE(tally(Verdict::kOk, r));
+  EXPECT_EQ(r.inconsistent, 1u);
+  EXPECT_EQ(r.future_step, 1u);
+  EXPECT_EQ(r.total(), 2u);
+}
+
+TEST(Topics, RunIdsAndPartitions) {
+  EXPECT_EQ(run_partition("412c336a4b6d6273"), "cohort_412c336a4b6d6273");
+  EXPECT_EQ(check_run_id("rogue-state_1"), "");
+  EXPECT_NE(check_run_id(""), "");
+  EXPECT_NE(check_run_id("a b"), "");
+  EXPECT_NE(check_run_id("cohort_*"), "") << "a wildcard would match every run's partition";
+  EXPECT_NE(check_run_id(std::string(65, 'a')), "");
+  // The one mapping from ids to topic names: F-1 and F_1 collide, which load() refuses.
+  EXPECT_EQ(ros_name("F-1"), ros_name("F_1"));
+  EXPECT_EQ(ros_name("1x"), "a1x");
+}
 }  // namespace
 }  // namespace cohort::dds
