@@ -38,6 +38,7 @@ struct Link {  // what the world has of one agent
   std::int64_t view_sent_ns = 0;
   double received_at = 0.0;
   std::int64_t commands = 0;  // commands taken and used
+  std::int64_t held = 0;      // steps held still for want of any command (running free)
   // The views sent it lately, by step: a command must answer one of them (its view_sent_ns).
   std::array<SentView, 256> sent{};
 };
@@ -343,6 +344,7 @@ int run_world(const WorldOptions& options) {
         Link& l = links[i];
         if (sim.state().failed[i] != 0) continue;
         if (!l.has_command) {  // running free, nothing yet: hold still
+          ++l.held;
           sim.supply(static_cast<int>(i), {}, sim.state().memory[i]);
           continue;
         }
@@ -387,6 +389,8 @@ int run_world(const WorldOptions& options) {
     }
     for (std::size_t i = 0; i < un; ++i)
       rejected.foreign_writer += links[i].command->foreign() + links[i].heartbeat->foreign();
+    std::int64_t held = 0;
+    for (const Link& l : links) held += l.held;
     std::uint64_t agents_dropped = 0;
     for (std::uint64_t r : agent_rejected) agents_dropped += r;
     const Json rejected_json{{"foreign_writer", rejected.foreign_writer},
@@ -422,6 +426,7 @@ int run_world(const WorldOptions& options) {
                       {"security", !common.network.security.empty()},
                       {"lost_agents", lost},
                       {"never_commanded", silent},
+                      {"agent_steps_without_command", held},
                       {"rejected_samples", rejected_json},
                       // What running over the network did to the run (free-running above all).
                       {"step_latency_s", step_latency},
