@@ -197,7 +197,8 @@ int run_world(const WorldOptions& options) {
         std::cerr << "error: world: another cohort world (run " << other->run_id
                   << ") is already on DDS domain " << common.network.domain
                   << "; give this run a domain of its own with --domain N (0-232), on world, "
-                     "agents and launch alike\n";
+                     "agents and launch alike (a world killed a moment ago stays visible for its "
+                     "lease, about 10 s)\n";
         return 2;
       }
       const auto missing = std::count_if(links.begin(), links.end(),

@@ -60,4 +60,28 @@ expect_text '"agent": "F2"' "$WORK/heartbeat/dds.json" "heartbeat: the world saw
 expect_text '"status": "failed"' "$WORK/heartbeat/summary.json" "heartbeat: the run is not completed"
 expect_text '"error": "lost 1 agent process\(es\): F2"' "$WORK/heartbeat/summary.json" "heartbeat: the summary names F2"
 expect_text '"foreign_writer": [1-9]' "$WORK/heartbeat/dds.json" "heartbeat: the forged heartbeats were dropped"
+
+# An agent that is up (its heartbeats come: here a rogue's, with no F2 process at all) but never
+# sends a command: the world holds F2 still, and its summary says it never heard from F2.
+mapfile -t ids < <("$COHORT" validate "$SCENARIO" | awk '/^id /{on=1; next} on && !NF {exit} on {print $1}')
+free=(--domain "$DOMAIN" --run-id rogue-silent --set duration=3)
+"$COHORT" rogue "$SCENARIO" "${free[@]}" --forge heartbeat --target F2 --seconds 120 \
+  >"$WORK/silent.rogue.log" 2>&1 &
+rogue=$!
+"$COHORT" world "$SCENARIO" "${free[@]}" --rate 3 --out "$WORK/silent" >"$WORK/silent.log" 2>&1 &
+world=$!
+agents=()
+for id in "${ids[@]}"; do
+  [[ $id == F2 ]] && continue
+  "$COHORT" agent "$SCENARIO" "${free[@]}" --id "$id" >>"$WORK/silent.agents.log" 2>&1 &
+  agents+=($!)
+done
+wait $world; code=$?
+kill -INT $rogue 2>/dev/null; wait $rogue
+for a in "${agents[@]}"; do wait "$a"; done
+[[ $code -eq 1 ]] && passes=$((passes + 1)) ||
+  { failures=$((failures + 1)); echo "FAIL: silent: world exit $code, expected 1"; tail -5 "$WORK/silent.log"; }
+expect_text '"status": "failed"' "$WORK/silent/summary.json" "silent: the run is not completed"
+expect_text '"error": "never received a command from F2"' "$WORK/silent/summary.json" "silent: the summary names F2"
+expect_text '"agent_steps_without_command": [1-9]' "$WORK/silent/summary.json" "silent: the held steps are counted"
 finish
