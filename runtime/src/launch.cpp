@@ -7,14 +7,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <thread>
 
 #include "common.hpp"
+#include "security.hpp"
 
 namespace cohort::dds {
 namespace {
@@ -59,7 +63,18 @@ pid_t spawn(const std::vector<std::string>& args, pid_t group) {
 
 int run_launch(const LaunchOptions& options) {
   install_stop_handlers();
-  const CommonOptions& common = options.common;
+  CommonOptions common = options.common;
+  // A run id of its own: its world and agents never exchange a sample with another run's.
+  if (options.fresh_run_id) {
+    std::random_device rd;
+    char id[20];
+    std::snprintf(id, sizeof(id), "%08x%08x", rd(), rd());
+    common.network.run_id = id;
+  }
+  if (const std::string bad = check_run_id(common.network.run_id); !bad.empty()) {
+    std::cerr << "error: launch: " << bad << '\n';
+    return 2;
+  }
   Model model;
   try {
     model = load(common);
@@ -94,6 +109,23 @@ int run_launch(const LaunchOptions& options) {
     kills.push_back({agent, t});
   }
 
+  // With DDS Security every process needs its own enclave: check them all before starting any.
+  if (!common.network.security.empty()) {
+    std::vector<std::string> names{"world"};
+    if (!options.kills.empty()) names.emplace_back("launch");
+    for (const std::string& id : model.ids) names.push_back(ros_name(id));
+    for (const std::string& name : names) {
+      const std::filesystem::path dir =
+          std::filesystem::path(common.network.security) / "enclaves" / "cohort" / name;
+      if (!std::filesystem::exists(dir / "permissions.p7s")) {
+        std::cerr << "error: launch: --security " << common.network.security << " has no enclave "
+                  << enclave_path(name) << " for " << model.spec.name
+                  << "; make it with `cohort keys " << common.network.security << " "
+                  << common.scenario << "`\n";
+        return 2;
+      }
+    }
+  }
   // Unicast discovery on loopback gives each process a participant index, 0-119.
   const int processes = model.agent_count + 1 + (kills.empty() ? 0 : 1);
   const char* uri = std::getenv("CYCLONEDDS_URI");
@@ -110,6 +142,10 @@ int run_launch(const LaunchOptions& options) {
   shared.insert(shared.end(), {"--domain", std::to_string(common.network.domain), "--iface",
                                common.network.iface});
   for (const std::string& p : common.network.peers) shared.insert(shared.end(), {"--peer", p});
+  shared.insert(shared.end(), {"--run-id", common.network.run_id});
+  if (!common.network.security.empty()) {
+    shared.insert(shared.end(), {"--security", common.network.security});
+  }
   const auto num = [](double x) {
     std::ostringstream o;
     o << x;
@@ -177,14 +213,16 @@ int run_launch(const LaunchOptions& options) {
   }
   if (!options.quiet) {
     std::cerr << "launch: world and " << model.agent_count << " agents started (process group "
-              << children.front().pid << ", DDS domain " << common.network.domain << ")\n";
+              << children.front().pid << ", DDS domain " << common.network.domain << ", run id "
+              << common.network.run_id
+              << (common.network.security.empty() ? "" : ", DDS Security on") << ")\n";
   }
 
   // Listens to the world's clock only to time the kills.
   std::unique_ptr<Domain> domain;
   std::unique_ptr<Reader<WorldStatusMsg>> status;
   if (!kills.empty()) {
-    domain = std::make_unique<Domain>(common.network);
+    domain = std::make_unique<Domain>(common.network, "", "launch");
     status = std::make_unique<Reader<WorldStatusMsg>>(
         *domain, &cohort_msgs_msg_dds__WorldStatus__desc, kWorldStatusTopic, Profile::kLatest);
   }
