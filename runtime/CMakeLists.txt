@@ -7,6 +7,7 @@ set(COHORT_IDL_DIR ${PROJECT_SOURCE_DIR}/dds/idl)
 idlc_generate(TARGET cohort_msgs_idl
               FILES ${COHORT_IDL_DIR}/builtin_interfaces.idl ${COHORT_IDL_DIR}/std_msgs.idl
                     ${COHORT_IDL_DIR}/geometry_msgs.idl ${COHORT_IDL_DIR}/cohort_msgs.idl
+                    ${COHORT_IDL_DIR}/rosgraph_msgs.idl ${COHORT_IDL_DIR}/tf2_msgs.idl
               INCLUDES ${COHORT_IDL_DIR}
               DEFAULT_EXTENSIBILITY final)
 # Generated C: compiled once into a library of its own, without the project's warnings-as-errors.

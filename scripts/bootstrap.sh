@@ -22,6 +22,8 @@ packages=(
   python3-wheel
   nodejs chromium
   cyclonedds-dev cyclonedds-tools iproute2 procps
+  # ROS 2's default middleware, for the test that reads and drives a run as a ROS 2 node would
+  libfastrtps-dev libfastcdr-dev fastddsgen
 )
 # npm comes with some Node.js builds (NodeSource's) and is Debian's own package otherwise.
 command -v npm >/dev/null || packages+=(npm)

@@ -72,6 +72,35 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
   endforeach()
 endif()
 
+# ROS 2 without ROS 2: a Fast DDS program (ROS 2's default middleware, Debian's libfastrtps-dev
+# and fastddsgen) reads poses, states, rt/clock and rt/tf of a lockstep launch with ROS 2's QoS and
+# drives an external agent (docs/distributed.md, "ROS 2").
+if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
+  find_package(fastrtps QUIET)
+  if(fastrtps_FOUND)
+    add_subdirectory(dds/fastdds)
+  else()
+    message(STATUS "Fast DDS (fastrtps) not found: no Fast DDS interoperability test")
+  endif()
+  if(TARGET cohort_fastdds_peer)
+    add_test(NAME dds.fastdds_test
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/fastdds_test.sh $<TARGET_FILE:cohort_cli>
+                     ${CMAKE_BINARY_DIR}/test-out/dds-fastdds 30 $<TARGET_FILE:cohort_fastdds_peer>)
+    set_tests_properties(dds.fastdds_test PROPERTIES TIMEOUT 300)
+  endif()
+endif()
+
+# The ROS 2 interface package's .msg files against the runtime's IDL, field by field.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB_RECURSE COHORT_ROS_IDL CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/fastdds/idl/*.idl)
+  file(GLOB COHORT_RUNTIME_IDL CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/dds/idl/*.idl)
+  add_test(NAME ros2.msg_idl
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/ros2/msg_idl.py check
+                   ${PROJECT_SOURCE_DIR}/ros2/cohort_msgs/msg cohort_msgs ${COHORT_RUNTIME_IDL}
+                   ${COHORT_ROS_IDL})
+endif()
+
 # What goes on the wire (type names, ROS 2's CDR for PoseStamped, the codec): needs no ROS 2.
 if(COHORT_HAVE_DDS)
   add_executable(cohort_dds_tests ${CMAKE_CURRENT_SOURCE_DIR}/dds/wire_test.cpp)

@@ -121,6 +121,10 @@ struct AgentSpec {
   // `comm_nearest_leaders`, >= 0: with comm_range > 0, range links only to the k nearest leaders
   // within range (a radio that pairs with k peers); 0 = every agent within range.
   int comm_nearest_leaders = 0;
+  // `external`: over DDS (`cohort world`/`launch`) this agent's commands come from a controller
+  // outside cohort on rt/cohort/<id>/command (docs/distributed.md); launch starts no process for
+  // it. The library ignores it: `cohort run` decides it with its `control` law. Default false.
+  bool external = false;
   SourceLocation where;  // where the agent was declared (for compile errors)
 };
 

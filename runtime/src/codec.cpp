@@ -127,8 +127,11 @@ AgentMemory memory_from_bytes(const dds_sequence_octet& bytes, const AgentMemory
 
 builtin_interfaces_msg_dds__Time_ ros_time(double seconds) {
   const double whole = std::floor(seconds);
-  return {static_cast<std::int32_t>(whole),
-          static_cast<std::uint32_t>(std::llround((seconds - whole) * 1e9) % 1000000000)};
+  const long long nanosec = std::llround((seconds - whole) * 1e9);
+  // A fraction that rounds up to a whole second carries into `sec` (t = 2.9999999996 is 3 s).
+  const long long carry = nanosec / 1000000000;
+  return {static_cast<std::int32_t>(whole) + static_cast<std::int32_t>(carry),
+          static_cast<std::uint32_t>(nanosec % 1000000000)};
 }
 
 }  // namespace cohort::dds

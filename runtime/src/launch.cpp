@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common.hpp"
+#include "external.hpp"
 
 namespace cohort::dds {
 namespace {
@@ -164,7 +165,9 @@ int run_launch(const LaunchOptions& options) {
     world.insert(world.end(), {"--rate", num(options.rate)});
     children.push_back({"world", spawn(world, 0), true});
     const pid_t group = children.front().pid;
+    const std::vector<std::uint8_t> external = external_agents(model);
     for (int i = 0; i < model.agent_count; ++i) {
+      if (external[static_cast<std::size_t>(i)] != 0) continue;  // its controller is outside
       std::vector<std::string> agent{options.self, "agent"};
       agent.insert(agent.end(), shared.begin(), shared.end());
       agent.insert(agent.end(), {"--id", std::to_string(i)});
@@ -176,7 +179,7 @@ int run_launch(const LaunchOptions& options) {
     return 1;
   }
   if (!options.quiet) {
-    std::cerr << "launch: world and " << model.agent_count << " agents started (process group "
+    std::cerr << "launch: world and " << children.size() - 1 << " agents started (process group "
               << children.front().pid << ", DDS domain " << common.network.domain << ")\n";
   }
 

@@ -15,6 +15,8 @@
 #include "cohort/io/summary.hpp"
 #include "cohort/simulation.hpp"
 #include "common.hpp"
+#include "external.hpp"
+#include "ros_clock_tf.hpp"
 
 namespace cohort::dds {
 namespace {
@@ -75,13 +77,15 @@ int run_world(const WorldOptions& options) {
     const Profile step_profile = common.lockstep ? Profile::kStep : Profile::kLatest;
     std::vector<Link> links(un);
     WaitSet waitset(domain);
+    const std::vector<std::uint8_t> external = external_agents(model);
     for (std::size_t i = 0; i < un; ++i) {
       const std::string& id = model.ids[i];
       links[i].view =
           std::make_unique<Writer<SensorViewMsg>>(domain, &cohort_msgs_msg_dds__SensorView__desc,
                                                   agent_topic(id, "sensors"), Profile::kLatest);
       links[i].command = std::make_unique<Reader<CommandMsg>>(
-          domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"), step_profile);
+          domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"),
+          command_profile(external[i] != 0, step_profile), 10);
       links[i].heartbeat =
           std::make_unique<Reader<HeartbeatMsg>>(domain, &cohort_msgs_msg_dds__Heartbeat__desc,
                                                  agent_topic(id, "heartbeat"), Profile::kHeartbeat);
@@ -91,10 +95,13 @@ int run_world(const WorldOptions& options) {
     Writer<WorldStatusMsg> status(domain, &cohort_msgs_msg_dds__WorldStatus__desc,
                                   kWorldStatusTopic, Profile::kLatest);
     Heartbeater heartbeat(domain, kWorldHeartbeatTopic, -1, common.heartbeat_period);
+    RosClockTf ros(domain, model);  // rt/clock and rt/tf, each recorded step
 
     const auto poll = [&](std::int64_t step) {
       for (std::size_t i = 0; i < un; ++i) {
         Link& l = links[i];
+        // An external controller sends no heartbeats: it is there while it is matched.
+        if (external[i] != 0 && matched_writers(l.command->entity()) > 0) l.last_seen = mono_s();
         l.heartbeat->take([&](const HeartbeatMsg& h) {
           l.last_seen = mono_s();
           l.written = h.written;
@@ -272,13 +279,17 @@ int run_world(const WorldOptions& options) {
     };
 
     bool stopped = !exchange();
-    if (!stopped) writer.record(sim);
+    if (!stopped) {
+      writer.record(sim);
+      ros.publish(sim.state());
+    }
     while (!stopped && !sim.finished()) {
       sim.step();
       if (sim.failed()) break;
       stopped = !exchange();
       if (stopped) break;
       writer.record(sim);
+      ros.publish(sim.state());
     }
     const double wall = mono_s() - run_start;
     publish_status(true);
@@ -296,7 +307,7 @@ int run_world(const WorldOptions& options) {
     Json summary = summarize(sim, wall);
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
 
-    std::uint64_t written = heartbeat.sent() + status.written(), received = 0;
+    std::uint64_t written = heartbeat.sent() + status.written() + ros.written(), received = 0;
     for (const Link& l : links) {
       written += l.view->written();
       received += l.command->received() + l.heartbeat->received();

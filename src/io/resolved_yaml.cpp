@@ -175,6 +175,7 @@ void write_agent(Writer& w, const AgentSpec& a) {
   w.line("hears", id_list(a.hears));
   w.flag("hears_only_listed", a.hears_only_listed);
   w.line("comm_nearest_leaders", std::to_string(a.comm_nearest_leaders));
+  if (a.external) w.flag("external", true);  // only when set: older records stay as they were
   w.set_indent(base);
 }
 

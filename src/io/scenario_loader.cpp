@@ -72,7 +72,8 @@ constexpr std::string_view kAgentKeys[] = {"id",
                                            "motion",
                                            "hears",
                                            "hears_only_listed",
-                                           "comm_nearest_leaders"};
+                                           "comm_nearest_leaders",
+                                           "external"};
 constexpr std::string_view kRegionKeys[] = {"min", "max"};
 constexpr std::string_view kMotionKeys[] = {"type",  "speed",     "amplitude", "frequency",
                                             "phase", "waypoints", "loop",      "velocity"};
@@ -316,6 +317,7 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
       refs.hears.push_back(heard);
     }
   }
+  if (auto external = map.get("external")) agent.external = io::read_bool(*external);
   if (auto only = map.get("hears_only_listed")) {
     agent.hears_only_listed = io::read_bool(*only);
     if (agent.hears_only_listed && !(agent.comm_range > 0.0)) {

@@ -1,0 +1,68 @@
+# A Fast DDS program standing in for a ROS 2 node (tests/dds/fastdds_test.sh): Fast DDS is ROS 2's
+# default middleware, and its types are generated here by fastddsgen -typeros2 from IDL in the
+# shape rosidl gives ROS 2's interfaces: ROS 2's own types from idl/ (written for these tests),
+# cohort_msgs from the package's .msg files (ros2/cohort_msgs/msg) through ros2/msg_idl.py, as
+# rosidl would. Nothing here is shared with the runtime's Cyclone types.
+find_program(COHORT_FASTDDSGEN fastddsgen)
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT COHORT_FASTDDSGEN OR NOT Python3_Interpreter_FOUND)
+  message(STATUS "fastddsgen or Python 3 not found: no Fast DDS interoperability test")
+  return()
+endif()
+
+set(idl_root ${CMAKE_CURRENT_SOURCE_DIR}/idl)
+set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(msg_idl_root ${CMAKE_CURRENT_BINARY_DIR}/msg_idl)
+
+# cohort_msgs: .msg -> rosidl-shaped IDL.
+file(GLOB cohort_msg_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ros2/cohort_msgs/msg/*.msg)
+set(cohort_idl_files "")
+foreach(msg IN LISTS cohort_msg_files)
+  get_filename_component(name ${msg} NAME_WE)
+  list(APPEND cohort_idl_files ${msg_idl_root}/cohort_msgs/msg/${name}.idl)
+endforeach()
+add_custom_command(
+  OUTPUT ${cohort_idl_files}
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/ros2/msg_idl.py generate ${msg_idl_root}
+          cohort_msgs ${cohort_msg_files}
+  DEPENDS ${cohort_msg_files} ${PROJECT_SOURCE_DIR}/ros2/msg_idl.py
+  COMMENT "cohort_msgs: .msg to IDL")
+
+# Every package's IDL -> C++ types (fastddsgen, one run per package: it is a JVM start each).
+file(GLOB_RECURSE ros_idl_files CONFIGURE_DEPENDS RELATIVE ${idl_root} ${idl_root}/*.idl)
+set(packages "")
+foreach(rel IN LISTS ros_idl_files)
+  string(REGEX REPLACE "/.*" "" pkg ${rel})
+  list(APPEND packages ${pkg})
+  list(APPEND pkg_${pkg}_idl ${idl_root}/${rel})
+endforeach()
+list(REMOVE_DUPLICATES packages)
+set(pkg_cohort_msgs_idl ${cohort_idl_files})
+list(APPEND packages cohort_msgs)
+set(generated_sources "")
+foreach(pkg IN LISTS packages)
+  set(outputs "")
+  foreach(idl IN LISTS pkg_${pkg}_idl)
+    get_filename_component(name ${idl} NAME_WE)
+    list(APPEND outputs ${gen_root}/${pkg}/msg/${name}.cxx
+         ${gen_root}/${pkg}/msg/${name}PubSubTypes.cxx)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/${pkg}/msg
+    COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs -replace -I ${idl_root} -I ${msg_idl_root} -d
+            ${gen_root}/${pkg}/msg ${pkg_${pkg}_idl} > ${gen_root}/${pkg}.log
+    DEPENDS ${pkg_${pkg}_idl}
+    COMMENT "fastddsgen: ${pkg}")
+  list(APPEND generated_sources ${outputs})
+endforeach()
+
+# Generated code: built without the project's warnings-as-errors.
+add_library(cohort_fastdds_types STATIC ${generated_sources})
+target_include_directories(cohort_fastdds_types PUBLIC ${gen_root})
+target_link_libraries(cohort_fastdds_types PUBLIC fastrtps fastcdr)
+
+add_executable(cohort_fastdds_peer ${CMAKE_CURRENT_SOURCE_DIR}/peer.cpp)
+target_link_libraries(cohort_fastdds_peer PRIVATE cohort_fastdds_types cohort_options)
+set_target_properties(cohort_fastdds_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                     ${CMAKE_BINARY_DIR}/bin)
