@@ -10,6 +10,14 @@ if(NOT COHORT_FASTDDSGEN OR NOT Python3_Interpreter_FOUND)
   return()
 endif()
 
+# With TypeObject code (fastddsgen -typeobject) the peer's --type-information announces XTypes
+# type information, as a ROS 2 node's types may: to see whether Cyclone DDS still matches.
+option(COHORT_FASTDDS_TYPEOBJECT "Generate the Fast DDS test's types with TypeObject code" OFF)
+set(typeobject_flag "")
+if(COHORT_FASTDDS_TYPEOBJECT)
+  set(typeobject_flag -typeobject)
+endif()
+
 set(idl_root ${CMAKE_CURRENT_SOURCE_DIR}/idl)
 set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(msg_idl_root ${CMAKE_CURRENT_BINARY_DIR}/msg_idl)
@@ -46,11 +54,14 @@ foreach(pkg IN LISTS packages)
     get_filename_component(name ${idl} NAME_WE)
     list(APPEND outputs ${gen_root}/${pkg}/msg/${name}.cxx
          ${gen_root}/${pkg}/msg/${name}PubSubTypes.cxx)
+    if(COHORT_FASTDDS_TYPEOBJECT)
+      list(APPEND outputs ${gen_root}/${pkg}/msg/${name}TypeObject.cxx)
+    endif()
   endforeach()
   add_custom_command(
     OUTPUT ${outputs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/${pkg}/msg
-    COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs -replace -I ${idl_root} -I ${msg_idl_root} -d
+    COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs ${typeobject_flag} -replace -I ${idl_root} -I ${msg_idl_root} -d
             ${gen_root}/${pkg}/msg ${pkg_${pkg}_idl} > ${gen_root}/${pkg}.log
     DEPENDS ${pkg_${pkg}_idl}
     COMMENT "fastddsgen: ${pkg}")
