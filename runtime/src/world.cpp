@@ -20,6 +20,8 @@
 #include "cohort/io/summary.hpp"
 #include "cohort/simulation.hpp"
 #include "common.hpp"
+#include "external.hpp"
+#include "ros_clock_tf.hpp"
 
 namespace cohort::dds {
 namespace {
@@ -131,13 +133,15 @@ int run_world(const WorldOptions& options) {
     const Profile step_profile = common.lockstep ? Profile::kStep : Profile::kLatest;
     std::vector<Link> links(un);
     WaitSet waitset(domain);
+    const std::vector<std::uint8_t> external = external_agents(model);
     for (std::size_t i = 0; i < un; ++i) {
       const std::string& id = model.ids[i];
       links[i].view =
           std::make_unique<Writer<SensorViewMsg>>(domain, &cohort_msgs_msg_dds__SensorView__desc,
                                                   agent_topic(id, "sensors"), Profile::kLatest);
       links[i].command = std::make_unique<Reader<CommandMsg>>(
-          domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"), step_profile);
+          domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"),
+          command_profile(external[i] != 0, step_profile), 10);
       links[i].heartbeat =
           std::make_unique<Reader<HeartbeatMsg>>(domain, &cohort_msgs_msg_dds__Heartbeat__desc,
                                                  agent_topic(id, "heartbeat"), Profile::kHeartbeat);
@@ -147,6 +151,7 @@ int run_world(const WorldOptions& options) {
     Writer<WorldStatusMsg> status(domain, &cohort_msgs_msg_dds__WorldStatus__desc,
                                   kWorldStatusTopic, Profile::kLatest);
     Heartbeater heartbeat(domain, kWorldHeartbeatTopic, -1, common.heartbeat_period);
+    RosClockTf ros(domain, model);  // rt/clock and rt/tf, each recorded step
 
     // Samples dropped before use (the world's own; the agents report theirs in heartbeats).
     Rejections rejected;
@@ -154,6 +159,8 @@ int run_world(const WorldOptions& options) {
     const auto poll = [&](std::int64_t step) {
       for (std::size_t i = 0; i < un; ++i) {
         Link& l = links[i];
+        // An external controller sends no heartbeats: it is there while it is matched.
+        if (external[i] != 0 && matched_writers(l.command->entity()) > 0) l.last_seen = mono_s();
         l.heartbeat->take([&](const HeartbeatMsg& h) {
           if (h.sender != static_cast<std::int32_t>(i)) {
             ++rejected.wrong_sender;
@@ -370,11 +377,13 @@ int run_world(const WorldOptions& options) {
     // A stop keeps the step in progress: it is measured and recorded, then the loop ends.
     bool stopped = !exchange();
     writer.record(sim);
+    ros.publish(sim.state());
     while (!stopped && !sim.finished()) {
       sim.step();
       if (sim.failed()) break;
       stopped = !exchange();
       writer.record(sim);
+      ros.publish(sim.state());
     }
     const double wall = mono_s() - run_start;
     publish_status(true);
@@ -437,7 +446,7 @@ int run_world(const WorldOptions& options) {
                       {"command_staleness_steps", staleness}};
     const std::vector<std::string> failures = check_expectations(model.spec, summary);
 
-    std::uint64_t written = heartbeat.sent() + status.written(), received = 0;
+    std::uint64_t written = heartbeat.sent() + status.written() + ros.written(), received = 0;
     for (const Link& l : links) {
       written += l.view->written();
       received += l.command->received() + l.heartbeat->received();
