@@ -134,7 +134,15 @@ int bench(const BenchOptions& o) {
     std::vector<Override> overrides;
     for (const std::string& text : o.overrides) overrides.push_back(parse_override(text));
     const ScenarioSpec spec = load_scenario(o.scenario, overrides);
-    if (!generated(spec)) counts = {static_cast<long>(compile(spec).agent_count)};
+    if (!generated(spec)) {
+      const Model model = compile(spec);
+      if (model.steps <= o.warmup) {
+        std::cerr << "error: " << o.scenario << " has " << model.steps << " steps, --warmup "
+                  << o.warmup << " leaves nothing left to time (lower --warmup)\n";
+        return 2;
+      }
+      counts = {static_cast<long>(model.agent_count)};
+    }
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;
