@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
@@ -214,6 +218,67 @@ obstacles:
   EXPECT_NEAR(sim.state().obstacle_center[0].y, -1.0, 1e-12);
   // (5) measured against where the obstacle is now: |(0,10) - (4,-1)| - 0.5 - 0.2 - 0.1
   EXPECT_NEAR(*sim.metrics().min_obstacle_margin, std::hypot(4.0, 11.0) - 0.8, 1e-9);
+}
+
+}  // namespace
+}  // namespace cohort
+
+namespace cohort {
+namespace {
+
+// The run's safety record is a set kept flat: sorted, each pair once, and exactly the pairs a
+// brute-force check of (6) and of body overlap finds at some measured moment. Twelve agents with
+// no avoidance head for one point, so many pairs break (6) and collide, entering over many steps
+// (at 1 and 2 threads, all pairs and the grid).
+TEST(Simulation, SafetyRecordHoldsEveryUnsafePairOnceInOrder) {
+  std::string text = R"(name: crowd
+dt: 0.05
+duration: 6
+apf: {enabled: false, d_safe: 0.1}
+controller: {k_att: 0.6}
+kinds:
+  robot: {radius: 0.25, u_max: 1.0, sensor_range: 1.0}
+agents:
+)";
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2.0 * 3.141592653589793 * k / 12.0;
+    text += "  - {id: A" + std::to_string(k) +
+            ", role: leader, kind: robot, control: goal, start: [" +
+            std::to_string(4.0 * std::cos(a)) + ", " + std::to_string(4.0 * std::sin(a)) +
+            "], goal: [0, 0]}\n";
+  }
+  const Model m = compile_text(text);
+  for (const SimulationOptions options :
+       {SimulationOptions{1, NeighbourSearch::kAuto}, SimulationOptions{2, NeighbourSearch::kAuto},
+        SimulationOptions{1, NeighbourSearch::kGrid}}) {
+    const int threads = options.threads;
+    Simulation sim(m, options);
+    std::set<std::pair<int, int>> violations, collisions;
+    const double d_safe = m.spec.apf.d_safe;
+    auto check = [&] {
+      const auto& p = sim.state().position;
+      for (int i = 0; i < m.agent_count; ++i) {
+        for (int j = i + 1; j < m.agent_count; ++j) {
+          const double r = m.body_radius[static_cast<std::size_t>(i)] +
+                           m.body_radius[static_cast<std::size_t>(j)];
+          const double dist = norm(p[static_cast<std::size_t>(i)] - p[static_cast<std::size_t>(j)]);
+          if (dist - (r + 2.0 * d_safe) < 0.0) violations.emplace(i, j);
+          if (dist < r) collisions.emplace(i, j);
+        }
+      }
+    };
+    check();
+    while (!sim.finished()) {
+      sim.step();
+      check();
+    }
+    const SafetyRecord& rec = sim.record().safety;
+    using Pairs = std::vector<std::pair<int, int>>;
+    EXPECT_GT(violations.size(), 20u);  // the test has something to check
+    EXPECT_EQ(rec.agent_violations, Pairs(violations.begin(), violations.end()))
+        << threads << " threads";
+    EXPECT_EQ(rec.collisions, Pairs(collisions.begin(), collisions.end())) << threads << " threads";
+  }
 }
 
 }  // namespace
