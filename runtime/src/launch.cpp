@@ -195,7 +195,7 @@ int run_launch(const LaunchOptions& options) {
       // The world finishes its step and writes the run ("status": "interrupted"): it gets the
       // time that takes, the agents only the usual grace.
       std::cerr << "launch: interrupted: stopping every process\n";
-      stop_all(SIGTERM);
+      stop_all(g_stop_signal.load() == SIGINT ? SIGINT : SIGTERM);  // the world's summary names it
       const double until = mono_s() + 60.0;
       while (children.front().running && mono_s() < until) {
         reap(false);

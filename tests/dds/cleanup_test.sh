@@ -24,7 +24,8 @@ wait $launch; code=$?
 [[ $code -eq 1 ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: died: launch exit $code, expected 1"; cat "$WORK/died.log"; }
 expect_text "agent L3 killed by signal" "$WORK/died.log" "died: launch names the dead agent"
 no_group_left "an agent died" "$WORK/died.log"
-[[ ! -e "$WORK/died/summary.json" ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: died: a result folder was left"; }
+# The world, stopped with the rest, keeps what it simulated: an interrupted run.
+expect_text '"status": "interrupted"' "$WORK/died/summary.json" "died: the world wrote an interrupted run"
 
 # SIGINT and SIGTERM to launch.
 for sig in INT TERM; do
@@ -35,6 +36,11 @@ for sig in INT TERM; do
   wait $launch; code=$?
   [[ $code -eq 130 ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: SIG$sig: launch exit $code, expected 130"; cat "$WORK/sig.log"; }
   no_group_left "SIG$sig" "$WORK/sig.log"
+  # The world finished its step and wrote what it simulated, the signal named (README).
+  expect_text '"status": "interrupted"' "$WORK/sig/summary.json" "SIG$sig: the run is written as interrupted"
+  expect_text "\"reason\": \"interrupted by SIG$sig\"" "$WORK/sig/summary.json" "SIG$sig: the reason names the signal"
+  expect_text '"mode"' "$WORK/sig/dds.json" "SIG$sig: dds.json is written too"
+  grep -q '"dds.json"' "$WORK/sig/.cohort-run.json" && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: SIG$sig: dds.json is not in the manifest"; }
 done
 
 # The world cannot start (its output folder cannot be made): launch stops the agents.
