@@ -42,7 +42,7 @@ def test_plot_writes_the_run_then_calls_make_figures(monkeypatch, out_dir):
     assert cohort.plot(out / "run") == [f"{out}/run/formation_square.png"]
     assert calls[1][0] == str(out / "run") and os.path.dirname(calls[1][1]) == str(out)
     # A folder cohort did not write is refused before anything is drawn.
-    (out_dir / "mine").mkdir()
+    (out_dir / "mine").mkdir(exist_ok=True)
     (out_dir / "mine" / "notes.txt").write_text("keep")
     with pytest.raises(cohort.OutputError, match="no cohort run wrote"):
         cohort.plot(sim, out=str(out_dir / "mine"))

@@ -144,3 +144,35 @@ def test_builtin_scenarios_all_load():
     for name, description in names.items():
         assert not description.startswith("(does not load")
         assert cohort.Scenario.load(name).name == name
+
+
+def test_write_says_how_the_run_ended_and_keeps_other_files(out_dir):
+    sim = cohort.Simulation(cohort.Scenario.load("formation_square"))
+    sim.step(10)
+    summary = sim.summary()
+    assert (summary["status"], summary["stopped"], summary["stopped_at"]) == (
+        "interrupted", "signal", pytest.approx(0.1))
+    assert summary["reason"] == "stopped before its end"
+    sim.write(str(out_dir / "part"))
+    with open(out_dir / "part" / "summary.json") as f:
+        assert json.load(f)["status"] == "interrupted"
+    with open(out_dir / "part" / "metrics.csv") as f:
+        assert len(f.readlines()) == 1 + 11  # the header, t = 0 and ten steps
+    with open(out_dir / "part" / ".cohort-run.json") as f:
+        manifest = json.load(f)
+    assert (manifest["command"], manifest["status"]) == ("python", "interrupted")
+    # Run to the end, written over the earlier run: a file cohort did not write stays.
+    (out_dir / "part" / "notes.txt").write_text("mine")
+    assert sim.run()["status"] == "completed"
+    sim.write(str(out_dir / "part"))
+    with open(out_dir / "part" / "summary.json") as f:
+        assert json.load(f)["stopped"] == "duration"
+    assert (out_dir / "part" / "notes.txt").read_text() == "mine"
+    # A folder cohort did not write is refused, untouched.
+    (out_dir / "theirs").mkdir(exist_ok=True)
+    (out_dir / "theirs" / "keep.txt").write_text("x")
+    with pytest.raises(cohort.OutputError, match="no cohort run wrote"):
+        sim.write(str(out_dir / "theirs"))
+    assert [p.name for p in (out_dir / "theirs").iterdir()] == ["keep.txt"]
+    with pytest.raises(FileExistsError):
+        sim.write(str(out_dir / "part" / "notes.txt"))
