@@ -223,6 +223,13 @@ OutputState check_output_dir(const fs::path& target) {
   }
   if (names.empty()) return OutputState::kEmptyFolder;
   if (read_manifest(abs)) return OutputState::kEarlierRun;
+  const auto has = [&](const char* n) { return std::binary_search(names.begin(), names.end(), n); };
+  if (has("summary.json") && has("trajectory.csv")) {
+    refuse(target, "looks like a run folder of an older cohort, which wrote no " +
+                       std::string(kManifestName) +
+                       ", so cohort cannot tell its files from others (remove it yourself if it "
+                       "holds nothing else)");
+  }
   std::string example = in_quotes(names.front());
   refuse(target, "is a folder with " + std::to_string(names.size()) + " entr" +
                      (names.size() == 1 ? "y" : "ies") + " (" + example +
