@@ -9,11 +9,13 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <thread>
 
+#include "cohort/io/output_dir.hpp"
 #include "common.hpp"
 
 namespace cohort::dds {
@@ -63,6 +65,9 @@ int run_launch(const LaunchOptions& options) {
   Model model;
   try {
     model = load(common);
+    // The world's --out, by the output rules, before any process starts (output_dir.hpp).
+    check_output_dir(options.out_dir.empty() ? std::filesystem::path("out") / model.spec.name
+                                             : std::filesystem::path(options.out_dir));
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

@@ -159,7 +159,8 @@ for sig in INT TERM; do
     "SIG$sig: the time reached ($t s) is in the summary"
   check '[[ $(($(wc -l <"$out/metrics.csv") - 1)) -eq $((steps + 1)) ]]' \
     "SIG$sig: metrics.csv has a row for every step up to the stop ($steps)"
-  check '[[ $(tail -1 "$out/trajectory.csv" | cut -d, -f1) == "$t" ]]' \
+  last=$(tail -1 "$out/trajectory.csv" | cut -d, -f1)
+  check '[[ $(json "$out/summary.json" "d[\"sim_time\"] == float(\"$last\")") == True ]]' \
     "SIG$sig: trajectory.csv ends at the time reached"
   check '[[ $(json "$out/.cohort-run.json" "d[\"status\"]") == interrupted ]]' "SIG$sig: the manifest too"
 done
@@ -206,5 +207,20 @@ echo "mine" >"$WORK/sweep/notes.txt"
 expect_exit 0 "sweep again" -- "$COHORT" sweep $SCENARIO --seeds 3 --out "$WORK/sweep"
 check '[[ $(wc -l <"$WORK/sweep/sweep.csv") -eq 4 && $(cat "$WORK/sweep/notes.txt") == mine ]]' \
   "a second sweep replaces the first and keeps the other file"
+
+# ---- sweep interrupted: the runs in flight finish their step and are written, exit 130
+
+"$COHORT" sweep $SCENARIO --seeds 4 --jobs 2 --set duration=100000 --out "$WORK/sweep-int" \
+  2>"$WORK/sweep-int.err" &
+pid=$!
+sleep 1
+kill -INT $pid
+wait $pid
+code=$?
+check '[[ $code -eq 130 ]]' "sweep SIGINT: exit $code, expected 130"
+check '[[ $(json "$WORK/sweep-int/totals.json" "d[\"status\"], d[\"runs\"]") == "('"'"'interrupted'"'"', 2)" ]]' \
+  "sweep SIGINT: totals say interrupted, with the 2 runs that had started"
+check '[[ $(cut -d, -f7 "$WORK/sweep-int/sweep.csv" | tail -n +2 | sort -u) == interrupted ]]' \
+  "sweep SIGINT: each row says its run was interrupted"
 
 finish

@@ -48,6 +48,12 @@ expect_exit 2 "world fails to start" -- "$COHORT" launch "$SCENARIO" --domain "$
 cp "$WORK/stderr" "$WORK/nostart.log"
 no_group_left "world failed to start" "$WORK/nostart.log"
 
+# An --out cohort may not write is refused before anything starts, and left alone.
+mkdir -p "$WORK/theirs" && echo mine >"$WORK/theirs/keep.txt"
+expect_exit 2 "world into a folder of other files" -- "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out "$WORK/theirs"
+expect_text "theirs: is a folder with 1 entry" "$WORK/stderr" "the refused folder is named"
+[[ $(ls -A "$WORK/theirs") == keep.txt ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: the refused folder was changed"; }
+
 # Bad input is refused before anything starts.
 expect_exit 2 "--kill of an agent that does not exist" -- \
   "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --kill NOPE@3
