@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cohort/io/output_dir.hpp"
 #include "common.hpp"
 #include "security.hpp"
 #include "external.hpp"
@@ -79,6 +80,9 @@ int run_launch(const LaunchOptions& options) {
   Model model;
   try {
     model = load(common);
+    // The world's --out, by the output rules, before any process starts (output_dir.hpp).
+    check_output_dir(options.out_dir.empty() ? std::filesystem::path("out") / model.spec.name
+                                             : std::filesystem::path(options.out_dir));
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;
@@ -236,7 +240,7 @@ int run_launch(const LaunchOptions& options) {
       // The world finishes its step and writes the run ("status": "interrupted"): it gets the
       // time that takes, the agents only the usual grace.
       std::cerr << "launch: interrupted: stopping every process\n";
-      stop_all(SIGTERM);
+      stop_all(g_stop_signal.load() == SIGINT ? SIGINT : SIGTERM);  // the world's summary names it
       const double until = mono_s() + 60.0;
       while (children.front().running && mono_s() < until) {
         reap(false);
