@@ -763,8 +763,8 @@ def _mark_events(ax, run, label=True):
     # Upright labels fit when neighbours are further apart than half their widths (an
     # estimate: 0.55 em per character), on the axes' width once laid out.
     span = max(run.duration, 1e-9)
-    ax.figure.draw_without_rendering()
-    width_pt = ax.get_window_extent().width / ax.figure.dpi * 72.0
+    _lay_out(ax.figure)
+    width_pt = ax.get_position().width * ax.figure.get_figwidth() * 72.0
     x = [m[0] / span * width_pt for m in merged]
     half = [0.5 * 0.55 * size * len(m[2]) for m in merged]
     fits = all(x[k + 1] - x[k] > half[k] + half[k + 1] + 2 for k in range(len(x) - 1))
@@ -806,6 +806,14 @@ def _time_axis(ax, run):
     ax.set_xlabel("time $t$ (s)")
 
 
+def _lay_out(fig):
+    """Runs the figure's layout engine (which measures text but draws nothing), so the axes'
+    positions are final; far cheaper than a draw when the lines hold many points."""
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)
+
+
 class _LabelPlacer:
     """Places text labels next to their anchor points where they cover no data: candidate
     spots on rings around the anchor, each scored by the data points (markers and path samples,
@@ -817,7 +825,8 @@ class _LabelPlacer:
         self.ax = ax
         self.fontsize = fontsize
         fig = ax.figure
-        fig.draw_without_rendering()
+        _lay_out(fig)
+        ax.apply_aspect()
         self.scale = fig.dpi / 72.0  # display pixels per point
         self.box = ax.get_window_extent()
         xy = ax.transData.transform(np.asarray(points, dtype=float).reshape(-1, 2))
