@@ -392,7 +392,7 @@ step = run.scene["dt"] * run.scene["trajectory_every"]
 check(4.5 < e_peak < 5.0 and 60 < t_peak < 70 and
       any(abs(t - t_peak) <= step / 2 + 1e-9 for t in times),
       f"heart: a snapshot at the {e_peak:.3g} m peak at {t_peak} s ({times})")
-figures = cf.build_figures(run)
+figures = {"snapshots": cf.figure_snapshots(run, times)}  # only the figure checked: faster
 titles = [ax.get_title(loc="left") for ax in figures["snapshots"].axes]
 check(any("largest deformation, 4.69 m" in t for t in titles), f"heart: the panel says so {titles}")
 
@@ -426,7 +426,7 @@ check(not any(a in pair for pair in up for a in faults),
       f"reconfiguration: failed agents' links still up at the end: {sorted(up)}")
 check(all(len(w) >= 4 for w in went.values()),
       f"reconfiguration: each failed agent's links go at its fault ({went})")
-figures = cf.build_figures(run)
+figures = {"snapshots": cf.figure_snapshots(run, cf.snapshot_times(run))}
 for ax in figures["snapshots"].axes:
     for c in ax.collections:
         gid = c.get_gid() or ""
@@ -443,7 +443,7 @@ apf = os.path.join(WORK, "apf")
 r = cohort("run", "apf_single_agent", "--set", "duration=5", "--out", apf, "--quiet")
 check(r.returncode == 0, f"run apf_single_agent: exit {r.returncode}: {r.stderr.strip()}")
 run = cf.load_run(apf)
-figures = cf.build_figures(run)
+figures = {"trajectories": cf.figure_trajectories(run, cf.snapshot_times(run))}
 goals = {l.get_gid(): l for l in figures["trajectories"].axes[0].get_lines()
          if (l.get_gid() or "").startswith("goal:")}
 scene_goals = {a["id"]: a["goal"] for a in run.scene["agents"] if a["goal"] is not None}

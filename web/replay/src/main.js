@@ -73,6 +73,7 @@ class IdLabels {
       box.append(e);
       this.els.push(e);
     }
+    this.width = this.els.map((e) => e.offsetWidth + 2); // measured once, while all are shown
     this.shown = 0;
   }
 
@@ -91,13 +92,13 @@ class IdLabels {
       const r = this.scene.sprites ? 3 : Math.min(40, this.scene.bodyRadius(i) / mpp);
       const px = ((x + 1) / 2) * w + r + 3;
       const py = ((1 - y) / 2) * h - 7;
-      const bw = 7 * e.textContent.length + 4;
+      const bw = this.width[i];
       const bh = 13;
       const off = z > 1 || px < 0 || py < 0 || px + bw > w || py + bh > h;
-      const hit = off || placed.some(([a, b]) => px < a + bw && a < px + bw && py < b + bh && b < py + bh);
+      const hit = off || placed.some(([a, b, aw]) => px < a + aw && a < px + bw && py < b + bh && b < py + bh);
       e.hidden = hit;
       if (hit) return;
-      placed.push([px, py]);
+      placed.push([px, py, bw]);
       e.style.transform = `translate(${px.toFixed(1)}px, ${py.toFixed(1)}px)`;
       this.shown++;
     });

@@ -146,6 +146,22 @@ test('the first view holds the whole run: every agent at every frame is in the p
   assert.ok(worst > 0.3, `the scene fills the view (${worst})`);
 });
 
+test('agent ids are shown and none overlaps another', async () => {
+  const boxes = await page.evaluate(() => {
+    window.__replay.render();
+    return Array.from(document.querySelectorAll('#labels .id-label'))
+      .filter((e) => !e.hidden).map((e) => { const r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom, e.textContent]; });
+  });
+  assert.ok(boxes.length >= 3, `${boxes.length} ids shown`);
+  for (let a = 0; a < boxes.length; a++) {
+    for (let b = a + 1; b < boxes.length; b++) {
+      const [l1, t1, r1, b1, n1] = boxes[a];
+      const [l2, t2, r2, b2, n2] = boxes[b];
+      assert.ok(r1 <= l2 || r2 <= l1 || b1 <= t2 || b2 <= t1, `ids ${n1} and ${n2} overlap`);
+    }
+  }
+});
+
 test('#t= in the address opens the page at that time', async () => {
   const frameT = await page.evaluate(() => window.__replay.data.frames.t);
   const t = frameT[7];
