@@ -1236,7 +1236,7 @@ def figure_errors(run):
             # round-off of agents that hold their slot exactly included (a plain log axis had to
             # cut those off, or spend most of its height on 1e-16).
             ax.set_yscale("symlog", linthresh=SYMLOG_LINEAR, linscale=0.25)
-            ylabel += ", log above 1 mm"
+            ylabel += "\nlog above 1 mm"
             ax.set_ylim(bottom=0.0, top=_top_of_lines(ax) * 2.0)
             ax.yaxis.set_minor_locator(matplotlib.ticker.NullLocator())
         else:
