@@ -82,14 +82,16 @@ std::string usage_hint(const CLI::App& app, int argc, const char* const* argv) {
     const std::string name = arg.substr(2);
     if (std::find(options.begin(), options.end(), name) != options.end()) continue;
     const bool has_set = std::find(options.begin(), options.end(), "set") != options.end();
+    std::string hint = arg;
+    hint.append(" is not an option of ").append(word);
     if (has_set && std::find(std::begin(kScenarioKeys), std::end(kScenarioKeys), name) !=
                        std::end(kScenarioKeys)) {
-      return arg + " is not an option of " + word + "; to set the scenario's " + name +
-             " write --set " + name + "=" + value;
+      hint.append("; to set the scenario's ").append(name).append(" write --set ");
+      hint.append(name).append("=").append(value);
+      return hint;
     }
     const std::string near = nearest(name, options);
-    if (!near.empty())
-      return arg + " is not an option of " + word + "; did you mean --" + near + "?";
+    if (!near.empty()) return hint.append("; did you mean --").append(near).append("?");
   }
   return "";
 }
