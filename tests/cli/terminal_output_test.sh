@@ -87,4 +87,15 @@ expect_exit 2 "a mistyped option" -- "$COHORT" run formation_hexagon --qiet
 expect_text "did you mean --quiet\?" "$WORK/stderr" "--qiet -> --quiet"
 expect_exit 2 "sweep --seeds 0" -- "$COHORT" sweep formation_hexagon --seeds 0
 expect_text "at least 1" "$WORK/stderr" "--seeds 0"
+
+# run --plots on a terminal says the figures are being made (matplotlib takes seconds); piped,
+# stdout stays the list of what was written.
+if command -v script >/dev/null && /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  script -qec "$(printf '%q ' "$COHORT" run formation_hexagon --set duration=1 --no-replay \
+    --out "$WORK/plots" --plots)" /dev/null >"$WORK/plots.tty" 2>&1
+  expect_text "making the figures of .*plots \(matplotlib\)" "$WORK/plots.tty" "--plots shows progress"
+  expect_exit 0 "plot piped" -- "$COHORT" plot "$WORK/plots"
+  if grep -q "making the figures" "$WORK/stdout" "$WORK/stderr"; then
+    echo "FAIL: progress when not on a terminal"; failures=$((failures + 1)); else passes=$((passes + 1)); fi
+fi
 finish
