@@ -141,6 +141,10 @@ class Reader {
   Reader(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8) {
     dds_qos_t* q = make_qos(p, depth);
+    // A reader keeps every sample until it is taken (the take loops keep what they need): on a
+    // keyless topic every writer shares one history, so with `keep last` a flood from a second
+    // writer would push the owner's samples out before they are read.
+    if (p != Profile::kRosPose) dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
     r_ = dds_create_reader(p == Profile::kRosPose ? d.ros_subscriber() : d.subscriber(),
                            d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
