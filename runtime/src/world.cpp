@@ -85,7 +85,7 @@ int run_world(const WorldOptions& options) {
                                                   agent_topic(id, "sensors"), Profile::kLatest);
       links[i].command = std::make_unique<Reader<CommandMsg>>(
           domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"),
-          command_profile(external[i] != 0, step_profile), 10);
+          command_profile(external[i] != 0, step_profile));
       links[i].heartbeat =
           std::make_unique<Reader<HeartbeatMsg>>(domain, &cohort_msgs_msg_dds__Heartbeat__desc,
                                                  agent_topic(id, "heartbeat"), Profile::kHeartbeat);
