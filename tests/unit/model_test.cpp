@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
@@ -216,7 +217,8 @@ TEST(InitialOverlap, NoBuiltinScenarioOverlapsAndGeneratedFieldsAreClear) {
     EXPECT_NO_THROW(compile(load_scenario(std::string(b.name))));
   }
   // A generated field far larger than the built-in one: still no overlap found.
-  EXPECT_NO_THROW(compile(load_scenario("scale_swarms", {{"generate.swarms", "400"}})));
+  const std::vector<Override> more = {{"generate.swarms", "400"}};
+  EXPECT_NO_THROW(compile(load_scenario("scale_swarms", more)));
 }
 
 TEST(Compile, StepCountIs64BitAndChecked) {

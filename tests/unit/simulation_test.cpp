@@ -119,17 +119,23 @@ agents:
 }
 
 TEST(Simulation, NonFiniteStateStopsTheRunWithAMessage) {
-  // A gain so large that the explicit step overflows: the run must stop, not write NaN.
-  const Model m = compile_text(R"(name: blowup
+  // A gain so large that the explicit step overflows: the run must stop, not write NaN. The
+  // loader refuses such values (every number has a finite range), so they are set in the spec.
+  ScenarioSpec spec = load_scenario_text(R"(name: blowup
 dt: 1
 duration: 2000
-controller: {k_c: 1e300, k_max: 1e300, mu: 0}
+controller: {mu: 0}
 graph: {allow: [hull]}
 agents:
   - {id: A, role: leader, control: none, start: [0, 0]}
-  - {id: F, role: follower, start: [1e10, 0], u_max: 1e308, hears: [A, G]}
-  - {id: G, role: follower, start: [-1, 0], u_max: 1e308, hears: [F]}
-)");
+  - {id: F, role: follower, start: [1e6, 0], hears: [A, G]}
+  - {id: G, role: follower, start: [-1, 0], hears: [F]}
+)",
+                                         "t.yaml");
+  spec.controller.k_c = spec.controller.k_max = 1e300;
+  spec.agents[1].start = Vec3{1e10, 0.0, 0.0};
+  spec.agents[1].u_max = spec.agents[2].u_max = 1e308;
+  const Model m = compile(spec);
   Simulation sim(m);
   sim.run();
   EXPECT_TRUE(sim.failed());
