@@ -9,7 +9,7 @@
 #   figures   the figure script (figures.script)
 #   dds       the distributed runtime over Cyclone DDS, processes talking (dds.<script>.<scenario>)
 #   package   a downstream project against the installed tree (package.cmake_export)
-#   slow      anything that takes more than about 20 s on its own
+#   slow      anything that takes more than about half a minute on its own (2 cores)
 #
 # GoogleTest cases get theirs from gtest_discover_tests(... PROPERTIES LABELS ...); every other
 # test gets the labels of each rule below whose pattern matches its name. A test that matches no
@@ -19,7 +19,7 @@ set(COHORT_TEST_LABEL_RULES
     "^cli\\.=cli"
     "^cli\\.safety_sweep_test$=slow"
     "^python\\.=python"
-    "^python\\.pip_install$=slow"
+    "^python\\.(pip_install|test_example|test_simulation)$=slow"
     "^replay\\.browser$=browser,slow"
     "^figures\\.=figures,slow"
     "^dds\\.=dds,slow"
