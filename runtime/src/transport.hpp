@@ -73,6 +73,14 @@ enum class Profile {
 };
 dds_qos_t* make_qos(Profile profile, int depth = 8);
 
+// Where a topic's samples travel: the run's partition (cohort's own control loop), or the default
+// partition, where ROS 2 reads and writes (rmw_cyclonedds and rmw_fastrtps set none): the poses,
+// and what an outside controller of an `external` agent reads and writes.
+enum class Partition { kRun, kDefault };
+inline Partition partition_of(Profile p, Partition asked) {
+  return p == Profile::kRosPose ? Partition::kDefault : asked;
+}
+
 // One participant on the run's domain, with a publisher and a subscriber in the run's
 // partition. `user_data` goes into the participant's USER_DATA (how a world finds another world
 // on its domain); `enclave` names its identity in the keystore `net.security` (when set).
@@ -108,9 +116,10 @@ class Writer {
  public:
   Writer() = default;
   Writer(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
-         int depth = 8) {
+         int depth = 8, Partition part = Partition::kRun) {
     dds_qos_t* q = make_qos(p, depth);
-    w_ = dds_create_writer(p == Profile::kRosPose ? d.ros_publisher() : d.publisher(),
+    w_ = dds_create_writer(
+        partition_of(p, part) == Partition::kDefault ? d.ros_publisher() : d.publisher(),
                            d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(w_, "dds_create_writer");
@@ -139,13 +148,14 @@ class Reader {
  public:
   Reader() = default;
   Reader(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
-         int depth = 8) {
+         int depth = 8, Partition part = Partition::kRun) {
     dds_qos_t* q = make_qos(p, depth);
     // A reader keeps every sample until it is taken (the take loops keep what they need): on a
     // keyless topic every writer shares one history, so with `keep last` a flood from a second
     // writer would push the owner's samples out before they are read.
     if (p != Profile::kRosPose) dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-    r_ = dds_create_reader(p == Profile::kRosPose ? d.ros_subscriber() : d.subscriber(),
+    r_ = dds_create_reader(
+        partition_of(p, part) == Partition::kDefault ? d.ros_subscriber() : d.subscriber(),
                            d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(r_, "dds_create_reader");

@@ -136,9 +136,10 @@ int run_world(const WorldOptions& options) {
     const std::vector<std::uint8_t> external = external_agents(model);
     for (std::size_t i = 0; i < un; ++i) {
       const std::string& id = model.ids[i];
-      links[i].view =
-          std::make_unique<Writer<SensorViewMsg>>(domain, &cohort_msgs_msg_dds__SensorView__desc,
-                                                  agent_topic(id, "sensors"), Profile::kLatest);
+      // An external agent's view goes where its outside controller (a ROS 2 node) reads.
+      links[i].view = std::make_unique<Writer<SensorViewMsg>>(
+          domain, &cohort_msgs_msg_dds__SensorView__desc, agent_topic(id, "sensors"),
+          Profile::kLatest, 8, external[i] != 0 ? Partition::kDefault : Partition::kRun);
       links[i].command = std::make_unique<Reader<CommandMsg>>(
           domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"),
           command_profile(external[i] != 0, step_profile));

@@ -18,11 +18,13 @@ DT=0.01
 listen=()
 for id in T L1 L2 L3 L4 F1 F2; do listen+=(--listen "$id"); done
 
-"$PEER" --domain "$DOMAIN" --out "$WORK/peer.txt" "${listen[@]}" --drive X=0.3,-0.2,0 \
+# The run's own id, so the peer can join its partition for the states and the world's status.
+RUN_ID="fastdds-$$"
+"$PEER" --domain "$DOMAIN" --partition "cohort_$RUN_ID" --out "$WORK/peer.txt" "${listen[@]}" --drive X=0.3,-0.2,0 \
   --seconds 120 >"$WORK/peer.log" 2>&1 &
 peer=$!
 expect_exit 0 "cohort launch --lockstep with an external agent" -- \
-  "$COHORT" launch "$SCENARIO" --lockstep --domain "$DOMAIN" --out "$WORK/launch"
+  "$COHORT" launch "$SCENARIO" --lockstep --domain "$DOMAIN" --run-id "$RUN_ID" --out "$WORK/launch"
 cp "$WORK/stderr" "$WORK/launch.log"
 if wait $peer; then passes=$((passes + 1))
 else failures=$((failures + 1)); echo "FAIL: the Fast DDS peer:"; sed 's/^/  | /' "$WORK/peer.log"; fi

@@ -3,8 +3,8 @@
 // a ROS 2 subscriber uses, and drives external agents (`external: true`) by answering each of
 // their sensor views with a command. Types from fastddsgen -typeros2 (tests/dds/fastdds/).
 //
-//   cohort_fastdds_peer --domain D --out FILE [--listen ID]... [--drive ID=UX,UY,UZ]...
-//                       [--seconds S] [--type-information]
+//   cohort_fastdds_peer --domain D --partition P --out FILE [--listen ID]...
+//                       [--drive ID=UX,UY,UZ]... [--seconds S] [--type-information]
 //
 // FILE gets one line per sample (numbers with 17 significant digits):
 //   pose ID SEC NANOSEC FRAME X Y Z       state ID STEP X Y Z       clock SEC NANOSEC
@@ -72,7 +72,7 @@ std::string ros_name(const std::string& id) {
 
 int usage(const char* why) {
   std::fprintf(stderr,
-               "error: %s\nusage: cohort_fastdds_peer --domain D --out FILE [--listen ID]... "
+               "error: %s\nusage: cohort_fastdds_peer --domain D --partition P --out FILE [--listen ID]... "
                "[--drive ID=UX,UY,UZ]... [--seconds S] [--type-information]\n",
                why);
   return 2;
@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   double seconds = 60.0;
   bool type_information = false;
   std::string out_path;
+  std::string partition;
   std::vector<std::string> listen;
   std::vector<Drive> drives;
   for (int a = 1; a < argc; ++a) {
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
       return usage(("missing value after " + arg).c_str());
     } else if (arg == "--domain") {
       domain = std::atoi(argv[++a]);
+    } else if (arg == "--partition") {
+      partition = argv[++a];
     } else if (arg == "--seconds") {
       seconds = std::atof(argv[++a]);
     } else if (arg == "--out") {
@@ -129,6 +132,7 @@ int main(int argc, char** argv) {
   }
   if (domain < 0 || domain > 232) return usage("--domain takes 0-232");
   if (out_path.empty()) return usage("--out is required");
+  if (partition.empty()) return usage("--partition is required (cohort_<run id>)");
   std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (out == nullptr) return usage(("cannot write " + out_path).c_str());
 
@@ -153,7 +157,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: cannot create a Fast DDS participant on domain %d\n", domain);
     return 1;
   }
+  // What ROS 2 sees (poses, /clock, /tf, an external agent's sensors and command) is in the
+  // default partition; cohort's own control loop (states, the world's status) in the run's
+  // partition, which a ROS 2 node joins through its middleware's XML profile.
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::SubscriberQos run_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  run_qos.partition().push_back(partition.c_str());
+  fdds::Subscriber* run_subscriber = participant->create_subscriber(run_qos);
   fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
 
   // Fast DDS 2.x fills in XTypes type information of its own, which Cyclone DDS 0.10 can reject
@@ -175,13 +185,14 @@ int main(int argc, char** argv) {
 
   std::vector<Listener> listeners;
   const auto subscribe = [&](const std::string& name, const std::string& type_name,
-                             const fdds::DataReaderQos& q) {
+                             const fdds::DataReaderQos& q, bool in_run) {
     fdds::Topic* topic = participant->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-    return subscriber->create_datareader(topic, q);
+    return (in_run ? run_subscriber : subscriber)->create_datareader(topic, q);
   };
   const auto add = [&](const std::string& name, const std::string& type_name,
-                       const fdds::DataReaderQos& q, std::function<bool(fdds::DataReader*)> f) {
-    listeners.push_back({name, subscribe(name, type_name, q), std::move(f)});
+                       const fdds::DataReaderQos& q, std::function<bool(fdds::DataReader*)> f,
+                       bool in_run = false) {
+    listeners.push_back({name, subscribe(name, type_name, q, in_run), std::move(f)});
   };
 
   // Poses and states with ROS 2's default profile, as `ros2 topic echo` would.
@@ -207,7 +218,7 @@ int main(int argc, char** argv) {
                    static_cast<long long>(m.step()), m.position().x(), m.position().y(),
                    m.position().z());
       return true;
-    });
+    }, true);
   }
   // rt/clock as rclcpp's time source reads it (ClockQoS: best effort, keep last 1).
   fdds::DataReaderQos clock_qos = ros_reader_qos(1);
@@ -243,7 +254,7 @@ int main(int argc, char** argv) {
     if (r->take_next_sample(&m, &info) != ReturnCode_t::RETCODE_OK) return false;
     if (info.valid_data && m.done()) done = true;
     return true;
-  });
+  }, true);
 
   // External agents: each view (transient-local, so a view written before this reader matched
   // still arrives) answered by a command for its step, on ROS 2's default publisher profile.
