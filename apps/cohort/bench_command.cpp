@@ -16,6 +16,7 @@
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/simulation.hpp"
 #include "commands.hpp"
+#include "load.hpp"
 
 namespace cohort::cli {
 namespace {
@@ -111,9 +112,8 @@ int bench_one(const BenchOptions& o, long agents, int threads) {
               {"collisions", sim.record().safety.collisions.size()}};
     std::cout << j.dump() << '\n';
     return 0;
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
+  } catch (...) {
+    return report_current_exception();  // 2 for bad input, 1 for anything else, one line
   }
 }
 

@@ -87,9 +87,8 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
                 << '\n';
     }
     return 0;
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
+  } catch (...) {
+    return report_current_exception();  // 2 for bad input, 1 for anything else, one line
   }
 }
 
