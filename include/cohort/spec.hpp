@@ -55,38 +55,40 @@ struct RegionSpec {
 struct PathSpec {
   PathType type = PathType::kStatic;
   // sinusoid (18): p(t) = p0 + [speed*t, amplitude*sin(2*pi*frequency*t + phase), 0].
-  double speed = 0.0;      // `speed`, m/s, >= 0 (sinusoid: along x; waypoints: along the path)
-  double amplitude = 0.0;  // `amplitude`, m, >= 0
-  double frequency = 0.0;  // `frequency`, Hz, >= 0
-  double phase = 0.0;      // `phase`, rad
+  double speed = 0.0;  // `speed`, m/s, in [0, 1e4] (sinusoid: along x; waypoints: along the path)
+  double amplitude = 0.0;  // `amplitude`, m, in [0, 1e6]
+  double frequency = 0.0;  // `frequency`, Hz, in [0, 1e3]
+  double phase = 0.0;      // `phase`, rad, in [-1e3, 1e3]
   // waypoints: absolute points visited in order at `speed`; the owner starts at its own start.
-  std::vector<Vec3> waypoints;  // `waypoints`, m
+  std::vector<Vec3> waypoints;  // `waypoints`, m, each coordinate in [-1e6, 1e6]
   bool loop = false;            // `loop`: after the last waypoint go back to the first
   // velocity: p(t) = p0 + velocity * t.
-  Vec3 velocity;  // `velocity`, m/s
+  Vec3 velocity;  // `velocity`, m/s, each component in [-1e4, 1e4]
 };
 
 // Dynamics behind the controller's velocity command u (SPEC "Model").
 struct DynamicsSpec {
   DynamicsType type = DynamicsType::kSingleIntegrator;  // `type`: single_integrator (1) |
                                                         // double_integrator | unicycle
-  double accel_max = 4.0;      // `accel_max`, m/s^2, > 0 (double integrator)
-  double velocity_gain = 8.0;  // `velocity_gain`, 1/s, > 0: a = k_v (u - v) (double integrator)
-  double lookahead = 0.1;      // `lookahead`, m, > 0: the controlled point ahead of the axle
-  double omega_max = 6.0;      // `omega_max`, rad/s, > 0 (unicycle)
+  double accel_max = 4.0;  // `accel_max`, m/s^2, in (0, 1e4] (double integrator)
+  // `velocity_gain`, 1/s, in (0, 1e4]: a = k_v (u - v) (double integrator)
+  double velocity_gain = 8.0;
+  double lookahead = 0.1;  // `lookahead`, m, in (0, 1e3]: the controlled point ahead of the axle
+  double omega_max = 6.0;  // `omega_max`, rad/s, in (0, 1e4] (unicycle)
 };
 
 // Defaults shared by agents of one kind (UAV, UGV, lost robot, ...). YAML: `kinds: {name: {...}}`.
 struct KindSpec {
   std::string name;
-  double radius = 0.2;           // `radius`, m, > 0: body radius r_i
-  double u_max = 1.0;            // `u_max`, m/s, > 0: speed bound of (1)
-  double sensor_range = 2.0;     // `sensor_range`, m, > 0: what the agent's own sensor sees
+  double radius = 0.2;           // `radius`, m, in (0, 1e3]: body radius r_i
+  double u_max = 1.0;            // `u_max`, m/s, in (0, 1e4]: speed bound of (1)
+  double sensor_range = 2.0;     // `sensor_range`, m, in (0, 1e6]: what the agent's own sensor sees
   bool senses_obstacles = true;  // `senses_obstacles`: has an obstacle sensor (lost robots: no)
   bool senses_agents = true;     // `senses_agents`: sees other agents for (23)-(25)
-  double comm_range = 0.0;       // `comm_range`, m, >= 0: hears any agent within it; 0 = fixed only
-  bool planar = true;            // `planar`: z stays at its start value (ground robots)
-  DynamicsSpec dynamics;         // `dynamics`
+  // `comm_range`, m, in [0, 1e6]: hears any agent within it; 0 = fixed only
+  double comm_range = 0.0;
+  bool planar = true;     // `planar`: z stays at its start value (ground robots)
+  DynamicsSpec dynamics;  // `dynamics`
 };
 
 // One agent, with its kind's defaults already filled in where the agent does not override them.
@@ -107,55 +109,58 @@ struct AgentSpec {
   // Exactly one of `start` (m) and `start_region` gives the initial position.
   std::optional<Vec3> start;
   std::optional<RegionSpec> start_region;
-  double heading = 0.0;      // `heading`, rad: initial yaw (unicycle)
-  Vec3 offset;               // `offset`, m: formation vector h_i relative to the reference (2)
+  double heading = 0.0;  // `heading`, rad, in [-1e3, 1e3]: initial yaw (unicycle)
+  // `offset`, m, each in [-1e6, 1e6]: formation vector h_i relative to the reference (2)
+  Vec3 offset;
   std::string reference;     // `reference`: id of p_k in (2); "" = nearest upstream path/goal agent
-  std::optional<Vec3> goal;  // `goal`, m: required for control goal
-  double goal_tolerance = 0.1;     // `goal_tolerance`, m, > 0: "reached" radius for navigation
-  PathSpec motion;                 // `motion`: for control path
+  std::optional<Vec3> goal;  // `goal`, m, each in [-1e6, 1e6]: required for control goal
+  double goal_tolerance = 0.1;  // `goal_tolerance`, m, in (0, 1e6]: "reached" radius for navigation
+  PathSpec motion;              // `motion`: for control path
   std::vector<std::string> hears;  // `hears`: fixed in-neighbours j with a_ij = 1
   // `hears_only_listed`: with comm_range > 0, hear only the agents of `hears`, and each only while
   // it is within comm_range (a lost robot whose radio pairs with three rescuers). Default false:
   // `hears` always, plus anyone within comm_range.
   bool hears_only_listed = false;
-  // `comm_nearest_leaders`, >= 0: with comm_range > 0, range links only to the k nearest leaders
-  // within range (a radio that pairs with k peers); 0 = every agent within range.
+  // `comm_nearest_leaders`, in [0, 1000]: with comm_range > 0, range links only to the k nearest
+  // leaders within range (a radio that pairs with k peers); 0 = every agent within range.
   int comm_nearest_leaders = 0;
   SourceLocation where;  // where the agent was declared (for compile errors)
 };
 
 // Gains of (9), (14) and the options SPEC adds. YAML `controller:`.
 struct ControllerSpec {
-  double k_f = 1.0;                        // `k_f`, 1/s, > 0: formation gain of (9)
-  double gamma = 0.1;                      // `gamma`, m/s, >= 0: formation switching gain of (9)
-  double k_c = 1.0;                        // `k_c`, 1/s, > 0: containment gain of (14)
-  double mu = 0.1;                         // `mu`, m/s, >= 0: containment switching gain of (14)
+  double k_f = 1.0;    // `k_f`, 1/s, in (0, 1e4]: formation gain of (9)
+  double gamma = 0.1;  // `gamma`, m/s, in [0, 1e4]: formation switching gain of (9)
+  double k_c = 1.0;    // `k_c`, 1/s, in (0, 1e4]: containment gain of (14)
+  double mu = 0.1;     // `mu`, m/s, in [0, 1e4]: containment switching gain of (14)
   Switching switching = Switching::kSign;  // `switching`: sign | saturation | tanh
-  double boundary_layer = 0.05;            // `boundary_layer`, m, > 0: epsilon of sat/tanh
-  double k_att = 1.0;  // `k_att`, 1/s, > 0: goal attraction u = k_att (goal - p)
+  double boundary_layer = 0.05;            // `boundary_layer`, m, in (0, 1e6]: epsilon of sat/tanh
+  double k_att = 1.0;  // `k_att`, 1/s, in (0, 1e4]: goal attraction u = k_att (goal - p)
   // Adaptive gains (report §4.1): k' = rate * |e|^2 - leak * (k - k0), k <= k_max.
   bool adaptive = false;         // `adaptive`
-  double adaptation_rate = 0.5;  // `adaptation_rate`, 1/(s m^2), >= 0
-  double adaptation_leak = 0.0;  // `adaptation_leak`, 1/s, >= 0
-  double k_max = 10.0;           // `k_max`, 1/s, >= k_f and >= k_c
+  double adaptation_rate = 0.5;  // `adaptation_rate`, 1/(s m^2), in [0, 1e4]
+  double adaptation_leak = 0.0;  // `adaptation_leak`, 1/s, in [0, 1e4]
+  double k_max = 10.0;           // `k_max`, 1/s, in (0, 1e4], >= k_f and >= k_c
 };
 
 // Artificial potential field (19)-(27). YAML `apf:`.
 struct ApfSpec {
   bool enabled = true;  // `enabled`: add the repulsive forces (27) to every agent that senses
-  double k_rep = 0.05;  // `k_rep`, m^3/s, > 0: gain of (20)/(24)
-  double d_safe = 0.1;  // `d_safe`, m, >= 0: buffer of (5)/(6)
-  double d_max = 1.0;   // `d_max`, m, > 0: activation distance of (20)/(24)
+  double k_rep = 0.05;  // `k_rep`, m^3/s, in (0, 1e4]: gain of (20)/(24)
+  double d_safe = 0.1;  // `d_safe`, m, in [0, 1e3]: buffer of (5)/(6)
+  double d_max = 1.0;   // `d_max`, m, in (0, 1e6]: activation distance of (20)/(24)
   double d_min = 0.01;  // `d_min`, m, in (0, d_max): effective distances below it use the
                         // force at d_min (direction kept) and count as a safety event
   // Local-minimum escape (SPEC "Beyond the report"), off by default: an agent whose speed has
   // stayed below `stall_speed` for `stall_time` while its own error has not vanished adds a
   // tangential term around what repels it most, until it has moved on.
   bool escape = false;        // `escape`
-  double stall_speed = 0.05;  // `stall_speed`, m/s, > 0
-  double stall_time = 1.0;    // `stall_time`, s, > 0
-  double stall_pull = 0.5;    // `stall_pull`, m/s, > 0: the controller must ask for more than this
-  double escape_gain = 1.0;   // `escape_gain`, > 0: tangential term as a multiple of the repulsion
+  double stall_speed = 0.05;  // `stall_speed`, m/s, in (0, 1e4]
+  double stall_time = 1.0;    // `stall_time`, s, in (0, 1e7]
+  double stall_pull =
+      0.5;  // `stall_pull`, m/s, in (0, 1e4]: the controller must ask for more than this
+  double escape_gain =
+      1.0;  // `escape_gain`, in (0, 1e4]: tangential term as a multiple of the repulsion
 };
 
 // The safety filter (SPEC "Beyond the report"): after its controller, each agent projects its
@@ -169,11 +174,11 @@ struct SafetySpec {
 struct ObstacleSpec {
   std::string id;                                // `id`: unique; "" = "obstacle<index>"
   ObstacleShape shape = ObstacleShape::kSphere;  // `shape`: sphere | cylinder | box
-  Vec3 center;                                   // `center`, m
-  double radius = 0;                             // `radius`, m, > 0 (sphere, cylinder)
-  double height = 0.0;  // `height`, m, >= 0 (cylinder): centred on center.z; 0 = unbounded
-  Vec3 half_extents;    // `half_extents`, m, > 0 (box)
-  double yaw = 0.0;     // `yaw`, rad (box)
+  Vec3 center;                                   // `center`, m, each in [-1e6, 1e6]
+  double radius = 0;                             // `radius`, m, in (0, 1e6] (sphere, cylinder)
+  double height = 0.0;  // `height`, m, in [0, 1e6] (cylinder): centred on center.z; 0 = unbounded
+  Vec3 half_extents;    // `half_extents`, m, each in (0, 1e6] (box)
+  double yaw = 0.0;     // `yaw`, rad, in [-1e3, 1e3] (box)
   PathSpec motion;      // `motion`: static by default
   SourceLocation where;
 };
@@ -185,23 +190,23 @@ struct GraphSpec {
 };
 
 struct MetricsSpec {
-  double settling_tolerance = 0.1;  // `settling_tolerance`, m, > 0: formation error bound for
-                                    // settling_time
+  double settling_tolerance = 0.1;  // `settling_tolerance`, m, in (0, 1e6]: formation error bound
+                                    // for settling_time
 };
 
 struct OutputSpec {
-  int trajectory_every = 1;  // `trajectory_every`, steps, >= 1: trajectory.csv decimation
+  int trajectory_every = 1;  // `trajectory_every`, steps, in [1, 1e9]: trajectory.csv decimation
   bool replay = true;        // `replay`: write replay.html (the run in 3D, docs/replay.md)
-  // `replay_samples`, >= 1: the most agent positions (frames x agents) replay.html keeps; its
-  // frames are every k-th row group of trajectory.csv, k as small as fits.
+  // `replay_samples`, in [1, 1e7]: the most agent positions (frames x agents) replay.html keeps;
+  // its frames are every k-th row group of trajectory.csv, k as small as fits.
   int replay_samples = 600000;
 };
 
 // One line of `expect:`: a summary value by dotted path and its bounds.
 struct ExpectCheck {
   std::string path;                   // e.g. "formation.final_error"
-  std::optional<double> min;          // `min`
-  std::optional<double> max;          // `max`
+  std::optional<double> min;          // `min`, finite, |x| <= 1e300
+  std::optional<double> max;          // `max`, finite, |x| <= 1e300
   std::optional<std::string> equals;  // `equals` (compared as text of the JSON value)
   SourceLocation where;
 };
@@ -218,15 +223,15 @@ struct StopSpec {
 // obstacles is the same for every `swarms`, so the work per agent stays constant as N grows.
 // YAML `generate:`; the generated agents come after those of `agents`.
 struct GenerateSpec {
-  int swarms = 0;                 // `swarms`, >= 0: 0 = generate nothing
-  int leaders = 4;                // `leaders`, >= 2: per swarm
-  int followers = 5;              // `followers`, >= 0: per swarm
-  double spacing = 12.0;          // `spacing`, m, > 2 * (formation_radius + 1)
-  double formation_radius = 2.5;  // `formation_radius`, m, > 0: leaders' circumradius
-  double obstacle_radius = 0.6;   // `obstacle_radius`, m, >= 0: 0 = no obstacles
-  double speed = 0.3;             // `speed`, m/s, >= 0: the targets' speed along +x
-  double amplitude = 1.0;         // `amplitude`, m, >= 0: the targets' sinusoid
-  double frequency = 0.05;        // `frequency`, Hz, >= 0
+  int swarms = 0;                 // `swarms`, in [0, 3333333], all agents <= 1e7: 0 = none
+  int leaders = 4;                // `leaders`, in [2, 1000]: per swarm
+  int followers = 5;              // `followers`, in [0, 1000]: per swarm
+  double spacing = 12.0;          // `spacing`, m, > 2 (formation_radius + 1), <= 1e6
+  double formation_radius = 2.5;  // `formation_radius`, m, in (0, 1e6]: leaders' circumradius
+  double obstacle_radius = 0.6;   // `obstacle_radius`, m, in [0, 1e6]: 0 = no obstacles
+  double speed = 0.3;             // `speed`, m/s, in [0, 1e4]: the targets' speed along +x
+  double amplitude = 1.0;         // `amplitude`, m, in [0, 1e6]: the targets' sinusoid
+  double frequency = 0.05;        // `frequency`, Hz, in [0, 1e3]
   std::string kind;               // `kind`: kind of leaders and followers ("" = defaults)
 };
 
@@ -237,11 +242,11 @@ struct GenerateSpec {
 // h^ = R S R^T h with S = diag(1, s) in the heading frame R. YAML `scaling:`.
 struct ScalingSpec {
   bool enabled = false;     // `enabled`
-  double look_ahead = 3.0;  // `look_ahead`, m, > 0: how far ahead the leader measures
-  int stations = 7;         // `stations`, >= 1: measuring points along the look-ahead
-  double margin = 0.1;      // `margin`, m, >= 0: clearance kept beyond radius + d_safe
+  double look_ahead = 3.0;  // `look_ahead`, m, in (0, 1e6]: how far ahead the leader measures
+  int stations = 7;         // `stations`, in [1, 1000]: measuring points along the look-ahead
+  double margin = 0.1;      // `margin`, m, in [0, 1e6]: clearance kept beyond radius + d_safe
   double min_factor = 0.2;  // `min_factor`, in (0, 1]: the formation never shrinks below it
-  double rate = 0.5;        // `rate`, 1/s, > 0: the factor changes at most this fast
+  double rate = 0.5;        // `rate`, 1/s, in (0, 1e4]: the factor changes at most this fast
 };
 
 enum class FaultMode : std::uint8_t {
@@ -253,16 +258,16 @@ enum class FaultMode : std::uint8_t {
 // YAML `faults: [{agent, at, mode, drift_velocity}]`.
 struct FaultSpec {
   std::string agent;                  // `agent`: an agent id
-  double at = 0.0;                    // `at`, s, >= 0
+  double at = 0.0;                    // `at`, s, in [0, 1e7]
   FaultMode mode = FaultMode::kStop;  // `mode`: stop | drift
-  Vec3 drift_velocity;                // `drift_velocity`, m/s (drift)
+  Vec3 drift_velocity;                // `drift_velocity`, m/s, each in [-1e4, 1e4] (drift)
   SourceLocation where;
 };
 
 // Heartbeats, reconfiguration and leader election (Algorithm 1, report §4.2). YAML `resilience:`.
 struct ResilienceSpec {
-  double heartbeat_timeout = 0.5;  // `heartbeat_timeout`, s, > 0: a member not heard of (directly
-                                   // or through others) for this long is taken as failed
+  double heartbeat_timeout = 0.5;  // `heartbeat_timeout`, s, in (0, 1e7]: a member not heard of
+                                   // (directly or through others) for this long is taken as failed
   bool reconfigure = false;        // `reconfigure`: adopt the redundancy formation for the count
                                    // that remains, slots by minimum total travel
   bool elect_leader = false;       // `elect_leader`: when a formation's leader fails, its lowest-
@@ -284,16 +289,18 @@ struct MissionSpec {
   // swarms; fixed = in the order listed, the first rescuers.size()/explorers.size() to the first.
   bool automatic_allocation = true;
   double formation_radius =
-      2.5;  // `formation_radius`, m, > 0: rescuers' polygon around each explorer
+      2.5;  // `formation_radius`, m, in (0, 1e6]: rescuers' polygon around each explorer
   // `search`: sweep = each explorer sweeps its share of `area` in lanes until its sensor sees a
   // lost robot; known = the lost robots' positions are given (the report's run).
   bool sweep = true;
-  RegionSpec area;            // `area` {min, max}, m: the field to search (x-y)
-  double lane_spacing = 8.0;  // `lane_spacing`, m, > 0: between sweep lanes (about 2 x footprint)
-  Vec3 safe_zone;             // `safe_zone`, m: where everyone returns
-  double safe_radius = 4.0;   // `safe_radius`, m, > 0
-  double settle_error = 0.5;  // `settle_error`, m, > 0: rescuers' mean slot error before searching
-  double rescued_hold = 2.0;  // `rescued_hold`, s, >= 0: inside the hull this long = rescued
+  RegionSpec area;  // `area` {min, max}, m: the field to search (x-y)
+  double lane_spacing =
+      8.0;         // `lane_spacing`, m, in (0, 1e6]: between sweep lanes (about 2 x footprint)
+  Vec3 safe_zone;  // `safe_zone`, m, each in [-1e6, 1e6]: where everyone returns
+  double safe_radius = 4.0;  // `safe_radius`, m, in (0, 1e6]
+  double settle_error =
+      0.5;  // `settle_error`, m, in (0, 1e6]: rescuers' mean slot error before searching
+  double rescued_hold = 2.0;  // `rescued_hold`, s, in [0, 1e7]: inside the hull this long = rescued
   SourceLocation where;
 };
 
@@ -301,8 +308,8 @@ struct MissionSpec {
 struct OutageSpec {
   std::string from;    // `from`: the sender's id
   std::string to;      // `to`: the receiver's id
-  double start = 0.0;  // `start`, s, >= 0
-  double end = 0.0;    // `end`, s, > start
+  double start = 0.0;  // `start`, s, in [0, 1e7]
+  double end = 0.0;    // `end`, s, in (start, 1e7]
   SourceLocation where;
 };
 
@@ -311,7 +318,7 @@ struct OutageSpec {
 // link in an outage is silent; a receiver that gets nothing from a neighbour keeps steering on the
 // last message it had from it. YAML `network:`.
 struct NetworkSpec {
-  double delay = 0.0;               // `delay`, s, >= 0: rounded to whole steps
+  double delay = 0.0;               // `delay`, s, in [0, 1e7], delay / dt <= 1e5: whole steps
   double drop = 0.0;                // `drop`, in [0, 1): independent loss per message
   std::vector<OutageSpec> outages;  // `outages`
 };
