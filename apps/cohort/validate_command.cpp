@@ -133,9 +133,8 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
     }
     print_table(rows);
     return 0;
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
+  } catch (...) {
+    return report_current_exception();  // 2 for bad input, 1 for anything else, one line
   }
 }
 
