@@ -9,7 +9,7 @@
 #   figures   the figure script (figures.script)
 #   dds       the distributed runtime over Cyclone DDS, processes talking (dds.<script>.<scenario>)
 #   package   a downstream project against the installed tree (package.cmake_export)
-#   slow      anything that takes more than about half a minute on its own (2 cores)
+#   slow      what takes more than about 15 s on its own on an idle 2-core machine
 #
 # GoogleTest cases get theirs from gtest_discover_tests(... PROPERTIES LABELS ...); every other
 # test gets the labels of each rule below whose pattern matches its name. A test that matches no
@@ -19,11 +19,10 @@ set(COHORT_TEST_LABEL_RULES
     "^cli\\.=cli"
     "^cli\\.safety_sweep_test$=slow"
     "^python\\.=python"
-    "^python\\.(pip_install|test_example|test_simulation)$=slow"
     "^replay\\.browser$=browser,slow"
     "^figures\\.=figures,slow"
     "^dds\\.=dds,slow"
-    "^package\\.=package,slow")
+    "^package\\.=package")
 
 # Labels every test of the calling directory by COHORT_TEST_LABEL_RULES. Called at the end of the
 # directory: `cmake_language(DEFER CALL cohort_label_tests)` at its top, so tests added anywhere
