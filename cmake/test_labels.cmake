@@ -22,8 +22,8 @@ set(COHORT_TEST_LABEL_RULES
     "^replay\\.browser$=browser,slow"
     "^figures\\.=figures,slow"
     "^dds\\.=dds,slow"
-    "^package\.=package"
-    "^ros2\.=unit")
+    "^package\\.=package"
+    "^ros2\\.=unit")
 
 # Labels every test of the calling directory by COHORT_TEST_LABEL_RULES. Called at the end of the
 # directory: `cmake_language(DEFER CALL cohort_label_tests)` at its top, so tests added anywhere

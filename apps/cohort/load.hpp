@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cohort/io/output_dir.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/model.hpp"
 
@@ -34,17 +35,26 @@ inline void print_error(const std::string& what) {
   std::cerr << "error: " << line << '\n';
 }
 
-// The exit code of the exception in flight, after printing it: 2 for bad input (ScenarioError),
-// 1 for anything else (std::logic_error, std::bad_alloc, a failure of the system), never an
-// abort. Call only inside a catch block.
+// The exit code of the exception in flight, after printing it: 2 for bad input (ScenarioError, an
+// output folder that may not be written: OutputError), 1 for anything else (a file that cannot be
+// written, std::logic_error, std::bad_alloc), never an abort. Call only inside a catch block.
 inline int report_current_exception() {
   try {
     throw;
   } catch (const ScenarioError& e) {
     print_error(e.what());
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
   } catch (const std::bad_alloc&) {
     print_error("out of memory");
+    return kExitFailed;
+  } catch (const std::runtime_error& e) {
+    print_error(e.what());
+    return kExitFailed;
+  } catch (const std::logic_error& e) {
+    print_error(std::string("internal error: ") + e.what());
     return kExitFailed;
   } catch (const std::exception& e) {
     print_error(std::string("internal error: ") + e.what());

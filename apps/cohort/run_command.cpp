@@ -127,12 +127,8 @@ int run_scenario(const RunOptions& options) {
       if (!options.quiet) std::cout << "  every expectation held\n";
     }
     return 0;
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::runtime_error& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
+  } catch (...) {
+    return report_current_exception();  // the shared exit-code policy (load.hpp)
   }
 }
 

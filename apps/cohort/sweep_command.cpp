@@ -161,12 +161,8 @@ int sweep(const SweepOptions& o) {
       }
     }
     return 0;
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
+  } catch (...) {
+    return report_current_exception();  // the shared exit-code policy (load.hpp)
   }
 }
 
