@@ -100,8 +100,8 @@ int run(int argc, char** argv) {
                                v.find_first_not_of("0123456789") == std::string::npos;
             return whole && std::stol(v) >= 1 && std::stol(v) <= kMaxSeeds
                        ? std::string()
-                       : "must be a whole number from 1 to " + std::to_string(kMaxSeeds) +
-                             " (got " + v + ")";
+                       : "must be a whole number, at most " + std::to_string(kMaxSeeds) +
+                             " and at least 1 (got " + v + ")";
           },
           "N in [1, " + std::to_string(kMaxSeeds) + "]", ""));
   sweep->add_option("--first-seed", sweep_options.first_seed, "The first seed")

@@ -221,7 +221,8 @@ int run_keys(const KeysOptions& options) {
     if (!options.common.scenario.empty()) {
       const Model model = load(options.common);
       scenario_name = model.spec.name;
-      Enclave world{"world", {"rt/cohort/world/*"}, {}, {}};
+      // The world also writes ROS 2's /clock and /tf, in the default partition.
+      Enclave world{"world", {"rt/cohort/world/*"}, {}, {"rt/clock", "rt/tf"}};
       for (int i = 0; i < model.agent_count; ++i) {
         const std::string& id = model.ids[static_cast<std::size_t>(i)];
         world.publish.push_back(agent_topic(id, "sensors"));

@@ -66,7 +66,7 @@ if diff <(cut -d, -f"$wall" --complement "$WORK/grid/sweep.csv") \
 # Bad grids: exit 2, the grid named, nothing written.
 expect_exit 2 "a value --set would refuse" -- "$COHORT" sweep formation_hexagon --seeds 2 \
   --grid controller.k_f=1,fast --out "$WORK/bad1"
-expect_text '^error: --grid controller\.k_f=fast: controller\.k_f: expected a number > 0' "$WORK/stderr" "bad value"
+expect_text '^error: --grid controller\.k_f=fast: controller\.k_f: expected a number in \(0, 10000\]' "$WORK/stderr" "bad value"
 [[ ! -e "$WORK/bad1" ]] && passes=$((passes + 1)) || { echo "FAIL: a bad grid wrote files"; failures=$((failures + 1)); }
 expect_exit 2 "an unknown key" -- "$COHORT" sweep formation_hexagon --seeds 2 --grid controller.kf=1,2
 expect_text "unknown key 'kf'; did you mean 'k_f'" "$WORK/stderr" "unknown key with a suggestion"

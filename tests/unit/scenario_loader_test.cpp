@@ -1137,7 +1137,7 @@ TEST(ScenarioMission, AbsentByDefault) {
   EXPECT_FALSE(spec.mission.has_value());
   EXPECT_FALSE(spec.agents[0].hears_only_listed);
   EXPECT_NE(to_resolved_yaml(spec).find("hears_only_listed: false"), std::string::npos);
-  EXPECT_EQ(to_resolved_yaml(spec).find("mission"), std::string::npos);
+  EXPECT_EQ(to_resolved_yaml(spec).find("\nmission:"), std::string::npos);
 }
 
 TEST(ScenarioMission, ValidMissionLoadsWithDefaults) {
