@@ -19,8 +19,8 @@
 
 #include "cohort/io/output_dir.hpp"
 #include "common.hpp"
-#include "security.hpp"
 #include "external.hpp"
+#include "security.hpp"
 
 namespace cohort::dds {
 namespace {

@@ -120,7 +120,7 @@ class Writer {
     dds_qos_t* q = make_qos(p, depth);
     w_ = dds_create_writer(
         partition_of(p, part) == Partition::kDefault ? d.ros_publisher() : d.publisher(),
-                           d.topic(desc, name), q, nullptr);
+        d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(w_, "dds_create_writer");
   }
@@ -156,7 +156,7 @@ class Reader {
     if (p != Profile::kRosPose) dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
     r_ = dds_create_reader(
         partition_of(p, part) == Partition::kDefault ? d.ros_subscriber() : d.subscriber(),
-                           d.topic(desc, name), q, nullptr);
+        d.topic(desc, name), q, nullptr);
     dds_delete_qos(q);
     check(r_, "dds_create_reader");
     cond_ = check(dds_create_readcondition(r_, DDS_ANY_STATE), "dds_create_readcondition");

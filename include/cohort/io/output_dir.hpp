@@ -24,11 +24,13 @@
 #include <string>
 #include <vector>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 // A target that cannot take the output. what() names the path, says what is wrong and what would
 // do instead; the CLI prints it and exits 2.
-class OutputError : public std::runtime_error {
+class COHORT_API OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -53,16 +55,16 @@ enum class OutputState {
 };
 
 // Classifies `target` by the rules above; throws OutputError when it is refused. Reads only.
-OutputState check_output_dir(const std::filesystem::path& target);
+COHORT_API OutputState check_output_dir(const std::filesystem::path& target);
 
 // The manifest of `dir`, or nullopt when it has none; throws OutputError when it has one that is
 // not valid (a file list with names that are not plain file names).
-std::optional<OutputManifest> read_manifest(const std::filesystem::path& dir);
+COHORT_API std::optional<OutputManifest> read_manifest(const std::filesystem::path& dir);
 
 // One process's output on its way to `target`. The constructor checks the target (OutputError),
 // creates its parent folder and a fresh staging folder beside it, and removes staging folders
 // left by cohort processes that no longer exist (a run killed with SIGKILL).
-class OutputStaging {
+class COHORT_API OutputStaging {
  public:
   explicit OutputStaging(std::filesystem::path target);
   ~OutputStaging();  // removes the staging folder unless published() or kept

@@ -22,7 +22,8 @@ using Json = nlohmann::ordered_json;
 //              (interrupted), "error" (failed); "stopped_at": the simulated time it ended at, s
 // `interrupted_by` names what stopped an unfinished run ("SIGINT"), for "reason"; it is ignored
 // once the simulation is finished.
-COHORT_API Json summarize(const Simulation& sim, double wall_time_s, const std::string& interrupted_by = {});
+COHORT_API Json summarize(const Simulation& sim, double wall_time_s,
+                          const std::string& interrupted_by = {});
 
 // Evaluates the scenario's `expect:` block against `summary`, writes summary["expect"] =
 // {"passed", "failed": [...]} and returns the failures, one readable line each.

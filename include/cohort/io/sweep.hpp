@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cohort/export.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/io/summary.hpp"
 
@@ -32,11 +33,11 @@ inline constexpr long kMaxSweepRuns = 1000000;
 // with the values (validate_grid). Throws ScenarioError (file "--grid TEXT") naming what is wrong:
 // no '=', an empty key or value, the key `seed` (use --seeds and --first-seed), a range that is
 // not three finite numbers with STEP > 0 and STOP >= START, or more than kMaxAxisValues values.
-GridAxis parse_grid_axis(const std::string& text);
+COHORT_API GridAxis parse_grid_axis(const std::string& text);
 
 // Every combination of the axes' values (the last axis varies fastest), each as the overrides
 // that set it. No axes: one point without overrides.
-std::vector<std::vector<Override>> grid_points(std::span<const GridAxis> axes);
+COHORT_API std::vector<std::vector<Override>> grid_points(std::span<const GridAxis> axes);
 
 // Rethrows a ScenarioError raised while loading a scenario with a grid point's overrides so that
 // it names `--grid KEY=VALUE` instead of `--set KEY=VALUE`; other errors pass unchanged.
@@ -59,11 +60,11 @@ struct SweepTable {
   std::vector<std::string> columns;
   std::vector<std::vector<Json>> rows;  // rows[r][c]; null = empty cell
 };
-SweepTable sweep_table(std::span<const GridAxis> axes, std::span<const SweepRun> runs);
+COHORT_API SweepTable sweep_table(std::span<const GridAxis> axes, std::span<const SweepRun> runs);
 
 // The table as CSV: null cells empty, strings as they are (quoted when they hold a comma or a
 // quote), numbers as the summary writes them (shortest round trip).
-std::string sweep_csv(const SweepTable& table);
+COHORT_API std::string sweep_csv(const SweepTable& table);
 
 // totals.json: the whole study's counts (runs, errors, expectation failures, violations,
 // collisions: the keys of a sweep without a grid) and, under "points", per grid point in grid
@@ -73,11 +74,11 @@ std::string sweep_csv(const SweepTable& table);
 // had no value (e.g. never settled), and "worst": {"seed", "value", "is": "smallest" | "largest"}
 // when the values differ: the smallest for margins and counts of what went well (inside,
 // reached, rescued, detected, passed, success, min_factor), else the largest.
-Json sweep_totals(const std::string& scenario, std::span<const GridAxis> axes,
-                  std::uint64_t first_seed, long seeds, std::span<const SweepRun> runs);
+COHORT_API Json sweep_totals(const std::string& scenario, std::span<const GridAxis> axes,
+                             std::uint64_t first_seed, long seeds, std::span<const SweepRun> runs);
 
 // True when a larger value of this summary key (dotted path) is better: margins and counts of
 // what went well. Decides which end of a distribution is the worst seed.
-bool higher_is_better(const std::string& key);
+COHORT_API bool higher_is_better(const std::string& key);
 
 }  // namespace cohort

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <span>
 
+#include "cohort/export.hpp"
+
 namespace cohort {
 
 // z for a two-sided 95 % interval: the 0.975 quantile of the standard normal.
@@ -21,14 +23,14 @@ struct Interval {
 // with p = successes / n. Unlike p ± z·sqrt(p(1-p)/n) it stays inside [0, 1] and is not empty
 // at p = 0 or 1. n = 0 gives [0, 1] (nothing known). Throws std::invalid_argument on
 // successes < 0, n < 0 or successes > n.
-Interval wilson_interval(long successes, long n, double z = kZ95);
+COHORT_API Interval wilson_interval(long successes, long n, double z = kZ95);
 
 // The p-th percentile (0 <= p <= 100) of ascending `sorted` values by linear interpolation
 // between closest ranks (Hyndman & Fan type 7, NumPy's default "linear"): with h = (n - 1) p/100,
 // x[floor h] + (h - floor h) (x[floor h + 1] - x[floor h]). p = 50 is the median; one value is
 // every percentile of itself. Throws std::invalid_argument when `sorted` is empty or p is outside
 // [0, 100].
-double percentile(std::span<const double> sorted, double p);
+COHORT_API double percentile(std::span<const double> sorted, double p);
 
 // The distribution of one value over the runs of a grid point.
 struct Distribution {
@@ -46,6 +48,7 @@ struct Distribution {
 // Describes `values` (one per run, in row order) whose runs had `seeds` (same length). The mean
 // sums in row order, so it is the same bits however the runs were scheduled. Throws
 // std::invalid_argument when the spans differ in length or are empty, or a value is not finite.
-Distribution describe(std::span<const double> values, std::span<const std::uint64_t> seeds);
+COHORT_API Distribution describe(std::span<const double> values,
+                                 std::span<const std::uint64_t> seeds);
 
 }  // namespace cohort

@@ -35,7 +35,7 @@ struct AssignmentScratch {
 // of each row into column_of[0, rows). For the step (a reconfiguration must not allocate).
 // Throws std::invalid_argument as above, and when cols > kMaxFixedAssignment or column_of holds
 // fewer than rows entries.
-void min_cost_assignment(std::span<const double> cost, int rows, int cols,
-                         AssignmentScratch& scratch, std::span<int> column_of);
+COHORT_API void min_cost_assignment(std::span<const double> cost, int rows, int cols,
+                                    AssignmentScratch& scratch, std::span<int> column_of);
 
 }  // namespace cohort

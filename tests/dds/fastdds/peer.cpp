@@ -71,10 +71,11 @@ std::string ros_name(const std::string& id) {
 }
 
 int usage(const char* why) {
-  std::fprintf(stderr,
-               "error: %s\nusage: cohort_fastdds_peer --domain D --partition P --out FILE [--listen ID]... "
-               "[--drive ID=UX,UY,UZ]... [--seconds S] [--type-information]\n",
-               why);
+  std::fprintf(
+      stderr,
+      "error: %s\nusage: cohort_fastdds_peer --domain D --partition P --out FILE [--listen ID]... "
+      "[--drive ID=UX,UY,UZ]... [--seconds S] [--type-information]\n",
+      why);
   return 2;
 }
 
@@ -209,16 +210,19 @@ int main(int argc, char** argv) {
                    m.header().frame_id().c_str(), p.x(), p.y(), p.z());
       return true;
     });
-    add(base + "state", state_type, ros_reader_qos(10), [out, id](fdds::DataReader* r) {
-      cohort_msgs::msg::AgentState m;
-      fdds::SampleInfo info;
-      if (r->take_next_sample(&m, &info) != ReturnCode_t::RETCODE_OK) return false;
-      if (!info.valid_data) return true;
-      std::fprintf(out, "state %s %lld %.17g %.17g %.17g\n", id.c_str(),
-                   static_cast<long long>(m.step()), m.position().x(), m.position().y(),
-                   m.position().z());
-      return true;
-    }, true);
+    add(
+        base + "state", state_type, ros_reader_qos(10),
+        [out, id](fdds::DataReader* r) {
+          cohort_msgs::msg::AgentState m;
+          fdds::SampleInfo info;
+          if (r->take_next_sample(&m, &info) != ReturnCode_t::RETCODE_OK) return false;
+          if (!info.valid_data) return true;
+          std::fprintf(out, "state %s %lld %.17g %.17g %.17g\n", id.c_str(),
+                       static_cast<long long>(m.step()), m.position().x(), m.position().y(),
+                       m.position().z());
+          return true;
+        },
+        true);
   }
   // rt/clock as rclcpp's time source reads it (ClockQoS: best effort, keep last 1).
   fdds::DataReaderQos clock_qos = ros_reader_qos(1);
@@ -248,13 +252,16 @@ int main(int argc, char** argv) {
   bool done = false;
   fdds::DataReaderQos status_qos = ros_reader_qos(1);
   status_qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  add("rt/cohort/world/status", status_type, status_qos, [&done](fdds::DataReader* r) {
-    cohort_msgs::msg::WorldStatus m;
-    fdds::SampleInfo info;
-    if (r->take_next_sample(&m, &info) != ReturnCode_t::RETCODE_OK) return false;
-    if (info.valid_data && m.done()) done = true;
-    return true;
-  }, true);
+  add(
+      "rt/cohort/world/status", status_type, status_qos,
+      [&done](fdds::DataReader* r) {
+        cohort_msgs::msg::WorldStatus m;
+        fdds::SampleInfo info;
+        if (r->take_next_sample(&m, &info) != ReturnCode_t::RETCODE_OK) return false;
+        if (info.valid_data && m.done()) done = true;
+        return true;
+      },
+      true);
 
   // External agents: each view (transient-local, so a view written before this reader matched
   // still arrives) answered by a command for its step, on ROS 2's default publisher profile.
