@@ -3,24 +3,10 @@
 #include <algorithm>
 #include <vector>
 
+#include "cohort/io/edit_distance.hpp"
+
 namespace cohort::cli {
 namespace {
-
-// Levenshtein distance (insert, delete, substitute), for the nearest name.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
 
 // The nearest of `names` to `word` when it is close enough to be a typo (at most a third of its
 // letters off, and at least one), else "".
