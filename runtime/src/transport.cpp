@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
+#include <memory>
 
 #include "security.hpp"
 
@@ -134,11 +135,11 @@ Domain::Domain(const NetworkOptions& net, const std::string& user_data,
   const std::string xml = domain_config(net);
   const auto id = static_cast<dds_domainid_t>(net.domain);
   if (!xml.empty()) domain_ = check(dds_create_domain(id, xml.c_str()), "dds_create_domain");
-  dds_qos_t* pq = dds_create_qos();
-  if (!user_data.empty()) dds_qset_userdata(pq, user_data.data(), user_data.size());
-  if (!net.security.empty()) set_security(pq, net.security, enclave);
-  participant_ = dds_create_participant(id, pq, nullptr);
-  dds_delete_qos(pq);
+  // Owned, so a keystore that set_security refuses (it throws) leaks nothing.
+  const std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)> pq(dds_create_qos(), dds_delete_qos);
+  if (!user_data.empty()) dds_qset_userdata(pq.get(), user_data.data(), user_data.size());
+  if (!net.security.empty()) set_security(pq.get(), net.security, enclave);
+  participant_ = dds_create_participant(id, pq.get(), nullptr);
   if (participant_ < 0 && !net.security.empty()) {
     throw DdsError("dds_create_participant: " + std::string(dds_strretcode(participant_)) +
                    " (DDS Security refused the keystore " + net.security + " for '" + enclave +

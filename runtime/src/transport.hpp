@@ -117,10 +117,12 @@ class Writer {
   Writer() = default;
   Writer(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8, Partition part = Partition::kRun) {
+    // The topic first: it throws when the permissions refuse it, before any QoS is made.
+    const dds_entity_t topic = d.topic(desc, name);
     dds_qos_t* q = make_qos(p, depth);
     w_ = dds_create_writer(
-        partition_of(p, part) == Partition::kDefault ? d.ros_publisher() : d.publisher(),
-        d.topic(desc, name), q, nullptr);
+        partition_of(p, part) == Partition::kDefault ? d.ros_publisher() : d.publisher(), topic, q,
+        nullptr);
     dds_delete_qos(q);
     check(w_, "dds_create_writer");
   }
@@ -149,14 +151,15 @@ class Reader {
   Reader() = default;
   Reader(Domain& d, const dds_topic_descriptor_t* desc, const std::string& name, Profile p,
          int depth = 8, Partition part = Partition::kRun) {
+    const dds_entity_t topic = d.topic(desc, name);  // throws before any QoS is made
     dds_qos_t* q = make_qos(p, depth);
     // A reader keeps every sample until it is taken (the take loops keep what they need): on a
     // keyless topic every writer shares one history, so with `keep last` a flood from a second
     // writer would push the owner's samples out before they are read.
     if (p != Profile::kRosPose) dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
     r_ = dds_create_reader(
-        partition_of(p, part) == Partition::kDefault ? d.ros_subscriber() : d.subscriber(),
-        d.topic(desc, name), q, nullptr);
+        partition_of(p, part) == Partition::kDefault ? d.ros_subscriber() : d.subscriber(), topic,
+        q, nullptr);
     dds_delete_qos(q);
     check(r_, "dds_create_reader");
     cond_ = check(dds_create_readcondition(r_, DDS_ANY_STATE), "dds_create_readcondition");

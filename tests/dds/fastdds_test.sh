@@ -20,7 +20,10 @@ for id in T L1 L2 L3 L4 F1 F2; do listen+=(--listen "$id"); done
 
 # The run's own id, so the peer can join its partition for the states and the world's status.
 RUN_ID="fastdds-$$"
-"$PEER" --domain "$DOMAIN" --partition "cohort_$RUN_ID" --out "$WORK/peer.txt" "${listen[@]}" --drive X=0.3,-0.2,0 \
+# Under AddressSanitizer, Debian's libfastrtps 2.9 itself trips new-delete-type-mismatch when a
+# participant is torn down (StatisticsReaderImpl, inside the library): not the peer's code.
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}new_delete_type_mismatch=0" \
+  "$PEER" --domain "$DOMAIN" --partition "cohort_$RUN_ID" --out "$WORK/peer.txt" "${listen[@]}" --drive X=0.3,-0.2,0 \
   --seconds 120 >"$WORK/peer.log" 2>&1 &
 peer=$!
 expect_exit 0 "cohort launch --lockstep with an external agent" -- \
