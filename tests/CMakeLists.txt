@@ -63,7 +63,9 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
       "isolation_test\;formation_containment_sine\;20"
       "rogue_test\;formation_containment_sine\;21"
       "ids_test\;topic_ids\;22"
-      "security_test\;formation_containment_sine\;23")
+      "security_test\;formation_containment_sine\;23"
+      # A free-running run's staleness and latency, in summary.json and on the console.
+      "freerun_test\;formation_containment_sine\;24")
   foreach(entry IN LISTS COHORT_DDS_TESTS)
     list(GET entry 0 script)
     list(GET entry 1 scenario)

@@ -118,7 +118,11 @@ int run_launch(const LaunchOptions& options) {
   if (!common.network.security.empty()) {
     std::vector<std::string> names{"world"};
     if (!options.kills.empty()) names.emplace_back("launch");
-    for (const std::string& id : model.ids) names.push_back(ros_name(id));
+    // An external agent's enclave is its outside controller's to load, not a process of launch.
+    const std::vector<std::uint8_t> external = external_agents(model);
+    for (std::size_t i = 0; i < model.ids.size(); ++i) {
+      if (external[i] == 0) names.push_back(ros_name(model.ids[i]));
+    }
     for (const std::string& name : names) {
       const std::filesystem::path dir =
           std::filesystem::path(common.network.security) / "enclaves" / "cohort" / name;

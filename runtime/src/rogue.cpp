@@ -1,15 +1,62 @@
 // `cohort rogue` (hidden; the tests of docs/security.md): a process on a run's domain and
 // partition that forges samples on another process's topics, as an attacker on the network
 // would: states from a far future step or with a jump in position, commands that push an agent
-// away, heartbeats of an agent that is dead, the world's `done`.
+// away, heartbeats of an agent that is dead, the world's `done`. For an `external` agent it
+// writes where the world reads that agent's commands (the default partition, ROS 2's QoS); and
+// `--forge answer` is that agent's honest outside controller, as a ROS 2 node would be.
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <thread>
 
 #include "common.hpp"
+#include "external.hpp"
 
 namespace cohort::dds {
+namespace {
+
+// The outside controller of external agent `target`: reads its views where the world writes
+// them (default partition, transient-local) and answers each with u = (0.3, -0.2, 0) m/s, the
+// command the Fast DDS test's peer sends; 0, or 3 when its permissions refuse it a topic.
+int answer(Domain& domain, const Model& model, int target, double seconds) {
+  const std::string& id = model.ids[static_cast<std::size_t>(target)];
+  std::unique_ptr<Reader<SensorViewMsg>> views;
+  std::unique_ptr<Writer<CommandMsg>> command;
+  try {
+    views = std::make_unique<Reader<SensorViewMsg>>(domain, &cohort_msgs_msg_dds__SensorView__desc,
+                                                    agent_topic(id, "sensors"), Profile::kLatest, 8,
+                                                    Partition::kDefault);
+    command = std::make_unique<Writer<CommandMsg>>(domain, &cohort_msgs_msg_dds__Command__desc,
+                                                   agent_topic(id, "command"), Profile::kRosPose);
+  } catch (const DdsError& e) {
+    std::cout << "rogue: refused " << id << "'s sensors or command topic: " << e.what() << '\n';
+    return 3;
+  }
+  std::uint64_t answered = 0;
+  std::int64_t last = -1;
+  const double until = mono_s() + seconds;
+  bool done = false;
+  while (!g_stop.load() && !done && mono_s() < until) {
+    views->take([&](const SensorViewMsg& v) {
+      if (v.agent != target || v.step <= last) return;
+      last = v.step;
+      CommandMsg c{};
+      c.agent = target;
+      c.step = v.step;
+      c.u = {0.3, -0.2, 0.0};
+      c.view_sent_ns = v.sent_ns;
+      command->write(c);
+      ++answered;
+      done = v.step >= model.steps;  // the run's last step answered: nothing more will come
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::cout << "rogue: answered " << answered << " views of " << id << " (last step " << last
+            << ")\n";
+  return 0;
+}
+
+}  // namespace
 
 int run_rogue(const RogueOptions& options) {
   install_stop_handlers();
@@ -28,6 +75,16 @@ int run_rogue(const RogueOptions& options) {
     if (options.enclave.empty()) net.security.clear();  // no credentials at all
     Domain domain(net, "", options.enclave);
     const Profile step_profile = common.lockstep ? Profile::kStep : Profile::kLatest;
+    const bool external =
+        !world_target && external_agents(model)[static_cast<std::size_t>(target)] != 0;
+    if (options.forge == "answer") {
+      if (!external) {
+        std::cerr << "error: rogue: --forge answer drives an external agent; " << id
+                  << " is not one\n";
+        return 2;
+      }
+      return answer(domain, model, target, options.seconds);
+    }
 
     // The world's clock, to forge for the step it is at.
     std::unique_ptr<Reader<WorldStatusMsg>> status;
@@ -54,7 +111,8 @@ int run_rogue(const RogueOptions& options) {
             domain, &cohort_msgs_msg_dds__AgentState__desc, agent_topic(id, "state"), step_profile);
       } else if (options.forge == "command") {
         command = std::make_unique<Writer<CommandMsg>>(domain, &cohort_msgs_msg_dds__Command__desc,
-                                                       agent_topic(id, "command"), step_profile);
+                                                       agent_topic(id, "command"),
+                                                       command_profile(external, step_profile));
       } else if (options.forge == "heartbeat") {
         heartbeat = std::make_unique<Writer<HeartbeatMsg>>(
             domain, &cohort_msgs_msg_dds__Heartbeat__desc, agent_topic(id, "heartbeat"),
@@ -64,7 +122,7 @@ int run_rogue(const RogueOptions& options) {
             domain, &cohort_msgs_msg_dds__WorldStatus__desc, kWorldStatusTopic, Profile::kLatest);
       } else {
         std::cerr << "error: rogue: --forge " << options.forge
-                  << ": expected state, command, heartbeat or done\n";
+                  << ": expected state, command, heartbeat, done or answer\n";
         return 2;
       }
     } catch (const DdsError& e) {

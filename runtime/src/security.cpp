@@ -26,6 +26,7 @@
 #include "cohort/error.hpp"
 #include "cohort/io/summary.hpp"
 #include "common.hpp"
+#include "external.hpp"
 
 extern char** environ;
 
@@ -161,11 +162,12 @@ std::string topics_xml(const std::vector<std::string>& topics) {
   return x + "</topics>";
 }
 
-// One grant: `name` may publish `pub` and subscribe `sub` in any run's partition, and publish
-// `ros_pub` in the default partition (ROS 2's), on any domain.
+// One grant: `name` may publish `pub` and subscribe `sub` in any run's partition (cohort_*), and
+// publish `ros_pub` and subscribe `ros_sub` in the default partition (ROS 2's), on any domain.
 std::string permissions_xml(const std::string& name, const std::vector<std::string>& pub,
                             const std::vector<std::string>& sub,
-                            const std::vector<std::string>& ros_pub) {
+                            const std::vector<std::string>& ros_pub,
+                            const std::vector<std::string>& ros_sub) {
   const std::string partitions = "<partitions><partition>cohort_*</partition></partitions>";
   std::string x = R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -182,6 +184,7 @@ std::string permissions_xml(const std::string& name, const std::vector<std::stri
   if (!pub.empty()) x += "        <publish>" + topics_xml(pub) + partitions + "</publish>\n";
   if (!ros_pub.empty()) x += "        <publish>" + topics_xml(ros_pub) + "</publish>\n";
   if (!sub.empty()) x += "        <subscribe>" + topics_xml(sub) + partitions + "</subscribe>\n";
+  if (!ros_sub.empty()) x += "        <subscribe>" + topics_xml(ros_sub) + "</subscribe>\n";
   x += R"(      </allow_rule>
       <default>DENY</default>
     </grant>
@@ -194,7 +197,9 @@ std::string permissions_xml(const std::string& name, const std::vector<std::stri
 struct Enclave {
   std::string name;
   std::vector<std::string> publish, subscribe;
-  std::vector<std::string> ros_publish;  // in the default partition: the pose
+  // In the default partition (ROS 2's): the poses, /clock, /tf, and what an external agent's
+  // outside controller and the world exchange.
+  std::vector<std::string> ros_publish, ros_subscribe;
 };
 
 }  // namespace
@@ -216,15 +221,30 @@ int run_keys(const KeysOptions& options) {
     }
     // Who gets an enclave: the world, launch (it listens to the world's clock), every agent.
     std::vector<Enclave> enclaves;
-    enclaves.push_back({"launch", {}, {kWorldStatusTopic}, {}});
+    enclaves.push_back({"launch", {}, {kWorldStatusTopic}, {}, {}});
     std::string scenario_name;
     if (!options.common.scenario.empty()) {
       const Model model = load(options.common);
       scenario_name = model.spec.name;
       // The world also writes ROS 2's /clock and /tf, in the default partition.
-      Enclave world{"world", {"rt/cohort/world/*"}, {}, {"rt/clock", "rt/tf"}};
+      Enclave world{"world", {"rt/cohort/world/*"}, {}, {"rt/clock", "rt/tf"}, {}};
+      const std::vector<std::uint8_t> external = external_agents(model);
       for (int i = 0; i < model.agent_count; ++i) {
-        const std::string& id = model.ids[static_cast<std::size_t>(i)];
+        const auto ui = static_cast<std::size_t>(i);
+        const std::string& id = model.ids[ui];
+        if (external[ui] != 0) {
+          // Decided outside cohort (a ROS 2 node): its controller and the world talk in the
+          // default partition, where ROS 2 does, and it may write only this agent's own topics.
+          world.ros_publish.push_back(agent_topic(id, "sensors"));
+          world.ros_subscribe.push_back(agent_topic(id, "command"));
+          enclaves.push_back(
+              {ros_name(id),
+               {},
+               {},
+               {agent_topic(id, "command"), agent_topic(id, "state"), agent_topic(id, "pose")},
+               {agent_topic(id, "sensors")}});
+          continue;
+        }
         world.publish.push_back(agent_topic(id, "sensors"));
         world.subscribe.push_back(agent_topic(id, "command"));
         world.subscribe.push_back(agent_topic(id, "heartbeat"));
@@ -233,7 +253,8 @@ int run_keys(const KeysOptions& options) {
             ros_name(id),
             {agent_topic(id, "state"), agent_topic(id, "command"), agent_topic(id, "heartbeat")},
             {agent_topic(id, "sensors"), kWorldStatusTopic},
-            {agent_topic(id, "pose")}};
+            {agent_topic(id, "pose")},
+            {}};
         for (int j : possible_senders(model, i)) {
           a.subscribe.push_back(agent_topic(model.ids[static_cast<std::size_t>(j)], "state"));
         }
@@ -297,7 +318,7 @@ int run_keys(const KeysOptions& options) {
               log);
       fs::remove(csr);
       write_file(ed / "permissions.xml",
-                 permissions_xml(e.name, e.publish, e.subscribe, e.ros_publish));
+                 permissions_xml(e.name, e.publish, e.subscribe, e.ros_publish, e.ros_subscribe));
       sign(ed / "permissions.xml", ed / "permissions.p7s");
       fs::copy_file(id_cert, ed / "identity_ca.cert.pem", fs::copy_options::overwrite_existing);
       fs::copy_file(perm_cert, ed / "permissions_ca.cert.pem",

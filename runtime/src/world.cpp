@@ -1,49 +1,21 @@
-// `cohort world`: time, physics and sensors. It runs the library's Simulation with the decisions
-// taken elsewhere (SimulationOptions::external_decisions): each step it publishes every agent's
-// sensor view, collects the commands, supplies them and steps; it writes the same record as
-// `cohort run`, plus dds.json (timings, rates, faults seen).
+// `cohort world`: the World class (world.hpp). Each step it publishes every agent's sensor view,
+// collects the commands, supplies them and steps; it writes the same record as `cohort run`, plus
+// what the run over DDS did (summary.json's `dds`, dds.json: timings, rates, faults seen).
+#include "world.hpp"
+
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <thread>
 
-#include "checks.hpp"
-#include "cohort/io/run_writer.hpp"
 #include "cohort/io/scenario_loader.hpp"
-#include "cohort/io/summary.hpp"
-#include "cohort/simulation.hpp"
-#include "common.hpp"
 #include "external.hpp"
-#include "ros_clock_tf.hpp"
 
 namespace cohort::dds {
 namespace {
-
-struct Link {  // what the world has of one agent
-  std::unique_ptr<Writer<SensorViewMsg>> view;
-  std::unique_ptr<Reader<CommandMsg>> command;
-  std::unique_ptr<Reader<HeartbeatMsg>> heartbeat;
-  double last_seen = -1.0;  // mono_s() of its last heartbeat; < 0 = never
-  std::uint64_t written = 0, received = 0;
-  bool dead = false;  // its process stopped (missed heartbeats)
-  bool has_command = false;
-  std::int64_t command_step = -1;
-  Simulation::Commitment decision;
-  AgentMemory memory;
-  std::int64_t view_sent_ns = 0;
-  double received_at = 0.0;
-  std::int64_t commands = 0;  // commands taken and used
-  std::int64_t held = 0;      // steps held still for want of any command (running free)
-  // The views sent it lately, by step: a command must answer one of them (its view_sent_ns).
-  std::array<SentView, 256> sent{};
-};
 
 // Another cohort world on the domain (its participant's USER_DATA, "cohort-world RUN START_NS"):
 // the one that started later refuses, so two runs never share a domain unknowingly.
@@ -83,447 +55,474 @@ std::optional<OtherWorld> other_world(dds_entity_t reader, const dds_guid_t& sel
   return found;
 }
 
-struct Stats {
-  std::vector<double> step_s;     // lockstep: views out to the last command in, s
-  std::vector<double> command_s;  // view sent to its command received, s
-  std::vector<double> staleness;  // free-running: steps between the view a command used and now
-};
-
-Json percentiles(std::vector<double> v) {
+// count, mean, p50, p90, p99 and max of v, each times `scale`; null when v is empty.
+Json percentiles(std::vector<double> v, double scale = 1.0) {
   if (v.empty()) return nullptr;
   std::sort(v.begin(), v.end());
   const auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+    return scale *
+           v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
   };
   double sum = 0;
   for (double x : v) sum += x;
-  return {{"count", v.size()}, {"mean", sum / static_cast<double>(v.size())},
+  return {{"count", v.size()}, {"mean", scale * sum / static_cast<double>(v.size())},
           {"p50", at(0.5)},    {"p90", at(0.9)},
-          {"p99", at(0.99)},   {"max", v.back()}};
+          {"p99", at(0.99)},   {"max", scale * v.back()}};
+}
+
+SimulationOptions external_options() {
+  SimulationOptions so;
+  so.threads = 1;
+  so.external_decisions = true;
+  return so;
+}
+
+std::string joined(const Json& ids) {
+  std::string s;
+  for (std::size_t k = 0; k < ids.size(); ++k) s += (k ? ", " : "") + ids[k].get<std::string>();
+  return s;
 }
 
 }  // namespace
 
-int run_world(const WorldOptions& options) {
-  install_stop_handlers();
-  const CommonOptions& common = options.common;
-  try {
-    const Model model = load(common);
-    const int n = model.agent_count;
-    const auto un = static_cast<std::size_t>(n);
-    const std::filesystem::path out = options.out_dir.empty()
-                                          ? std::filesystem::path("out") / model.spec.name
-                                          : std::filesystem::path(options.out_dir);
-    RunWriter writer(out, model, "world");  // refuses an --out it may not write (output_dir.hpp)
-    SimulationOptions so;
-    so.threads = 1;
-    so.external_decisions = true;
-    Simulation sim(model, so);
+World::World(const WorldOptions& options, const Model& model)
+    : options_(options),
+      common_(options.common),
+      model_(model),
+      agents_(static_cast<std::size_t>(model.agent_count)),
+      out_(options.out_dir.empty() ? std::filesystem::path("out") / model.spec.name
+                                   : std::filesystem::path(options.out_dir)),
+      writer_(out_, model, "world"),  // refuses an --out it may not write (output_dir.hpp)
+      sim_(model, external_options()),
+      started_ns_(now_ns()),
+      domain_(common_.network,
+              "cohort-world " + common_.network.run_id + " " + std::to_string(started_ns_),
+              "world"),
+      links_(agents_),
+      waitset_(domain_),
+      status_(domain_, &cohort_msgs_msg_dds__WorldStatus__desc, kWorldStatusTopic,
+              Profile::kLatest),
+      heartbeat_(domain_, kWorldHeartbeatTopic, -1, common_.heartbeat_period),
+      ros_(domain_, model) {
+  participants_ = check(
+      dds_create_reader(domain_.participant(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
+      "dds_create_reader(DCPSParticipant)");
+  const Profile step_profile = common_.lockstep ? Profile::kStep : Profile::kLatest;
+  const std::vector<std::uint8_t> external = external_agents(model);
+  for (std::size_t i = 0; i < agents_; ++i) {
+    Link& l = links_[i];
+    const std::string& id = model.ids[i];
+    l.external = external[i] != 0;
+    // An external agent's view goes where its outside controller (a ROS 2 node) reads.
+    l.view = std::make_unique<Writer<SensorViewMsg>>(
+        domain_, &cohort_msgs_msg_dds__SensorView__desc, agent_topic(id, "sensors"),
+        Profile::kLatest, 8, l.external ? Partition::kDefault : Partition::kRun);
+    l.command = std::make_unique<Reader<CommandMsg>>(domain_, &cohort_msgs_msg_dds__Command__desc,
+                                                     agent_topic(id, "command"),
+                                                     command_profile(l.external, step_profile));
+    waitset_.attach(*l.command);
+    if (l.external) continue;  // an outside controller sends no heartbeats
+    l.heartbeat =
+        std::make_unique<Reader<HeartbeatMsg>>(domain_, &cohort_msgs_msg_dds__Heartbeat__desc,
+                                               agent_topic(id, "heartbeat"), Profile::kHeartbeat);
+    waitset_.attach(*l.heartbeat);
+  }
+}
 
-    const std::int64_t started_ns = now_ns();
-    Domain domain(common.network,
-                  "cohort-world " + common.network.run_id + " " + std::to_string(started_ns),
-                  "world");
-    dds_guid_t self_guid{};
-    check(dds_get_guid(domain.participant(), &self_guid), "dds_get_guid");
-    const dds_entity_t participants =
-        check(dds_create_reader(domain.participant(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
-                                nullptr),
-              "dds_create_reader(DCPSParticipant)");
-    const Profile step_profile = common.lockstep ? Profile::kStep : Profile::kLatest;
-    std::vector<Link> links(un);
-    WaitSet waitset(domain);
-    const std::vector<std::uint8_t> external = external_agents(model);
-    for (std::size_t i = 0; i < un; ++i) {
-      const std::string& id = model.ids[i];
-      // An external agent's view goes where its outside controller (a ROS 2 node) reads.
-      links[i].view = std::make_unique<Writer<SensorViewMsg>>(
-          domain, &cohort_msgs_msg_dds__SensorView__desc, agent_topic(id, "sensors"),
-          Profile::kLatest, 8, external[i] != 0 ? Partition::kDefault : Partition::kRun);
-      links[i].command = std::make_unique<Reader<CommandMsg>>(
-          domain, &cohort_msgs_msg_dds__Command__desc, agent_topic(id, "command"),
-          command_profile(external[i] != 0, step_profile));
-      links[i].heartbeat =
-          std::make_unique<Reader<HeartbeatMsg>>(domain, &cohort_msgs_msg_dds__Heartbeat__desc,
-                                                 agent_topic(id, "heartbeat"), Profile::kHeartbeat);
-      waitset.attach(*links[i].command);
-      waitset.attach(*links[i].heartbeat);
-    }
-    Writer<WorldStatusMsg> status(domain, &cohort_msgs_msg_dds__WorldStatus__desc,
-                                  kWorldStatusTopic, Profile::kLatest);
-    Heartbeater heartbeat(domain, kWorldHeartbeatTopic, -1, common.heartbeat_period);
-    RosClockTf ros(domain, model);  // rt/clock and rt/tf, each recorded step
+int World::run() {
+  if (const int code = wait_for_agents(); code != 0) return code;
+  run_start_ = mono_s();
+  tick_ = run_start_;
+  // A stop keeps the step in progress: it is measured and recorded, then the loop ends.
+  bool stopped = !exchange();
+  writer_.record(sim_);
+  ros_.publish(sim_.state());
+  while (!stopped && !sim_.finished()) {
+    sim_.step();
+    if (sim_.failed()) break;
+    stopped = !exchange();
+    writer_.record(sim_);
+    ros_.publish(sim_.state());
+  }
+  return finish(stopped);
+}
 
-    // Samples dropped before use (the world's own; the agents report theirs in heartbeats).
-    Rejections rejected;
-    std::vector<std::uint64_t> agent_rejected(un, 0);
-    const auto poll = [&](std::int64_t step) {
-      for (std::size_t i = 0; i < un; ++i) {
-        Link& l = links[i];
-        // An external controller sends no heartbeats: it is there while it is matched.
-        if (external[i] != 0 && matched_writers(l.command->entity()) > 0) l.last_seen = mono_s();
-        l.heartbeat->take([&](const HeartbeatMsg& h) {
-          if (h.sender != static_cast<std::int32_t>(i)) {
-            ++rejected.wrong_sender;
-            return;
-          }
-          l.last_seen = mono_s();
-          l.written = h.written;
-          l.received = h.received;
-          agent_rejected[i] = h.rejected;
-        });
-        l.command->take([&](const CommandMsg& c) {
-          if (common.lockstep && c.step < step) return;  // an old one
-          const SentView& v =
-              l.sent[static_cast<std::size_t>(std::max<std::int64_t>(c.step, 0)) % l.sent.size()];
-          if (!tally(check_command(c, static_cast<int>(i), step, model.agents[i].u_max, v),
-                     rejected)) {
-            return;
-          }
-          if (!common.lockstep && c.step < l.command_step) return;  // older than what it has
-          l.has_command = true;
-          l.command_step = c.step;
-          l.decision = {{c.u.x, c.u.y, c.u.z},
-                        c.xi_sq,
-                        c.zeta_sq,
-                        c.apf_clamped,
-                        static_cast<FilterOutcome>(std::clamp(c.filter, 0, 2))};
-          l.memory = memory_from_bytes(c.memory, sim.state().memory[i]);
-          l.view_sent_ns = c.view_sent_ns;
-          l.received_at = static_cast<double>(now_ns() - c.view_sent_ns) * 1e-9;
-        });
-      }
-    };
-
-    // Every agent must show up first; meanwhile, no other world may be on this domain.
-    const double start_wait = mono_s();
-    while (!g_stop.load()) {
-      poll(0);
-      if (const auto other =
-              other_world(participants, self_guid, started_ns, common.network.run_id);
-          other && other->earlier) {
-        std::cerr << "error: world: another cohort world (run " << other->run_id
-                  << ") is already on DDS domain " << common.network.domain
-                  << "; give this run a domain of its own with --domain N (0-232), on world, "
-                     "agents and launch alike (a world killed a moment ago stays visible for its "
-                     "lease, about 10 s)\n";
-        return 2;
-      }
-      const auto missing = std::count_if(links.begin(), links.end(),
-                                         [](const Link& l) { return l.last_seen < 0.0; });
-      // A short look at discovery first, so a world that started earlier is seen.
-      if (missing == 0 && mono_s() - start_wait > 0.5) break;
-      if (mono_s() - start_wait > common.startup_timeout) {
-        std::cerr << "error: world: " << missing << " of " << n << " agents did not show up in "
-                  << common.startup_timeout << " s (first missing: ";
-        for (std::size_t i = 0; i < un; ++i) {
-          if (links[i].last_seen < 0.0) {
-            std::cerr << model.ids[i];
-            break;
-          }
-        }
-        std::cerr << ")\n";
-        return 1;
-      }
-      waitset.wait(0.05);
+// Every agent must show up first; meanwhile, no other world may be on this domain.
+int World::wait_for_agents() {
+  dds_guid_t self{};
+  check(dds_get_guid(domain_.participant(), &self), "dds_get_guid");
+  const double start = mono_s();
+  while (!g_stop.load()) {
+    poll(0);
+    if (const auto other = other_world(participants_, self, started_ns_, common_.network.run_id);
+        other && other->earlier) {
+      std::cerr << "error: world: another cohort world (run " << other->run_id
+                << ") is already on DDS domain " << common_.network.domain
+                << "; give this run a domain of its own with --domain N (0-232), on world, "
+                   "agents and launch alike (a world killed a moment ago stays visible for its "
+                   "lease, about 10 s)\n";
+      return 2;
     }
-    if (!options.quiet) {
-      std::cerr << "world: " << n << " agents up in " << mono_s() - start_wait << " s, "
-                << (common.lockstep ? "lockstep" : "free-running") << '\n';
-    }
-
-    std::vector<Message> inbox;
-    std::vector<SensedObstacle> obstacles;
-    std::vector<SensedAgent> agents;
-    ViewScratch scratch;
-    std::vector<std::uint8_t> told_failed(un, 0);
-    const auto publish_view = [&](std::size_t i) {
-      const State& s = sim.state();
-      ViewRecord v;
-      v.step = s.step;
-      v.t = s.t;
-      v.agent = static_cast<int>(i);
-      v.alive = s.failed[i] == 0;
-      v.position = s.position[i];
-      v.velocity = s.velocity[i];
-      if (v.alive) {
-        const Observation obs = sim.observe_agent(static_cast<int>(i), inbox, obstacles, agents);
-        v.obstacles.assign(obs.obstacles.begin(), obs.obstacles.end());
-        v.agents.assign(obs.agents.begin(), obs.agents.end());
-        v.corridor = obs.corridor;
-        for (const Message& m : obs.inbox) v.senders.push_back(m.sender);
-      }
-      v.sent_ns = now_ns();
-      SentView& sent = links[i].sent[static_cast<std::size_t>(v.step) % links[i].sent.size()];
-      if (sent.step != v.step) sent = {v.step, v.sent_ns, v.sent_ns};
-      sent.last_ns = v.sent_ns;
-      links[i].view->write(to_msg(v, scratch));
-    };
-    const auto publish_status = [&](bool done) {
-      WorldStatusMsg st{};
-      st.step = sim.state().step;
-      st.t = sim.state().t;
-      st.lockstep = common.lockstep;
-      st.done = done;
-      status.write(st);
-    };
-
-    Stats stats;
-    struct Death {
-      int agent;
-      double t;     // simulated time the world saw it
-      double wall;  // s since the run began
-    };
-    std::vector<Death> deaths;
-    const double run_start = mono_s();
-    const double dt = model.spec.dt;
-    double tick = mono_s();
-
-    // One step's decisions: views out, commands in (all of them in lockstep; whatever is there
-    // when the step's time is up running free), supplied to the simulation. On SIGINT/SIGTERM it
-    // stops waiting, supplies what came (the others hold still) so the step is measured and can
-    // be recorded, and returns false.
-    const auto exchange = [&]() -> bool {
-      bool interrupted = false;
-      const State& s = sim.state();
-      const std::int64_t k = s.step;
-      const double t0 = mono_s();
-      for (std::size_t i = 0; i < un; ++i) {
-        if (common.lockstep) links[i].has_command = false;
-        if (s.failed[i] == 0 || !told_failed[i]) publish_view(i);
-        if (s.failed[i] != 0) told_failed[i] = 1;
-      }
-      publish_status(false);
-      heartbeat.step.store(k);
-      if (common.lockstep) {
-        while (true) {
-          if (g_stop.load()) {
-            interrupted = true;
-            break;
-          }
-          poll(k);
-          bool all = true;
-          bool someone_died = false;
-          for (std::size_t i = 0; i < un; ++i) {
-            Link& l = links[i];
-            if (sim.state().failed[i] != 0 || l.has_command) continue;
-            if (mono_s() - l.last_seen > common.liveness_timeout) {
-              // Its process is gone: a fault, found by its missed heartbeats.
-              l.dead = true;
-              sim.fail(static_cast<int>(i));
-              told_failed[i] = 1;
-              deaths.push_back({static_cast<int>(i), sim.state().t, mono_s() - run_start});
-              someone_died = true;
-              if (!options.quiet) {
-                std::cerr << "world: agent " << model.ids[i] << " missed its heartbeats for "
-                          << common.liveness_timeout << " s at t = " << sim.state().t
-                          << " s: failed\n";
-              }
-              continue;
-            }
-            all = false;
-          }
-          if (someone_died) {
-            // The ones still deciding this step hear that the dead one is silent.
-            for (std::size_t i = 0; i < un; ++i) {
-              if (sim.state().failed[i] == 0 && !links[i].has_command) publish_view(i);
-            }
-          }
-          if (all) break;
-          waitset.wait(0.05);
-        }
-        if (!interrupted) stats.step_s.push_back(mono_s() - t0);
-      } else {
-        tick += dt / options.rate;
-        while (mono_s() < tick) {
-          if (g_stop.load()) {
-            interrupted = true;
-            break;
-          }
-          poll(k);
-          waitset.wait(std::max(0.0, std::min(0.02, tick - mono_s())));
-        }
-        poll(k);
-        for (std::size_t i = 0; i < un; ++i) {
-          Link& l = links[i];
-          if (sim.state().failed[i] != 0 || l.dead) continue;
-          if (mono_s() - l.last_seen > common.liveness_timeout) {
-            l.dead = true;
-            sim.fail(static_cast<int>(i));
-            deaths.push_back({static_cast<int>(i), sim.state().t, mono_s() - run_start});
-            if (!options.quiet) {
-              std::cerr << "world: agent " << model.ids[i]
-                        << " missed its heartbeats at t = " << sim.state().t << " s: failed\n";
-            }
-          }
-        }
-      }
-      for (std::size_t i = 0; i < un; ++i) {
-        Link& l = links[i];
-        if (sim.state().failed[i] != 0) continue;
-        if (!l.has_command) {  // running free, nothing yet: hold still
-          ++l.held;
-          sim.supply(static_cast<int>(i), {}, sim.state().memory[i]);
-          continue;
-        }
-        sim.supply(static_cast<int>(i), l.decision, l.memory);
-        ++l.commands;
-        stats.command_s.push_back(l.received_at);
-        if (!common.lockstep) stats.staleness.push_back(static_cast<double>(k - l.command_step));
-      }
-      sim.commit_supplied();
-      return !interrupted;
-    };
-
-    // A stop keeps the step in progress: it is measured and recorded, then the loop ends.
-    bool stopped = !exchange();
-    writer.record(sim);
-    ros.publish(sim.state());
-    while (!stopped && !sim.finished()) {
-      sim.step();
-      if (sim.failed()) break;
-      stopped = !exchange();
-      writer.record(sim);
-      ros.publish(sim.state());
-    }
-    const double wall = mono_s() - run_start;
-    publish_status(true);
-    // Stopped or failed, the record is written all the same; its summary's status says why.
-    // A last look at the counters, then the record.
-    poll(sim.state().step);
-    Json summary = summarize(sim, wall, stopped ? stop_signal_name() : "");
-    // What the DDS run adds to the summary: who was lost, who never sent a command, which
-    // samples were dropped. A run that lost agents or never heard one is not completed.
-    Json lost = Json::array(), silent = Json::array();
-    for (const Death& d : deaths) lost.push_back(model.ids[static_cast<std::size_t>(d.agent)]);
-    for (std::size_t i = 0; i < un; ++i) {
-      if (links[i].commands == 0 && !links[i].dead) silent.push_back(model.ids[i]);
-    }
-    for (std::size_t i = 0; i < un; ++i)
-      rejected.foreign_writer += links[i].command->foreign() + links[i].heartbeat->foreign();
-    std::int64_t held = 0;
-    for (const Link& l : links) held += l.held;
-    std::uint64_t agents_dropped = 0;
-    for (std::uint64_t r : agent_rejected) agents_dropped += r;
-    const Json rejected_json{{"foreign_writer", rejected.foreign_writer},
-                             {"wrong_sender", rejected.wrong_sender},
-                             {"non_finite", rejected.non_finite},
-                             {"future_step", rejected.future_step},
-                             {"inconsistent", rejected.inconsistent},
-                             {"by_world", rejected.total()},
-                             {"by_agents", agents_dropped}};
-    std::string problem;
-    if (!lost.empty()) {
-      problem = "lost " + std::to_string(lost.size()) + " agent process(es): ";
-      for (std::size_t k = 0; k < lost.size(); ++k) {
-        problem += (k ? ", " : "") + lost[k].get<std::string>();
-      }
-    }
-    if (!silent.empty()) {
-      problem += std::string(problem.empty() ? "" : "; ") + "never received a command from ";
-      for (std::size_t k = 0; k < silent.size(); ++k) {
-        problem += (k ? ", " : "") + silent[k].get<std::string>();
-      }
-    }
-    if (!problem.empty() && summary.value("status", "") == "completed") {
-      summary["status"] = "failed";
-      summary["reason"] = problem;
-      summary["stopped"] = "lost_agents";
-    }
-    const Json step_latency = percentiles(stats.step_s);
-    const Json command_latency = percentiles(stats.command_s);
-    const Json staleness = percentiles(stats.staleness);
-    summary["dds"] = {{"mode", common.lockstep ? "lockstep" : "free-running"},
-                      {"run_id", common.network.run_id},
-                      {"domain", common.network.domain},
-                      {"security", !common.network.security.empty()},
-                      {"lost_agents", lost},
-                      {"never_commanded", silent},
-                      {"agent_steps_without_command", held},
-                      {"rejected_samples", rejected_json},
-                      // What running over the network did to the run (free-running above all).
-                      {"step_latency_s", step_latency},
-                      {"command_latency_s", command_latency},
-                      {"command_staleness_steps", staleness}};
-    const std::vector<std::string> failures = check_expectations(model.spec, summary);
-
-    std::uint64_t written = heartbeat.sent() + status.written() + ros.written(), received = 0;
-    for (const Link& l : links) {
-      written += l.view->written();
-      received += l.command->received() + l.heartbeat->received();
-    }
-    std::uint64_t agents_written = 0, agents_received = 0;
-    for (const Link& l : links) {
-      agents_written += l.written;
-      agents_received += l.received;
-    }
-    Json deaths_json = Json::array();
-    for (const Death& d : deaths) {
-      const auto ui = static_cast<std::size_t>(d.agent);
-      const auto& at = sim.record().detected_at;
-      deaths_json.push_back(
-          {{"agent", model.ids[ui]},
-           {"world_saw_at_t", d.t},
-           {"wall_s", d.wall},
-           {"members_saw_at_t", at.empty() || at[ui] < 0.0 ? Json(nullptr) : Json(at[ui])}});
-    }
-    const double steps = static_cast<double>(sim.state().step + 1);
-    Json dds{{"mode", common.lockstep ? "lockstep" : "free-running"},
-             {"agents", n},
-             {"steps", sim.state().step + 1},
-             {"wall_time_s", wall},
-             {"steps_per_s", steps / wall},
-             {"step_latency_s", step_latency},
-             {"command_latency_s", command_latency},
-             {"command_staleness_steps", staleness},
-             {"samples_written", written + agents_written},
-             {"samples_written_per_s", static_cast<double>(written + agents_written) / wall},
-             {"samples_received", received + agents_received},
-             {"samples_received_per_s", static_cast<double>(received + agents_received) / wall},
-             {"dead_processes", deaths_json},
-             {"rejected_samples", rejected_json},
-             {"run_id", common.network.run_id},
-             {"domain", common.network.domain}};
-    writer.commit(summary, to_resolved_yaml(model.spec), {{"dds.json", dds.dump(2) + "\n"}});
-    if (summary["status"] == "interrupted") {
-      std::cerr << "world: interrupted (" << stop_signal_name() << ") at t = " << sim.state().t
-                << " s: what was simulated is in " << out.string() << '\n';
-      return 130;
-    }
-    if (sim.failed()) {
-      std::cerr << "error: " << model.spec.source << ": the simulation stopped: " << sim.error()
-                << " (what it did is in " << out.string() << ")\n";
+    const auto missing = std::count_if(links_.begin(), links_.end(),
+                                       [](const Link& l) { return l.last_seen < 0.0; });
+    // A short look at discovery first, so a world that started earlier is seen.
+    if (missing == 0 && mono_s() - start > 0.5) break;
+    if (mono_s() - start > common_.startup_timeout) {
+      const auto first = std::find_if(links_.begin(), links_.end(),
+                                      [](const Link& l) { return l.last_seen < 0.0; });
+      std::cerr << "error: world: " << missing << " of " << agents_ << " agents did not show up in "
+                << common_.startup_timeout << " s (first missing: "
+                << model_.ids[static_cast<std::size_t>(first - links_.begin())] << ")\n";
       return 1;
     }
-    if (!problem.empty()) std::cerr << "world: the run failed: " << problem << '\n';
-    if (rejected.total() + agents_dropped > 0) {
-      std::cerr << "world: dropped " << rejected.total() << " samples (agents: " << agents_dropped
-                << ") that their senders could not have written (dds.json: rejected_samples)\n";
+    waitset_.wait(0.05);
+  }
+  if (!options_.quiet) {
+    std::cerr << "world: " << agents_ << " agents up in " << mono_s() - start << " s, "
+              << (common_.lockstep ? "lockstep" : "free-running") << '\n';
+  }
+  return 0;
+}
+
+void World::poll(std::int64_t step) {
+  for (std::size_t i = 0; i < agents_; ++i) {
+    Link& l = links_[i];
+    // An external controller sends no heartbeats: it is there while it is matched.
+    if (l.external && matched_writers(l.command->entity()) > 0) l.last_seen = mono_s();
+    take_heartbeats(l, static_cast<int>(i));
+    take_commands(l, static_cast<int>(i), step);
+  }
+}
+
+void World::take_heartbeats(Link& l, int i) {
+  if (!l.heartbeat) return;
+  l.heartbeat->take([&](const HeartbeatMsg& h) {
+    if (h.sender != i) {
+      ++rejected_.wrong_sender;
+      return;
     }
-    if (!options.quiet) {
-      std::cout << model.spec.name << ": " << steps << " steps over DDS ("
-                << (common.lockstep ? "lockstep" : "free-running") << ", " << n << " agents) in "
-                << wall << " s; formation final " << summary["formation"]["final_error"].dump()
-                << " m\n";
-      if (command_latency.is_object()) {
-        std::cout << "  command latency p50 / p99 " << command_latency["p50"].get<double>() * 1e3
-                  << " / " << command_latency["p99"].get<double>() * 1e3 << " ms";
-        if (staleness.is_object()) {
-          std::cout << ", staleness mean / p99 / max " << staleness["mean"].get<double>() << " / "
-                    << staleness["p99"].get<double>() << " / " << staleness["max"].get<double>()
-                    << " steps";
-        }
-        std::cout << '\n';
+    l.last_seen = mono_s();
+    l.written = h.written;
+    l.received = h.received;
+    l.rejected = h.rejected;
+  });
+}
+
+void World::take_commands(Link& l, int i, std::int64_t step) {
+  const auto ui = static_cast<std::size_t>(i);
+  l.command->take([&](const CommandMsg& c) {
+    if (common_.lockstep && c.step < step) return;  // an old one
+    const SentView& v =
+        l.sent[static_cast<std::size_t>(std::max<std::int64_t>(c.step, 0)) % l.sent.size()];
+    if (!tally(check_command(c, i, step, model_.agents[ui].u_max, v), rejected_)) return;
+    if (!common_.lockstep && c.step < l.command_step) return;  // older than what it has
+    l.has_command = true;
+    l.command_step = c.step;
+    l.decision = {{c.u.x, c.u.y, c.u.z},
+                  c.xi_sq,
+                  c.zeta_sq,
+                  c.apf_clamped,
+                  static_cast<FilterOutcome>(std::clamp(c.filter, 0, 2))};
+    l.memory = memory_from_bytes(c.memory, sim_.state().memory[ui]);
+    l.latency_s = static_cast<double>(now_ns() - c.view_sent_ns) * 1e-9;
+  });
+}
+
+bool World::detect_deaths() {
+  bool someone = false;
+  for (std::size_t i = 0; i < agents_; ++i) {
+    Link& l = links_[i];
+    if (sim_.state().failed[i] != 0) continue;
+    // In lockstep an agent that answered this step is alive enough for it.
+    if (common_.lockstep && l.has_command) continue;
+    if (mono_s() - l.last_seen <= common_.liveness_timeout) continue;
+    // Its process is gone: a fault, found by its missed heartbeats; it stops like a `stop` fault
+    // and gets no more views.
+    l.dead = true;
+    l.told_failed = true;
+    sim_.fail(static_cast<int>(i));
+    deaths_.push_back({static_cast<int>(i), sim_.state().t, mono_s() - run_start_});
+    someone = true;
+    if (!options_.quiet) {
+      std::cerr << "world: agent " << model_.ids[i] << " missed its heartbeats for "
+                << common_.liveness_timeout << " s at t = " << sim_.state().t << " s: failed\n";
+    }
+  }
+  return someone;
+}
+
+void World::publish_view(std::size_t i) {
+  const State& s = sim_.state();
+  ViewRecord v;
+  v.step = s.step;
+  v.t = s.t;
+  v.agent = static_cast<int>(i);
+  v.alive = s.failed[i] == 0;
+  v.position = s.position[i];
+  v.velocity = s.velocity[i];
+  if (v.alive) {
+    const Observation obs = sim_.observe_agent(static_cast<int>(i), inbox_, obstacles_, sensed_);
+    v.obstacles.assign(obs.obstacles.begin(), obs.obstacles.end());
+    v.agents.assign(obs.agents.begin(), obs.agents.end());
+    v.corridor = obs.corridor;
+    for (const Message& m : obs.inbox) v.senders.push_back(m.sender);
+  }
+  v.sent_ns = now_ns();
+  Link& l = links_[i];
+  SentView& sent = l.sent[static_cast<std::size_t>(v.step) % l.sent.size()];
+  if (sent.step != v.step) sent = {v.step, v.sent_ns, v.sent_ns};
+  sent.last_ns = v.sent_ns;
+  l.view->write(to_msg(v, scratch_));
+}
+
+void World::publish_status(bool done) {
+  WorldStatusMsg st{};
+  st.step = sim_.state().step;
+  st.t = sim_.state().t;
+  st.lockstep = common_.lockstep;
+  st.done = done;
+  status_.write(st);
+}
+
+// On SIGINT/SIGTERM it stops waiting and supplies what came (the others hold still), so the step
+// is measured and can be recorded.
+bool World::exchange() {
+  const State& s = sim_.state();
+  const std::int64_t k = s.step;
+  for (std::size_t i = 0; i < agents_; ++i) {
+    Link& l = links_[i];
+    if (common_.lockstep) l.has_command = false;
+    // A failed agent gets one last view (alive = false: it falls silent), then none.
+    if (s.failed[i] == 0 || !l.told_failed) publish_view(i);
+    if (s.failed[i] != 0) l.told_failed = true;
+  }
+  publish_status(false);
+  heartbeat_.step.store(k);
+  const bool complete = common_.lockstep ? await_commands(k) : await_tick(k);
+  supply(k);
+  return complete;
+}
+
+bool World::await_commands(std::int64_t step) {
+  const double t0 = mono_s();
+  while (!g_stop.load()) {
+    poll(step);
+    if (detect_deaths()) {
+      // The ones still deciding this step hear that the dead one is silent.
+      for (std::size_t i = 0; i < agents_; ++i) {
+        if (sim_.state().failed[i] == 0 && !links_[i].has_command) publish_view(i);
       }
-      std::cout << "  results in " << out.string() << '\n';
     }
-    // Give the agents a moment to read `done` before this participant goes away.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    if (options.check) {
-      for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';
-      if (!failures.empty()) return 1;
+    bool all = true;
+    for (std::size_t i = 0; i < agents_; ++i) {
+      all = all && (sim_.state().failed[i] != 0 || links_[i].has_command);
     }
-    return problem.empty() ? 0 : 1;
+    if (all) {
+      stats_.step_s.push_back(mono_s() - t0);
+      return true;
+    }
+    waitset_.wait(0.05);
+  }
+  return false;
+}
+
+bool World::await_tick(std::int64_t step) {
+  tick_ += model_.spec.dt / options_.rate;
+  bool interrupted = false;
+  while (mono_s() < tick_) {
+    if (g_stop.load()) {
+      interrupted = true;
+      break;
+    }
+    poll(step);
+    waitset_.wait(std::max(0.0, std::min(0.02, tick_ - mono_s())));
+  }
+  poll(step);
+  detect_deaths();
+  return !interrupted;
+}
+
+void World::supply(std::int64_t step) {
+  for (std::size_t i = 0; i < agents_; ++i) {
+    Link& l = links_[i];
+    const int ii = static_cast<int>(i);
+    if (sim_.state().failed[i] != 0) continue;
+    if (!l.has_command) {  // running free, nothing yet: hold still
+      ++l.held;
+      sim_.supply(ii, {}, sim_.state().memory[i]);
+      continue;
+    }
+    sim_.supply(ii, l.decision, l.memory);
+    ++l.commands;
+    stats_.command_s.push_back(l.latency_s);
+    // The age of the view the command was decided from: 0 in lockstep, by construction.
+    stats_.staleness.push_back(static_cast<double>(step - l.command_step));
+  }
+  sim_.commit_supplied();
+}
+
+int World::finish(bool stopped) {
+  const double wall = mono_s() - run_start_;
+  const double dt = model_.spec.dt;
+  publish_status(true);
+  // Stopped or failed, the record is written all the same; its summary's status says why.
+  // A last look at the counters, then the record.
+  poll(sim_.state().step);
+  Json summary = summarize(sim_, wall, stopped ? stop_signal_name() : "");
+  // What the DDS run adds to the summary: who was lost, who never sent a command, which
+  // samples were dropped. A run that lost agents or never heard one is not completed.
+  Json lost = Json::array(), silent = Json::array();
+  for (const Death& d : deaths_) lost.push_back(model_.ids[static_cast<std::size_t>(d.agent)]);
+  std::int64_t held = 0;
+  std::uint64_t agents_dropped = 0;
+  for (std::size_t i = 0; i < agents_; ++i) {
+    const Link& l = links_[i];
+    if (l.commands == 0 && !l.dead) silent.push_back(model_.ids[i]);
+    rejected_.foreign_writer += l.command->foreign() + (l.heartbeat ? l.heartbeat->foreign() : 0);
+    held += l.held;
+    agents_dropped += l.rejected;
+  }
+  const Json rejected_json{{"foreign_writer", rejected_.foreign_writer},
+                           {"wrong_sender", rejected_.wrong_sender},
+                           {"non_finite", rejected_.non_finite},
+                           {"future_step", rejected_.future_step},
+                           {"inconsistent", rejected_.inconsistent},
+                           {"by_world", rejected_.total()},
+                           {"by_agents", agents_dropped}};
+  std::string problem;
+  if (!lost.empty()) {
+    problem = "lost " + std::to_string(lost.size()) + " agent process(es): " + joined(lost);
+  }
+  if (!silent.empty()) {
+    problem += std::string(problem.empty() ? "" : "; ") + "never received a command from " +
+               joined(silent);
+  }
+  if (!problem.empty() && summary.value("status", "") == "completed") {
+    summary["status"] = "failed";
+    summary["reason"] = problem;
+    summary["stopped"] = "lost_agents";
+  }
+  // What running over the network did to the run (free-running above all). Staleness: the age
+  // of the view each applied command was decided from, in steps (= control periods: an agent
+  // decides once per view) and in simulated s; latency: view sent to command received, wall s,
+  // and (free-running, where a step lasts dt / rate of wall time) in control periods.
+  const Json step_latency = percentiles(stats_.step_s);
+  const Json command_latency = percentiles(stats_.command_s);
+  const Json staleness = percentiles(stats_.staleness);
+  const Json staleness_s = percentiles(stats_.staleness, dt);
+  const Json latency_periods =
+      common_.lockstep ? Json(nullptr) : percentiles(stats_.command_s, options_.rate / dt);
+  const char* mode = common_.lockstep ? "lockstep" : "free-running";
+  summary["dds"] = {{"mode", mode},
+                    {"run_id", common_.network.run_id},
+                    {"domain", common_.network.domain},
+                    {"security", !common_.network.security.empty()},
+                    {"lost_agents", lost},
+                    {"never_commanded", silent},
+                    {"agent_steps_without_command", held},
+                    {"rejected_samples", rejected_json},
+                    {"control_period_s", dt},
+                    {"rate", common_.lockstep ? Json(nullptr) : Json(options_.rate)},
+                    {"step_latency_s", step_latency},
+                    {"command_latency_s", command_latency},
+                    {"command_latency_periods", latency_periods},
+                    {"command_staleness_steps", staleness},
+                    {"command_staleness_s", staleness_s}};
+  const std::vector<std::string> failures = check_expectations(model_.spec, summary);
+
+  std::uint64_t written = heartbeat_.sent() + status_.written() + ros_.written(), received = 0;
+  for (const Link& l : links_) {
+    written += l.view->written() + l.written;
+    received += l.command->received() + (l.heartbeat ? l.heartbeat->received() : 0) + l.received;
+  }
+  Json deaths_json = Json::array();
+  for (const Death& d : deaths_) {
+    const auto ui = static_cast<std::size_t>(d.agent);
+    const auto& at = sim_.record().detected_at;
+    deaths_json.push_back(
+        {{"agent", model_.ids[ui]},
+         {"world_saw_at_t", d.t},
+         {"wall_s", d.wall},
+         {"members_saw_at_t", at.empty() || at[ui] < 0.0 ? Json(nullptr) : Json(at[ui])}});
+  }
+  const double steps = static_cast<double>(sim_.state().step + 1);
+  const Json dds{{"mode", mode},
+                 {"agents", agents_},
+                 {"steps", sim_.state().step + 1},
+                 {"wall_time_s", wall},
+                 {"steps_per_s", steps / wall},
+                 {"step_latency_s", step_latency},
+                 {"command_latency_s", command_latency},
+                 {"command_staleness_steps", staleness},
+                 {"samples_written", written},
+                 {"samples_written_per_s", static_cast<double>(written) / wall},
+                 {"samples_received", received},
+                 {"samples_received_per_s", static_cast<double>(received) / wall},
+                 {"dead_processes", deaths_json},
+                 {"rejected_samples", rejected_json},
+                 {"run_id", common_.network.run_id},
+                 {"domain", common_.network.domain}};
+  writer_.commit(summary, to_resolved_yaml(model_.spec), {{"dds.json", dds.dump(2) + "\n"}});
+
+  if (summary["status"] == "interrupted") {
+    std::cerr << "world: interrupted (" << stop_signal_name() << ") at t = " << sim_.state().t
+              << " s: what was simulated is in " << out_.string() << '\n';
+    return 130;
+  }
+  if (sim_.failed()) {
+    std::cerr << "error: " << model_.spec.source << ": the simulation stopped: " << sim_.error()
+              << " (what it did is in " << out_.string() << ")\n";
+    return 1;
+  }
+  if (!problem.empty()) std::cerr << "world: the run failed: " << problem << '\n';
+  if (rejected_.total() + agents_dropped > 0) {
+    std::cerr << "world: dropped " << rejected_.total() << " samples (agents: " << agents_dropped
+              << ") that their senders could not have written (dds.json: rejected_samples)\n";
+  }
+  if (!options_.quiet) {
+    std::cout << model_.spec.name << ": " << steps << " steps over DDS (" << mode << ", " << agents_
+              << " agents) in " << wall << " s; formation final "
+              << summary["formation"]["final_error"].dump() << " m\n";
+    const auto fig = [](const Json& p, const char* q, double scale = 1.0) {
+      std::ostringstream o;
+      o.precision(3);
+      o << p[q].get<double>() * scale;
+      return o.str();
+    };
+    if (common_.lockstep && command_latency.is_object()) {
+      std::cout << "  command latency p50 / p99 " << fig(command_latency, "p50", 1e3) << " / "
+                << fig(command_latency, "p99", 1e3) << " ms\n";
+    }
+    // Running free is not `cohort run`'s run: say by how much the decisions lagged behind.
+    if (!common_.lockstep && staleness.is_object()) {
+      std::cout << "  free-running, so not lockstep's (= `cohort run`'s) run: commands acted on "
+                << "views " << fig(staleness, "mean") << " / " << fig(staleness, "p99") << " / "
+                << fig(staleness, "max") << " steps old (mean / p99 / max; "
+                << fig(staleness_s, "mean") << " / " << fig(staleness_s, "p99") << " / "
+                << fig(staleness_s, "max") << " s; lockstep: 0) and came "
+                << fig(command_latency, "p50", 1e3) << " / " << fig(command_latency, "p99", 1e3)
+                << " ms after their view (p50 / p99; " << fig(latency_periods, "p50", 100) << " / "
+                << fig(latency_periods, "p99", 100) << " % of a step)";
+      if (held > 0) std::cout << "; " << held << " agent-steps held still without a command";
+      std::cout << '\n';
+    }
+    std::cout << "  results in " << out_.string() << '\n';
+  }
+  // Give the agents a moment to read `done` before this participant goes away.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  if (options_.check) {
+    for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';
+    if (!failures.empty()) return 1;
+  }
+  return problem.empty() ? 0 : 1;
+}
+
+int run_world(const WorldOptions& options) {
+  install_stop_handlers();
+  try {
+    const Model model = load(options.common);
+    World world(options, model);
+    return world.run();
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

@@ -25,7 +25,7 @@ for mode in lockstep free; do
   expect_text '"command_latency_s": \{' "$WORK/$mode/summary.json" "$mode: latency in the summary"
   if [[ $mode == free ]]; then
     expect_text '"command_staleness_steps": \{' "$WORK/$mode/summary.json" "free: staleness in the summary"
-    expect_text "command latency p50 / p99 [0-9.]+ / [0-9.]+ ms, staleness mean / p99 / max" \
+    expect_text "free-running, so not lockstep.* steps old .* ms after their view" \
       "$WORK/stdout" "free: latency and staleness on the console"
   fi
   if [[ $mode == lockstep ]]; then

@@ -95,4 +95,56 @@ expect_text '"security": true' "$WORK/dds/summary.json" "the summary says securi
 expect_text '"by_world": 0' "$WORK/dds/summary.json" "nothing forged even reached the world"
 expect_text '"by_agents": 0' "$WORK/dds/summary.json" "nothing forged even reached an agent"
 no_group_left "secure launch" "$WORK/launch.log"
+
+# An external agent (X of tests/dds/fastdds_external.yaml, decided outside cohort) under security:
+# its controller holds an enclave of its own that may write only X's topics, in the default
+# partition where ROS 2 talks; a rogue without credentials and F1's identity cannot write X's
+# commands. X goes where its controller sends it, the seven others are `cohort run`'s.
+EXT="$(dirname "$0")/fastdds_external.yaml"
+expect_exit 0 "keys for a scene with an external agent" -- "$COHORT" keys "$KEYS" "$EXT" --quiet
+P=$KEYS/enclaves/cohort/X/permissions.xml
+expect_text "<publish><topics><topic>rt/cohort/X/command</topic><topic>rt/cohort/X/state</topic><topic>rt/cohort/X/pose</topic></topics></publish>" \
+  "$P" "X's controller publishes X's command, state and pose"
+expect_text "<subscribe><topics><topic>rt/cohort/X/sensors</topic></topics></subscribe>" "$P" "X's controller reads X's sensors"
+if grep -Eq 'partition|rt/cohort/[^X]' "$P"; then
+  failures=$((failures + 1)); echo "FAIL: X's grant reaches beyond X's own topics in the default partition"; grep -E 'publish|subscribe' "$P"
+else passes=$((passes + 1)); fi
+W=$KEYS/enclaves/cohort/world/permissions.xml
+expect_text "<subscribe><topics><topic>rt/cohort/X/command</topic></topics></subscribe>" "$W" \
+  "the world reads X's command in the default partition"
+expect_text "<publish><topics>.*<topic>rt/cohort/X/sensors</topic>.*</topics></publish>" "$W" "the world writes X's sensors"
+expect_exit 0 "run with an external agent" -- "$COHORT" run "$EXT" --quiet --out "$WORK/ext_run"
+"$COHORT" launch "$EXT" --lockstep --domain "$DOMAIN" --run-id secure-ext --security "$KEYS" \
+  --liveness-timeout 20 --out "$WORK/ext" >"$WORK/ext.log" 2>&1 &
+launch=$!
+rogue=("$COHORT" rogue "$EXT" --lockstep --domain "$DOMAIN" --run-id secure-ext --seconds 120)
+"${rogue[@]}" --forge answer --target X --security "$KEYS" --enclave X >"$WORK/answer.log" 2>&1 &
+answer=$!
+"${rogue[@]}" --forge command --target X >"$WORK/ext_nocreds.log" 2>&1 &
+nocreds=$!
+expect_exit 3 "F1's identity forging X's command" -- \
+  "${rogue[@]}" --forge command --target X --security "$KEYS" --enclave F1
+expect_text "refused a writer on X's command topic" "$WORK/stdout" "F1 may not write X's command"
+wait $launch; code=$?
+kill -INT $answer $nocreds 2>/dev/null; wait $answer; wait $nocreds
+[[ $code -eq 0 ]] && passes=$((passes + 1)) ||
+  { failures=$((failures + 1)); echo "FAIL: secure launch with an external agent: exit $code"; tail -5 "$WORK/ext.log"; }
+expect_text "rogue: answered [1-9][0-9]* views of X" "$WORK/answer.log" "X's controller answered X's views"
+expect_text "rogue: wrote [1-9][0-9]* forged command samples as X" "$WORK/ext_nocreds.log" "the rogue wrote X's commands"
+if awk -F, -v dt=0.01 '
+    NR > 1 && $2 == "X" { k = int($1 / dt + 0.5); n++
+      ex = 40 + 0.3 * k * dt; ey = 40 - 0.2 * k * dt
+      d = $5 - ex; if (d < 0) d = -d; e = $6 - ey; if (e < 0) e = -e; if (e > d) d = e
+      if (d > 1e-9 || $7 != 0) { print "X at step " k ": " $5 " " $6 " " $7 " vs " ex " " ey " 0"; exit 1 } }
+    END { if (n < 301) { print "X has " n " rows"; exit 1 } }' "$WORK/ext/trajectory.csv"; then
+  passes=$((passes + 1))
+else failures=$((failures + 1)); echo "FAIL: X did not follow its own controller's commands"; fi
+grep -v ',X,' "$WORK/ext/trajectory.csv" >"$WORK/ext_others.csv"
+grep -v ',X,' "$WORK/ext_run/trajectory.csv" >"$WORK/run_others.csv"
+if same_trajectory "$WORK/run_others.csv" "$WORK/ext_others.csv" >"$WORK/compare"; then
+  passes=$((passes + 1)); sed 's/^/secure external: the others: /' "$WORK/compare"
+else failures=$((failures + 1)); sed 's/^/FAIL: secure external: the others differ: /' "$WORK/compare"; fi
+expect_text '"by_world": 0' "$WORK/ext/summary.json" "secure external: no forged command reached the world"
+expect_text '"status": "completed"' "$WORK/ext/summary.json" "secure external: the run completed"
+no_group_left "secure launch with an external agent" "$WORK/ext.log"
 finish

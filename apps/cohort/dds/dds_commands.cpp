@@ -114,7 +114,7 @@ DdsCommands* add_dds_commands(CLI::App& app) {
   d->rogue = app.add_subcommand("rogue", "");
   d->rogue->group("");
   add_common(d->rogue, d->rogue_options.common);
-  d->rogue->add_option("--forge", d->rogue_options.forge, "state|command|heartbeat|done")
+  d->rogue->add_option("--forge", d->rogue_options.forge, "state|command|heartbeat|done|answer")
       ->required();
   d->rogue->add_option("--target", d->rogue_options.target, "Agent whose topic it forges");
   d->rogue->add_option("--enclave", d->rogue_options.enclave,
