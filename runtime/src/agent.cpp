@@ -129,8 +129,9 @@ int agent_loop(const AgentOptions& options) {
   while (!g_stop.load()) {
     waitset.wait(0.2);
     views.take([&](const SensorViewMsg& m) {
-      if (!tally(check_view(m, i, dt), rejected)) return;
+      if (!tally(check_view(m, i, dt), rejected)) return false;
       if (!view || m.step >= view->step) view = from_msg(m);
+      return true;
     });
     status.take([&](const WorldStatusMsg& s) {
       if (s.done && s.step >= 0) done_at = std::max(done_at, s.step);
@@ -139,7 +140,9 @@ int agent_loop(const AgentOptions& options) {
     for (std::size_t k = 0; k < state_readers.size(); ++k) {
       state_readers[k]->take([&](const AgentStateMsg& m) {
         const Verdict v = check_state(m, inboxes[k].sender, view ? view->step : 0, margin, dt);
-        if (tally(v, rejected)) inboxes[k].add(from_msg(m));
+        const bool passed = tally(v, rejected);
+        if (passed) inboxes[k].add(from_msg(m));
+        return passed;
       });
     }
     std::uint64_t foreign = views.foreign() + status.foreign();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cohort/dds/runtime.hpp"
@@ -165,8 +166,11 @@ class Reader {
     cond_ = check(dds_create_readcondition(r_, DDS_ANY_STATE), "dds_create_readcondition");
   }
   // Takes every sample there is, in order, calling f(const T&) on each valid one; returns how
-  // many. Every topic has one writer, its owner's: the first writer heard is the owner, and
-  // samples of any other writer are dropped and counted (foreign()), never handed to f.
+  // many. Every topic has one writer, its owner's, pinned by its writer handle (its GUID): any
+  // other writer's samples are dropped and counted (foreign()), never handed to f. When f returns
+  // bool (the sample passed the receiver's checks, checks.hpp), the owner is the first writer
+  // with a sample that passed, so a process that writes first but writes what the owner could not
+  // have written does not take the topic over; when f returns void, the first writer heard.
   template <class F>
   int take(F&& f) {
     int total = 0;
@@ -177,12 +181,19 @@ class Reader {
       if (n <= 0) break;
       for (dds_return_t k = 0; k < n; ++k) {
         if (!infos[k].valid_data) continue;
-        if (owner_ == 0) owner_ = infos[k].publication_handle;
-        if (infos[k].publication_handle != owner_) {
+        const dds_instance_handle_t writer = infos[k].publication_handle;
+        if (owner_ != 0 && writer != owner_) {
           ++foreign_;
           continue;
         }
-        f(*static_cast<const T*>(samples[k]));
+        const T& sample = *static_cast<const T*>(samples[k]);
+        bool passed = true;
+        if constexpr (std::is_same_v<std::invoke_result_t<F&, const T&>, bool>) {
+          passed = f(sample);
+        } else {
+          f(sample);
+        }
+        if (passed && owner_ == 0) owner_ = writer;
         ++total;
       }
       dds_return_loan(r_, samples, n);

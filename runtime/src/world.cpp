@@ -199,23 +199,25 @@ void World::take_heartbeats(Link& l, int i) {
   l.heartbeat->take([&](const HeartbeatMsg& h) {
     if (h.sender != i) {
       ++rejected_.wrong_sender;
-      return;
+      return false;
     }
     l.last_seen = mono_s();
     l.written = h.written;
     l.received = h.received;
     l.rejected = h.rejected;
+    return true;
   });
 }
 
 void World::take_commands(Link& l, int i, std::int64_t step) {
   const auto ui = static_cast<std::size_t>(i);
+  // True for a command its owner could have sent (the first such pins the topic's writer).
   l.command->take([&](const CommandMsg& c) {
-    if (common_.lockstep && c.step < step) return;  // an old one
+    if (common_.lockstep && c.step < step) return false;  // an old one
     const SentView& v =
         l.sent[static_cast<std::size_t>(std::max<std::int64_t>(c.step, 0)) % l.sent.size()];
-    if (!tally(check_command(c, i, step, model_.agents[ui].u_max, v), rejected_)) return;
-    if (!common_.lockstep && c.step < l.command_step) return;  // older than what it has
+    if (!tally(check_command(c, i, step, model_.agents[ui].u_max, v), rejected_)) return false;
+    if (!common_.lockstep && c.step < l.command_step) return true;  // older than what it has
     l.has_command = true;
     l.command_step = c.step;
     l.decision = {{c.u.x, c.u.y, c.u.z},
@@ -225,6 +227,7 @@ void World::take_commands(Link& l, int i, std::int64_t step) {
                   static_cast<FilterOutcome>(std::clamp(c.filter, 0, 2))};
     l.memory = memory_from_bytes(c.memory, sim_.state().memory[ui]);
     l.latency_s = static_cast<double>(now_ns() - c.view_sent_ns) * 1e-9;
+    return true;
   });
 }
 
@@ -375,9 +378,14 @@ int World::finish(bool stopped) {
   for (const Death& d : deaths_) lost.push_back(model_.ids[static_cast<std::size_t>(d.agent)]);
   std::int64_t held = 0;
   std::uint64_t agents_dropped = 0;
+  Json contested = Json::array();  // topics of the world's readers that another writer wrote on
   for (std::size_t i = 0; i < agents_; ++i) {
     const Link& l = links_[i];
     if (l.commands == 0 && !l.dead) silent.push_back(model_.ids[i]);
+    if (l.command->foreign() > 0) contested.push_back(agent_topic(model_.ids[i], "command"));
+    if (l.heartbeat && l.heartbeat->foreign() > 0) {
+      contested.push_back(agent_topic(model_.ids[i], "heartbeat"));
+    }
     rejected_.foreign_writer += l.command->foreign() + (l.heartbeat ? l.heartbeat->foreign() : 0);
     held += l.held;
     agents_dropped += l.rejected;
@@ -421,6 +429,7 @@ int World::finish(bool stopped) {
                     {"never_commanded", silent},
                     {"agent_steps_without_command", held},
                     {"rejected_samples", rejected_json},
+                    {"topics_with_other_writers", contested},
                     {"control_period_s", dt},
                     {"rate", common_.lockstep ? Json(nullptr) : Json(options_.rate)},
                     {"step_latency_s", step_latency},
@@ -460,6 +469,7 @@ int World::finish(bool stopped) {
                  {"samples_received_per_s", static_cast<double>(received) / wall},
                  {"dead_processes", deaths_json},
                  {"rejected_samples", rejected_json},
+                 {"topics_with_other_writers", contested},
                  {"run_id", common_.network.run_id},
                  {"domain", common_.network.domain}};
   writer_.commit(summary, to_resolved_yaml(model_.spec), {{"dds.json", dds.dump(2) + "\n"}});

@@ -80,7 +80,7 @@ for mode in free lockstep; do
 done
 
 # The console: running free says so, with the figures of its summary; lockstep does not.
-line='free-running, so not lockstep.s \(= .cohort run.s\) run: commands acted on views [0-9.e+-]+ / [0-9.e+-]+ / [0-9.e+-]+ steps old'
+line='free-running, so not lockstep.s \(= .cohort run..s\) run: commands acted on views [0-9.e+-]+ / [0-9.e+-]+ / [0-9.e+-]+ steps old'
 expect_text "$line" "$WORK/free.stdout" "free: one console line says how the run differed"
 max=$(/usr/bin/python3 -c 'import json,sys; print("%g" % json.load(open(sys.argv[1]))["dds"]["command_staleness_steps"]["max"])' "$WORK/free/summary.json")
 expect_text " / $max steps old \(mean / p99 / max" "$WORK/free.stdout" "free: the console's max staleness is the summary's"

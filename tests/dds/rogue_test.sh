@@ -84,4 +84,42 @@ for a in "${agents[@]}"; do wait "$a"; done
 expect_text '"status": "failed"' "$WORK/silent/summary.json" "silent: the run is not completed"
 expect_text '"reason": "never received a command from F2"' "$WORK/silent/summary.json" "silent: the summary names F2"
 expect_text '"agent_steps_without_command": [1-9]' "$WORK/silent/summary.json" "silent: the held steps are counted"
+
+# A rogue that writes first does not own the topic: it forges X's commands (X of
+# tests/dds/fastdds_external.yaml, driven from outside) before the run starts, so its writer is
+# the first the world hears; but none of its samples answers a view the world sent, so the topic
+# goes to the first writer whose command does — X's own controller (`rogue --forge answer`).
+EXT="$(dirname "$0")/fastdds_external.yaml"
+expect_exit 0 "run with an external agent" -- "$COHORT" run "$EXT" --quiet --out "$WORK/ext_run"
+ext=(--domain "$DOMAIN" --run-id rogue-first)
+"$COHORT" rogue "$EXT" --lockstep "${ext[@]}" --forge command --target X --seconds 120 \
+  >"$WORK/first.rogue.log" 2>&1 &
+rogue=$!
+sleep 3.5  # it listens 3 s for the world's clock, then forges
+"$COHORT" rogue "$EXT" --lockstep "${ext[@]}" --forge answer --target X --seconds 120 \
+  >"$WORK/first.answer.log" 2>&1 &
+answer=$!
+expect_exit 0 "a lockstep run whose external agent's topic a rogue wrote first" -- \
+  timeout 120 "$COHORT" launch "$EXT" --lockstep "${ext[@]}" --out "$WORK/first"
+cp "$WORK/stderr" "$WORK/first.log"
+kill -INT $rogue $answer 2>/dev/null; wait $rogue; wait $answer
+expect_text "rogue: wrote [0-9]{3,} forged command" "$WORK/first.rogue.log" "first: the rogue forged all along"
+expect_text "rogue: answered [1-9][0-9]* views of X" "$WORK/first.answer.log" "first: X's controller answered"
+if awk -F, -v dt=0.01 '
+    NR > 1 && $2 == "X" { k = int($1 / dt + 0.5); n++
+      ex = 40 + 0.3 * k * dt; ey = 40 - 0.2 * k * dt
+      d = $5 - ex; if (d < 0) d = -d; e = $6 - ey; if (e < 0) e = -e; if (e > d) d = e
+      if (d > 1e-9 || $7 != 0) { print "X at step " k ": " $5 " " $6 " " $7 " vs " ex " " ey " 0"; exit 1 } }
+    END { if (n < 301) { print "X has " n " rows"; exit 1 } }' "$WORK/first/trajectory.csv"; then
+  passes=$((passes + 1))
+else failures=$((failures + 1)); echo "FAIL: first: X did not follow its own controller"; fi
+expect_text '"inconsistent": [1-9]' "$WORK/first/summary.json" "first: the rogue's commands were dropped as never answering a view"
+expect_text '"foreign_writer": [1-9]' "$WORK/first/summary.json" "first: and, once X's controller owned the topic, as another writer's"
+expect_text '"rt/cohort/X/command"' "$WORK/first/summary.json" "first: the summary names the topic another writer wrote on"
+grep -v ',X,' "$WORK/first/trajectory.csv" >"$WORK/first_others.csv"
+grep -v ',X,' "$WORK/ext_run/trajectory.csv" >"$WORK/run_others.csv"
+if same_trajectory "$WORK/run_others.csv" "$WORK/first_others.csv" >"$WORK/compare"; then
+  passes=$((passes + 1)); sed 's/^/first: the others: /' "$WORK/compare"
+else failures=$((failures + 1)); sed 's/^/FAIL: first: the others differ: /' "$WORK/compare"; fi
+no_group_left "first" "$WORK/first.log"
 finish

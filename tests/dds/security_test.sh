@@ -114,14 +114,16 @@ expect_text "<subscribe><topics><topic>rt/cohort/X/command</topic></topics></sub
   "the world reads X's command in the default partition"
 expect_text "<publish><topics>.*<topic>rt/cohort/X/sensors</topic>.*</topics></publish>" "$W" "the world writes X's sensors"
 expect_exit 0 "run with an external agent" -- "$COHORT" run "$EXT" --quiet --out "$WORK/ext_run"
+rogue=("$COHORT" rogue "$EXT" --lockstep --domain "$DOMAIN" --run-id secure-ext --seconds 120)
+# The rogue first listens 3 s for the world's clock (it never hears it): it forges all through the run.
+"${rogue[@]}" --forge command --target X >"$WORK/ext_nocreds.log" 2>&1 &
+nocreds=$!
+sleep 3.5
 "$COHORT" launch "$EXT" --lockstep --domain "$DOMAIN" --run-id secure-ext --security "$KEYS" \
   --liveness-timeout 20 --out "$WORK/ext" >"$WORK/ext.log" 2>&1 &
 launch=$!
-rogue=("$COHORT" rogue "$EXT" --lockstep --domain "$DOMAIN" --run-id secure-ext --seconds 120)
 "${rogue[@]}" --forge answer --target X --security "$KEYS" --enclave X >"$WORK/answer.log" 2>&1 &
 answer=$!
-"${rogue[@]}" --forge command --target X >"$WORK/ext_nocreds.log" 2>&1 &
-nocreds=$!
 expect_exit 3 "F1's identity forging X's command" -- \
   "${rogue[@]}" --forge command --target X --security "$KEYS" --enclave F1
 expect_text "refused a writer on X's command topic" "$WORK/stdout" "F1 may not write X's command"
@@ -130,7 +132,7 @@ kill -INT $answer $nocreds 2>/dev/null; wait $answer; wait $nocreds
 [[ $code -eq 0 ]] && passes=$((passes + 1)) ||
   { failures=$((failures + 1)); echo "FAIL: secure launch with an external agent: exit $code"; tail -5 "$WORK/ext.log"; }
 expect_text "rogue: answered [1-9][0-9]* views of X" "$WORK/answer.log" "X's controller answered X's views"
-expect_text "rogue: wrote [1-9][0-9]* forged command samples as X" "$WORK/ext_nocreds.log" "the rogue wrote X's commands"
+expect_text "rogue: wrote [0-9]{3,} forged command samples as X" "$WORK/ext_nocreds.log" "the rogue wrote X's commands"
 if awk -F, -v dt=0.01 '
     NR > 1 && $2 == "X" { k = int($1 / dt + 0.5); n++
       ex = 40 + 0.3 * k * dt; ey = 40 - 0.2 * k * dt
