@@ -364,9 +364,136 @@ void World::supply(std::int64_t step) {
   sim_.commit_supplied();
 }
 
+World::Account World::account() {
+  Account a;
+  for (const Death& d : deaths_) a.lost.push_back(model_.ids[static_cast<std::size_t>(d.agent)]);
+  for (std::size_t i = 0; i < agents_; ++i) {
+    const Link& l = links_[i];
+    if (l.commands == 0 && !l.dead) a.silent.push_back(model_.ids[i]);
+    const std::uint64_t command_foreign = l.command->foreign();
+    const std::uint64_t heartbeat_foreign = l.heartbeat ? l.heartbeat->foreign() : 0;
+    if (command_foreign > 0) a.contested.push_back(agent_topic(model_.ids[i], "command"));
+    if (heartbeat_foreign > 0) a.contested.push_back(agent_topic(model_.ids[i], "heartbeat"));
+    rejected_.foreign_writer += command_foreign + heartbeat_foreign;
+    a.held += l.held;
+    a.agents_dropped += l.rejected;
+  }
+  a.rejected = {{"foreign_writer", rejected_.foreign_writer},
+                {"wrong_sender", rejected_.wrong_sender},
+                {"non_finite", rejected_.non_finite},
+                {"future_step", rejected_.future_step},
+                {"inconsistent", rejected_.inconsistent},
+                {"by_world", rejected_.total()},
+                {"by_agents", a.agents_dropped}};
+  if (!a.lost.empty()) {
+    a.problem = "lost " + std::to_string(a.lost.size()) + " agent process(es): " + joined(a.lost);
+  }
+  if (!a.silent.empty()) {
+    a.problem += std::string(a.problem.empty() ? "" : "; ") + "never received a command from " +
+                 joined(a.silent);
+  }
+  // Staleness: the age of the view each applied command was decided from, in steps (= control
+  // periods: an agent decides once per view) and in simulated s. Latency: view sent to command
+  // received, wall s, and (free-running, where a step lasts dt / rate of wall time) in periods.
+  const double dt = model_.spec.dt;
+  a.step_latency = percentiles(stats_.step_s);
+  a.command_latency = percentiles(stats_.command_s);
+  a.staleness = percentiles(stats_.staleness);
+  a.staleness_s = percentiles(stats_.staleness, dt);
+  a.latency_periods =
+      common_.lockstep ? Json(nullptr) : percentiles(stats_.command_s, options_.rate / dt);
+  return a;
+}
+
+Json World::summary_dds(const Account& a) const {
+  return {{"mode", common_.lockstep ? "lockstep" : "free-running"},
+          {"run_id", common_.network.run_id},
+          {"domain", common_.network.domain},
+          {"security", !common_.network.security.empty()},
+          {"lost_agents", a.lost},
+          {"never_commanded", a.silent},
+          {"agent_steps_without_command", a.held},
+          {"rejected_samples", a.rejected},
+          {"topics_with_other_writers", a.contested},
+          // What running over the network did to the run (free-running above all).
+          {"control_period_s", model_.spec.dt},
+          {"rate", common_.lockstep ? Json(nullptr) : Json(options_.rate)},
+          {"step_latency_s", a.step_latency},
+          {"command_latency_s", a.command_latency},
+          {"command_latency_periods", a.latency_periods},
+          {"command_staleness_steps", a.staleness},
+          {"command_staleness_s", a.staleness_s}};
+}
+
+Json World::dds_record(const Account& a, double wall) const {
+  std::uint64_t written = heartbeat_.sent() + status_.written() + ros_.written(), received = 0;
+  for (const Link& l : links_) {
+    written += l.view->written() + l.written;
+    received += l.command->received() + (l.heartbeat ? l.heartbeat->received() : 0) + l.received;
+  }
+  Json deaths = Json::array();
+  const auto& members_saw = sim_.record().detected_at;
+  for (const Death& d : deaths_) {
+    const auto ui = static_cast<std::size_t>(d.agent);
+    const bool seen = !members_saw.empty() && members_saw[ui] >= 0.0;
+    deaths.push_back({{"agent", model_.ids[ui]},
+                      {"world_saw_at_t", d.t},
+                      {"wall_s", d.wall},
+                      {"members_saw_at_t", seen ? Json(members_saw[ui]) : Json(nullptr)}});
+  }
+  const double steps = static_cast<double>(sim_.state().step + 1);
+  return {{"mode", common_.lockstep ? "lockstep" : "free-running"},
+          {"agents", agents_},
+          {"steps", sim_.state().step + 1},
+          {"wall_time_s", wall},
+          {"steps_per_s", steps / wall},
+          {"step_latency_s", a.step_latency},
+          {"command_latency_s", a.command_latency},
+          {"command_staleness_steps", a.staleness},
+          {"samples_written", written},
+          {"samples_written_per_s", static_cast<double>(written) / wall},
+          {"samples_received", received},
+          {"samples_received_per_s", static_cast<double>(received) / wall},
+          {"dead_processes", deaths},
+          {"rejected_samples", a.rejected},
+          {"topics_with_other_writers", a.contested},
+          {"run_id", common_.network.run_id},
+          {"domain", common_.network.domain}};
+}
+
+void World::print_result(const Account& a, const Json& summary, double wall) const {
+  std::cout << model_.spec.name << ": " << sim_.state().step + 1 << " steps over DDS ("
+            << (common_.lockstep ? "lockstep" : "free-running") << ", " << agents_ << " agents) in "
+            << wall << " s; formation final " << summary["formation"]["final_error"].dump()
+            << " m\n";
+  const auto fig = [](const Json& p, const char* q, double scale = 1.0) {
+    std::ostringstream o;
+    o.precision(3);
+    o << p[q].get<double>() * scale;
+    return o.str();
+  };
+  if (common_.lockstep && a.command_latency.is_object()) {
+    std::cout << "  command latency p50 / p99 " << fig(a.command_latency, "p50", 1e3) << " / "
+              << fig(a.command_latency, "p99", 1e3) << " ms\n";
+  }
+  // Running free is not `cohort run`'s run: say by how much the decisions lagged behind.
+  if (!common_.lockstep && a.staleness.is_object()) {
+    std::cout << "  free-running, so not lockstep's (= `cohort run`'s) run: commands acted on "
+              << "views " << fig(a.staleness, "mean") << " / " << fig(a.staleness, "p99") << " / "
+              << fig(a.staleness, "max") << " steps old (mean / p99 / max; "
+              << fig(a.staleness_s, "mean") << " / " << fig(a.staleness_s, "p99") << " / "
+              << fig(a.staleness_s, "max") << " s; lockstep: 0) and came "
+              << fig(a.command_latency, "p50", 1e3) << " / " << fig(a.command_latency, "p99", 1e3)
+              << " ms after their view (p50 / p99; " << fig(a.latency_periods, "p50", 100) << " / "
+              << fig(a.latency_periods, "p99", 100) << " % of a step)";
+    if (a.held > 0) std::cout << "; " << a.held << " agent-steps held still without a command";
+    std::cout << '\n';
+  }
+  std::cout << "  results in " << out_.string() << '\n';
+}
+
 int World::finish(bool stopped) {
   const double wall = mono_s() - run_start_;
-  const double dt = model_.spec.dt;
   publish_status(true);
   // Stopped or failed, the record is written all the same; its summary's status says why.
   // A last look at the counters, then the record.
@@ -374,105 +501,16 @@ int World::finish(bool stopped) {
   Json summary = summarize(sim_, wall, stopped ? stop_signal_name() : "");
   // What the DDS run adds to the summary: who was lost, who never sent a command, which
   // samples were dropped. A run that lost agents or never heard one is not completed.
-  Json lost = Json::array(), silent = Json::array();
-  for (const Death& d : deaths_) lost.push_back(model_.ids[static_cast<std::size_t>(d.agent)]);
-  std::int64_t held = 0;
-  std::uint64_t agents_dropped = 0;
-  Json contested = Json::array();  // topics of the world's readers that another writer wrote on
-  for (std::size_t i = 0; i < agents_; ++i) {
-    const Link& l = links_[i];
-    if (l.commands == 0 && !l.dead) silent.push_back(model_.ids[i]);
-    if (l.command->foreign() > 0) contested.push_back(agent_topic(model_.ids[i], "command"));
-    if (l.heartbeat && l.heartbeat->foreign() > 0) {
-      contested.push_back(agent_topic(model_.ids[i], "heartbeat"));
-    }
-    rejected_.foreign_writer += l.command->foreign() + (l.heartbeat ? l.heartbeat->foreign() : 0);
-    held += l.held;
-    agents_dropped += l.rejected;
-  }
-  const Json rejected_json{{"foreign_writer", rejected_.foreign_writer},
-                           {"wrong_sender", rejected_.wrong_sender},
-                           {"non_finite", rejected_.non_finite},
-                           {"future_step", rejected_.future_step},
-                           {"inconsistent", rejected_.inconsistent},
-                           {"by_world", rejected_.total()},
-                           {"by_agents", agents_dropped}};
-  std::string problem;
-  if (!lost.empty()) {
-    problem = "lost " + std::to_string(lost.size()) + " agent process(es): " + joined(lost);
-  }
-  if (!silent.empty()) {
-    problem += std::string(problem.empty() ? "" : "; ") + "never received a command from " +
-               joined(silent);
-  }
-  if (!problem.empty() && summary.value("status", "") == "completed") {
+  const Account a = account();
+  if (!a.problem.empty() && summary.value("status", "") == "completed") {
     summary["status"] = "failed";
-    summary["reason"] = problem;
+    summary["reason"] = a.problem;
     summary["stopped"] = "lost_agents";
   }
-  // What running over the network did to the run (free-running above all). Staleness: the age
-  // of the view each applied command was decided from, in steps (= control periods: an agent
-  // decides once per view) and in simulated s; latency: view sent to command received, wall s,
-  // and (free-running, where a step lasts dt / rate of wall time) in control periods.
-  const Json step_latency = percentiles(stats_.step_s);
-  const Json command_latency = percentiles(stats_.command_s);
-  const Json staleness = percentiles(stats_.staleness);
-  const Json staleness_s = percentiles(stats_.staleness, dt);
-  const Json latency_periods =
-      common_.lockstep ? Json(nullptr) : percentiles(stats_.command_s, options_.rate / dt);
-  const char* mode = common_.lockstep ? "lockstep" : "free-running";
-  summary["dds"] = {{"mode", mode},
-                    {"run_id", common_.network.run_id},
-                    {"domain", common_.network.domain},
-                    {"security", !common_.network.security.empty()},
-                    {"lost_agents", lost},
-                    {"never_commanded", silent},
-                    {"agent_steps_without_command", held},
-                    {"rejected_samples", rejected_json},
-                    {"topics_with_other_writers", contested},
-                    {"control_period_s", dt},
-                    {"rate", common_.lockstep ? Json(nullptr) : Json(options_.rate)},
-                    {"step_latency_s", step_latency},
-                    {"command_latency_s", command_latency},
-                    {"command_latency_periods", latency_periods},
-                    {"command_staleness_steps", staleness},
-                    {"command_staleness_s", staleness_s}};
+  summary["dds"] = summary_dds(a);
   const std::vector<std::string> failures = check_expectations(model_.spec, summary);
-
-  std::uint64_t written = heartbeat_.sent() + status_.written() + ros_.written(), received = 0;
-  for (const Link& l : links_) {
-    written += l.view->written() + l.written;
-    received += l.command->received() + (l.heartbeat ? l.heartbeat->received() : 0) + l.received;
-  }
-  Json deaths_json = Json::array();
-  for (const Death& d : deaths_) {
-    const auto ui = static_cast<std::size_t>(d.agent);
-    const auto& at = sim_.record().detected_at;
-    deaths_json.push_back(
-        {{"agent", model_.ids[ui]},
-         {"world_saw_at_t", d.t},
-         {"wall_s", d.wall},
-         {"members_saw_at_t", at.empty() || at[ui] < 0.0 ? Json(nullptr) : Json(at[ui])}});
-  }
-  const double steps = static_cast<double>(sim_.state().step + 1);
-  const Json dds{{"mode", mode},
-                 {"agents", agents_},
-                 {"steps", sim_.state().step + 1},
-                 {"wall_time_s", wall},
-                 {"steps_per_s", steps / wall},
-                 {"step_latency_s", step_latency},
-                 {"command_latency_s", command_latency},
-                 {"command_staleness_steps", staleness},
-                 {"samples_written", written},
-                 {"samples_written_per_s", static_cast<double>(written) / wall},
-                 {"samples_received", received},
-                 {"samples_received_per_s", static_cast<double>(received) / wall},
-                 {"dead_processes", deaths_json},
-                 {"rejected_samples", rejected_json},
-                 {"topics_with_other_writers", contested},
-                 {"run_id", common_.network.run_id},
-                 {"domain", common_.network.domain}};
-  writer_.commit(summary, to_resolved_yaml(model_.spec), {{"dds.json", dds.dump(2) + "\n"}});
+  writer_.commit(summary, to_resolved_yaml(model_.spec),
+                 {{"dds.json", dds_record(a, wall).dump(2) + "\n"}});
 
   if (summary["status"] == "interrupted") {
     std::cerr << "world: interrupted (" << stop_signal_name() << ") at t = " << sim_.state().t
@@ -484,47 +522,19 @@ int World::finish(bool stopped) {
               << " (what it did is in " << out_.string() << ")\n";
     return 1;
   }
-  if (!problem.empty()) std::cerr << "world: the run failed: " << problem << '\n';
-  if (rejected_.total() + agents_dropped > 0) {
-    std::cerr << "world: dropped " << rejected_.total() << " samples (agents: " << agents_dropped
+  if (!a.problem.empty()) std::cerr << "world: the run failed: " << a.problem << '\n';
+  if (rejected_.total() + a.agents_dropped > 0) {
+    std::cerr << "world: dropped " << rejected_.total() << " samples (agents: " << a.agents_dropped
               << ") that their senders could not have written (dds.json: rejected_samples)\n";
   }
-  if (!options_.quiet) {
-    std::cout << model_.spec.name << ": " << steps << " steps over DDS (" << mode << ", " << agents_
-              << " agents) in " << wall << " s; formation final "
-              << summary["formation"]["final_error"].dump() << " m\n";
-    const auto fig = [](const Json& p, const char* q, double scale = 1.0) {
-      std::ostringstream o;
-      o.precision(3);
-      o << p[q].get<double>() * scale;
-      return o.str();
-    };
-    if (common_.lockstep && command_latency.is_object()) {
-      std::cout << "  command latency p50 / p99 " << fig(command_latency, "p50", 1e3) << " / "
-                << fig(command_latency, "p99", 1e3) << " ms\n";
-    }
-    // Running free is not `cohort run`'s run: say by how much the decisions lagged behind.
-    if (!common_.lockstep && staleness.is_object()) {
-      std::cout << "  free-running, so not lockstep's (= `cohort run`'s) run: commands acted on "
-                << "views " << fig(staleness, "mean") << " / " << fig(staleness, "p99") << " / "
-                << fig(staleness, "max") << " steps old (mean / p99 / max; "
-                << fig(staleness_s, "mean") << " / " << fig(staleness_s, "p99") << " / "
-                << fig(staleness_s, "max") << " s; lockstep: 0) and came "
-                << fig(command_latency, "p50", 1e3) << " / " << fig(command_latency, "p99", 1e3)
-                << " ms after their view (p50 / p99; " << fig(latency_periods, "p50", 100) << " / "
-                << fig(latency_periods, "p99", 100) << " % of a step)";
-      if (held > 0) std::cout << "; " << held << " agent-steps held still without a command";
-      std::cout << '\n';
-    }
-    std::cout << "  results in " << out_.string() << '\n';
-  }
+  if (!options_.quiet) print_result(a, summary, wall);
   // Give the agents a moment to read `done` before this participant goes away.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   if (options_.check) {
     for (const std::string& f : failures) std::cerr << "expectation failed: " << f << '\n';
     if (!failures.empty()) return 1;
   }
-  return problem.empty() ? 0 : 1;
+  return a.problem.empty() ? 0 : 1;
 }
 
 int run_world(const WorldOptions& options) {

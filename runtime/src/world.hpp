@@ -79,6 +79,20 @@ class World {
   bool await_commands(std::int64_t step);  // lockstep
   bool await_tick(std::int64_t step);      // free-running
   void supply(std::int64_t step);
+  // What the run over DDS did, gathered once at its end.
+  struct Account {
+    Json lost = Json::array(), silent = Json::array();  // agent ids: died; never commanded
+    Json contested = Json::array();  // the world's topics that another writer wrote on
+    Json rejected;                   // samples dropped, by why
+    std::int64_t held = 0;           // agent-steps without a command
+    std::uint64_t agents_dropped = 0;
+    std::string problem;  // why the run is not completed ("" = nothing lost)
+    Json step_latency, command_latency, latency_periods, staleness, staleness_s;
+  };
+  Account account();                         // also adds the readers' foreign samples to rejected_
+  Json summary_dds(const Account& a) const;  // summary.json's `dds`
+  Json dds_record(const Account& a, double wall) const;  // dds.json
+  void print_result(const Account& a, const Json& summary, double wall) const;
   // The record: summary.json (with its `dds` block), dds.json; the console; the exit code.
   int finish(bool stopped);
 
