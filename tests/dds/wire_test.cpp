@@ -4,6 +4,7 @@
 // the library's Message.
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -85,6 +86,49 @@ TEST(Wire, PoseStampedIsRos2sCdr) {
   ASSERT_GE(got.size(), want.size());
   EXPECT_EQ(0, std::memcmp(got.data(), want.data(), want.size()));
   for (std::size_t k = want.size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0);
+}
+
+// A reader pins its topic's writer. With a check (f returns bool): the first writer whose sample
+// passes, so one that writes first but implausibly does not take the topic over. Without: the
+// first writer heard.
+TEST(Transport, ReaderPinsTheFirstWriterWithAPlausibleSample) {
+  ::setenv("COHORT_DDS_TAG", ("cohort-wire-pin-" + std::to_string(::getpid())).c_str(), 1);
+  NetworkOptions net;
+  net.domain = 201;
+  Domain d(net);
+  const std::string topic = "rt/cohort/wire_test/heartbeat";
+  const auto* desc = &cohort_msgs_msg_dds__Heartbeat__desc;
+  Reader<HeartbeatMsg> checked(d, desc, topic, Profile::kLatest);
+  Reader<HeartbeatMsg> unchecked(d, desc, topic, Profile::kLatest);
+  Writer<HeartbeatMsg> rogue(d, desc, topic, Profile::kLatest);
+  Writer<HeartbeatMsg> owner(d, desc, topic, Profile::kLatest);
+  HeartbeatMsg h{};
+  h.sender = 7;  // first, but it names someone else: fails the check
+  h.seq = 1;
+  rogue.write(h);
+  h.sender = 1;  // the owner's
+  h.seq = 2;
+  owner.write(h);
+  h.seq = 3;  // plausible now, but another writer's
+  rogue.write(h);
+  std::vector<std::uint32_t> used, seen;
+  for (int k = 0; k < 200; ++k) {
+    checked.take([&](const HeartbeatMsg& m) {
+      if (m.sender != 1) return false;
+      used.push_back(m.seq);
+      return true;
+    });
+    unchecked.take([&](const HeartbeatMsg& m) { seen.push_back(m.seq); });
+    if (checked.received() + checked.foreign() >= 3 &&
+        unchecked.received() + unchecked.foreign() >= 3)
+      break;
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  EXPECT_EQ(used, (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(checked.received(), 2U);  // the rogue's first (checked, failed) and the owner's
+  EXPECT_EQ(checked.foreign(), 1U);   // the rogue's plausible one came from another writer
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{1, 3}));  // unchecked: the first writer heard owns it
+  EXPECT_EQ(unchecked.foreign(), 1U);
 }
 
 TEST(Wire, MessageRoundTrip) {
