@@ -66,6 +66,7 @@ if(COHORT_FUZZ)
 endif()
 
 include(cmake/test_labels.cmake)
+include(cmake/precompiled_headers.cmake)
 include(cmake/embed_scenarios.cmake)
 include(cmake/embed_replay.cmake)
 
@@ -96,6 +97,7 @@ target_link_libraries(cohort PUBLIC nlohmann_json::nlohmann_json
 set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                         POSITION_INDEPENDENT_CODE ON
                                         VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+cohort_precompile(cohort <nlohmann/json.hpp> <yaml-cpp/yaml.h> <algorithm> <string> <vector>)
 
 # The distributed runtime (runtime/, docs/distributed.md): only where Cyclone DDS is installed.
 option(COHORT_WITH_DDS "Build the DDS runtime (world, agent, launch) when CycloneDDS is found" ON)
@@ -121,6 +123,7 @@ if(COHORT_BUILD_APPS)
   add_executable(cohort_cli ${COHORT_APP_SOURCES})
   set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
   target_link_libraries(cohort_cli PRIVATE cohort::cohort CLI11::CLI11 cohort_options)
+  cohort_precompile(cohort_cli <CLI/CLI.hpp> <nlohmann/json.hpp> <iostream> <string> <vector>)
   # The figure script (`cohort plot`, `run --plots`) goes next to the binary: bin/../share/cohort;
   # the source tree's copy is the fallback.
   set(COHORT_FIGURES_SCRIPT ${PROJECT_SOURCE_DIR}/plot/cohort_figures.py)

@@ -2,20 +2,38 @@
 # Installs what is missing, builds, and runs every test: the unit and conformance suites, every
 # built-in scenario with --check, the CLI tests; then the same suite under AddressSanitizer and
 # UndefinedBehaviorSanitizer (skip with COHORT_SKIP_SANITIZERS=1), then clang-format and clang-tidy.
+# Each phase's wall time is printed at the end, so a slow CI run says where its time went.
 set -euo pipefail
 cd "$(dirname "$0")"
-COHORT_LINT=1 scripts/bootstrap.sh
 
-scripts/build.sh
-ctest --test-dir build --output-on-failure --parallel "$(nproc)"
+phases=()
+phase() {  # phase NAME COMMAND...: runs COMMAND and records how long it took
+  local name=$1 start=$SECONDS
+  shift
+  "$@"
+  phases+=("$(printf '%-12s %5d s' "$name" $((SECONDS - start)))")
+}
+report() { printf 'test.sh: %s\n' "${phases[@]}" "$(printf '%-12s %5d s' total "$SECONDS")"; }
+trap report EXIT
+
+phase bootstrap env COHORT_LINT=1 scripts/bootstrap.sh
+
+phase build scripts/build.sh
+phase ctest ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 
 if [[ "${COHORT_SKIP_SANITIZERS:-0}" != 1 ]]; then
-  COHORT_BUILD_DIR=build-asan COHORT_BUILD_TYPE=RelWithDebInfo scripts/build.sh -DCOHORT_SANITIZE=ON
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)"
+  phase asan-build env COHORT_BUILD_DIR=build-asan COHORT_BUILD_TYPE=RelWithDebInfo \
+    scripts/build.sh -DCOHORT_SANITIZE=ON
+  # Under the sanitizers: everything whose C++ is ours, except what only repeats it at length
+  # (the browser and figure checks run no C++ of ours beyond a plain run; the rescue mission's
+  # lockstep run is 17 processes for 12,000 steps, the same code paths as the shorter lockstep
+  # runs). The Release suite above runs them all.
+  phase asan-ctest env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)" \
+    --label-exclude 'browser|figures' --exclude-regex '^dds\.lockstep_test\.rescue_mission$'
 fi
 
 # The libFuzzer target on the scenario loader, for a bounded time (skip with COHORT_SKIP_FUZZ=1).
-if [[ "${COHORT_SKIP_FUZZ:-0}" != 1 ]]; then scripts/fuzz.sh; fi
+if [[ "${COHORT_SKIP_FUZZ:-0}" != 1 ]]; then phase fuzz scripts/fuzz.sh; fi
 
-scripts/lint.sh
+phase lint scripts/lint.sh

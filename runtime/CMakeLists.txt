@@ -25,6 +25,7 @@ add_library(cohort::dds ALIAS cohort_dds)
 target_include_directories(cohort_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cohort_dds PUBLIC cohort::cohort PRIVATE cohort_msgs cohort_options)
+cohort_precompile(cohort_dds <nlohmann/json.hpp> <string> <vector>)
 
 # DDS Security (docs/security.md): Cyclone's authentication, access control and cryptography
 # plugins. Debian's libddsc0debian keeps them in a private folder, so the runtime names them by
