@@ -97,6 +97,22 @@ set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_
                                         POSITION_INDEPENDENT_CODE ON
                                         VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
+# run.h5 (`--format hdf5`, docs/performance.md "Writing results") through libhdf5's C API. ON by
+# default and then required: a missing libhdf5 fails here, not at run time. OFF builds without
+# it, and `--format hdf5` is refused with a message saying so.
+option(COHORT_WITH_HDF5 "Write run.h5 (--format hdf5) with libhdf5 (Debian: libhdf5-dev)" ON)
+if(COHORT_WITH_HDF5)
+  enable_language(C)  # FindHDF5 asks the C wrapper h5cc
+  find_package(HDF5 COMPONENTS C)
+  if(NOT HDF5_FOUND)
+    message(FATAL_ERROR "COHORT_WITH_HDF5 is ON but libhdf5 was not found: install libhdf5-dev "
+                        "(scripts/bootstrap.sh does) or configure with -DCOHORT_WITH_HDF5=OFF "
+                        "to build without --format hdf5")
+  endif()
+  target_link_libraries(cohort PRIVATE HDF5::HDF5)
+  target_compile_definitions(cohort PRIVATE COHORT_HAVE_HDF5=1)
+endif()
+
 # The distributed runtime (runtime/, docs/distributed.md): only where Cyclone DDS is installed.
 option(COHORT_WITH_DDS "Build the DDS runtime (world, agent, launch) when CycloneDDS is found" ON)
 set(COHORT_HAVE_DDS OFF)

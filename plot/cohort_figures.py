@@ -170,7 +170,11 @@ class Run:
         self.dir = os.path.abspath(run_dir)
         if not os.path.isdir(self.dir):
             raise BadRunFolder(f"{run_dir}: no such folder")
-        for name in ("summary.json", "metrics.csv", "trajectory.csv"):
+        # The trajectory and metrics as CSV or in run.h5 (cohort run --format hdf5).
+        self.h5 = os.path.join(self.dir, "run.h5")
+        if not os.path.isfile(self.h5):
+            self.h5 = None
+        for name in ("summary.json",) + (() if self.h5 else ("metrics.csv", "trajectory.csv")):
             if not os.path.isfile(os.path.join(self.dir, name)):
                 raise BadRunFolder(f"{run_dir} is not a finished run folder: no {name} "
                                    "(make one with: cohort run SCENARIO --out DIR)")
@@ -191,6 +195,45 @@ class Run:
             with open(self.path("scene.json")) as f:
                 self.scene = json.load(f)
 
+        if self.h5:
+            self._load_h5()
+        else:
+            self._load_csv()
+        self.index = {a: i for i, a in enumerate(self.ids)}
+        self._load_scene()
+
+    def _load_h5(self):
+        """metrics, trajectory and the per-agent errors from run.h5 (layout: docs/performance.md)."""
+        try:
+            import h5py
+        except ImportError:
+            raise BadRunFolder(f"{self.dir} holds run.h5, which needs h5py to read "
+                               "(Debian: python3-h5py)") from None
+        with h5py.File(self.h5, "r") as f:
+            self.metrics = {k: np.asarray(f["metrics"][k][()], dtype=float) for k in f["metrics"]}
+            if self.metrics["t"].size == 0:
+                raise BadRunFolder(f"{self.dir}: run.h5 has no metrics rows")
+            g = f["trajectory"]
+            self.t_traj = g["t"][()]
+            if self.t_traj.size == 0:
+                raise BadRunFolder(f"{self.dir}: run.h5 has no trajectory samples")
+            self.pos = np.stack([g[c][()] for c in ("x", "y", "z")], axis=-1)
+            self.yaw = g["yaw"][()]
+
+            def strings(d):
+                return [v.decode() if isinstance(v, bytes) else str(v) for v in d[()]]
+
+            self.ids = strings(f["agents/id"])
+            self.roles = strings(f["agents/role"])
+            self.kinds = strings(f["agents/kind"])
+            # [N, S] on the trajectory's times, NaN where agent_metrics.csv has no value
+            self._agent_grids = None
+            if "agent_metrics" in f:
+                self._agent_grids = [f["agent_metrics"][k][()].T
+                                     for k in ("formation_error", "containment_error")]
+
+    def _load_csv(self):
+        self._agent_grids = None
         m = _read_csv(self.path("metrics.csv"))
         self.metrics = {k: _numbers(v) for k, v in m.items()}
         if self.metrics["t"].size == 0:
@@ -221,7 +264,8 @@ class Run:
         # [S, N] rad; NaN where the agent is not a unicycle (or the file predates the column)
         self.yaw = (num[:, 4].reshape(samples, n) if num.shape[1] > 4 else
                     np.full((samples, n), math.nan))
-        self.index = {a: i for i, a in enumerate(self.ids)}
+
+    def _load_scene(self):
 
         # Per-agent facts: scene.json when there, else what trajectory.csv says.
         agents = {a["id"]: a for a in (self.scene or {}).get("agents", [])}
@@ -234,7 +278,12 @@ class Run:
         self.obstacles = (self.scene or {}).get("obstacles", [])
 
         self.agent_errors = {}
-        if os.path.isfile(self.path("agent_metrics.csv")):
+        if self._agent_grids is not None and not os.path.isfile(self.path("agent_metrics.csv")):
+            grids = self._agent_grids
+            has = ~(np.isnan(grids[0]) & np.isnan(grids[1])).all(axis=1)
+            for i in np.flatnonzero(has):
+                self.agent_errors[self.ids[i]] = (self.t_traj, grids[0][i], grids[1][i])
+        elif os.path.isfile(self.path("agent_metrics.csv")):
             am = _read_csv(self.path("agent_metrics.csv"))
             t = _numbers(am["t"])
             who = np.array([self.index[a] for a in am["id"]], dtype=np.int64)

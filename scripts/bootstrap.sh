@@ -12,10 +12,13 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
   libgtest-dev libgmock-dev
   pybind11-dev
+  libhdf5-dev  # run.h5 (--format hdf5)
   python3-dev
   python3-numpy
   python3-pytest
   python3-matplotlib
+  python3-h5py  # reading run.h5 (cohort.trajectory, the figures, the tests)
+  python3-pandas  # the test that reads run.h5 into a DataFrame
   python3-distributed
   python3-venv
   python3-pip

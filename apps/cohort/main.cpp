@@ -44,6 +44,11 @@ int run(int argc, char** argv) {
   run->add_flag("--no-replay", no_replay, "Write no replay.html (as --set output.replay=false)");
   run->add_flag("--plots", options.plots,
                 "Also write the figures (PNG and PDF) into the run folder, as `cohort plot`");
+  run->add_option("--format", options.format,
+                  "csv: trajectory.csv, metrics.csv, agent_metrics.csv; hdf5: run.h5 instead "
+                  "(the fast path for large runs); both")
+      ->check(CLI::IsMember({"csv", "hdf5", "both"}))
+      ->capture_default_str();
 
   auto* plot =
       app.add_subcommand("plot", "Write the figures of a finished run or sweep (PNG and PDF)");

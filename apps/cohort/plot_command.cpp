@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -92,7 +93,10 @@ int plot_run(const PlotOptions& options) {
                  "SCENARIO --out DIR)\n";
     return 2;
   }
+  // The trajectory and metrics as CSV or as run.h5 (--format hdf5); the script reads either.
+  const bool h5 = fs::is_regular_file(run_dir / "run.h5", ec);
   for (const char* name : {"summary.json", "metrics.csv", "trajectory.csv"}) {
+    if (h5 && std::string_view(name) != "summary.json") continue;
     if (!is_sweep && !fs::is_regular_file(run_dir / name, ec)) {
       std::cerr << "error: " << options.run_dir << " is not a finished run folder: no " << name
                 << " (make one with: cohort run SCENARIO --out DIR, or a sweep folder with "

@@ -75,12 +75,19 @@ void print_summary(const Json& j, const ScenarioSpec& spec) {
 
 int run_scenario(const RunOptions& options) {
   try {
+    const OutputFormat format = parse_output_format(options.format).value_or(OutputFormat::kCsv);
+    if (format != OutputFormat::kCsv && !hdf5_available()) {
+      print_error("--format " + options.format +
+                  ": this cohort was built without HDF5 (install libhdf5-dev and configure with "
+                  "-DCOHORT_WITH_HDF5=ON); use --format csv");
+      return kExitBadInput;
+    }
     const Model model = load_model(options.scenario, options.overrides);
     const std::filesystem::path out = options.out_dir.empty()
                                           ? std::filesystem::path("out") / model.spec.name
                                           : std::filesystem::path(options.out_dir);
     // Refuses an --out it may not write before anything runs (output_dir.hpp).
-    RunWriter writer(out, model);
+    RunWriter writer(out, model, "run", format);
     install_interrupt_handlers();
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model);

@@ -5,10 +5,13 @@
     summary = sim.run()              # the dict summary.json holds
     m = sim.metrics()                # metrics.csv columns as numpy arrays
     traj = sim.trajectory()          # positions (frames, agents, 3), ...
+    sim.write("out/run", format="hdf5")   # the run folder, with run.h5 (or "csv", "both")
+    traj = cohort.trajectory("out/run")   # the same dict read back from run.h5 or the CSV
     study = cohort.sweep("formation_hexagon", seeds=20, grid={"controller.k_f": [1, 2, 4]})
 
 Everything runs in the compiled extension cohort._cohort (the library itself); this file only
-re-exports it and adds plot() and sweep() (locally or on a Dask cluster). See docs/python.md
+re-exports it and adds plot(), sweep() (locally or on a Dask cluster), and trajectory() and
+metrics(), which read a run folder in either format. See docs/python.md
 and docs/sweeps.md.
 """
 
@@ -31,6 +34,7 @@ from ._cohort import (
     switching_term,
 )
 from ._plot import PlotUnavailableError, plot
+from ._results import metrics, trajectory
 from ._sweep import SweepResult, sweep
 
 __version__ = "0.1.0"
@@ -52,8 +56,10 @@ __all__ = [
     "containment_error",
     "formation_control",
     "formation_error",
+    "metrics",
     "obstacle_effective_distance",
     "plot",
     "sweep",
     "switching_term",
+    "trajectory",
 ]

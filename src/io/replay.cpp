@@ -132,8 +132,9 @@ void ReplayRecorder::record_frame(const Simulation& sim) {
   } else if (!model_.has_range_links || replay_frame % link_stride_ != 0) {
     return;
   }
-  std::vector<std::uint32_t> edges;
-  edges.reserve(static_cast<std::size_t>(g.edge_count()) * 2);
+  // Built in a reused scratch list: most frames' links equal the last stored set.
+  std::vector<std::uint32_t>& edges = edge_scratch_;
+  edges.clear();
   for (int i = 0; i < g.nodes; ++i) {
     for (const int j : g.in_neighbours(i)) {
       edges.push_back(static_cast<std::uint32_t>(j));
@@ -148,13 +149,19 @@ void ReplayRecorder::record_frame(const Simulation& sim) {
   }
   link_entries_ += entries;
   link_frame_.push_back(replay_frame);
-  link_edges_.push_back(std::move(edges));
+  link_edges_.push_back(edges);
 }
 
 void ReplayRecorder::record_metrics(const Simulation& sim) {
   const State& s = sim.state();
   if (s.step % metric_stride_ != 0 && !sim.finished()) return;
-  const auto row = metrics_row(sim.metrics());
+  record_metrics(sim, metrics_row(sim.metrics()));
+}
+
+void ReplayRecorder::record_metrics(const Simulation& sim,
+                                    std::span<const std::optional<double>> row) {
+  const State& s = sim.state();
+  if (s.step % metric_stride_ != 0 && !sim.finished()) return;
   for (std::size_t c = 0; c < row.size(); ++c) metrics_[c].push_back(row[c]);
   if (sim.finished()) {
     const auto& detected = sim.record().detected_at;
@@ -304,12 +311,12 @@ std::string replay_html(std::string_view page_template, const Json& data) {
   std::string out;
   out.reserve(page_template.size() + json.size() + 64);
   out.append(page_template.substr(0, at));
-  for (const char c : json) {
-    if (c == '<') {
-      out += "\\u003c";  // only inside JSON strings, where the escape reads back as '<'
-    } else {
-      out += c;
-    }
+  // '<' occurs only inside JSON strings, where the escape reads back as '<'.
+  for (std::size_t from = 0; from < json.size();) {
+    const std::size_t lt = std::min(json.find('<', from), json.size());
+    out.append(json, from, lt - from);
+    if (lt < json.size()) out += "\\u003c";
+    from = lt + 1;
   }
   out.append(page_template.substr(at + kReplayPlaceholder.size()));
   return out;

@@ -1,24 +1,30 @@
 #include "cohort/io/run_writer.hpp"
 
-#include <charconv>
+#include <fstream>
 #include <stdexcept>
 #include <system_error>
+
+#include "io/hdf5_writer.hpp"
+#include "io/text_file.hpp"
 
 namespace cohort {
 namespace fs = std::filesystem;
 
 void append_number(std::string& out, double value) {
-  if (value == 0.0) value = 0.0;  // no "-0" in the files
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out.append(buffer, result.ptr);
+  char buffer[kMaxNumberText];
+  out.append(buffer, format_number(buffer, value));
 }
+
+std::optional<OutputFormat> parse_output_format(std::string_view text) {
+  if (text == "csv") return OutputFormat::kCsv;
+  if (text == "hdf5") return OutputFormat::kHdf5;
+  if (text == "both") return OutputFormat::kBoth;
+  return std::nullopt;
+}
+
+bool hdf5_available() { return hdf5_built(); }
 
 namespace {
-
-void append_optional(std::string& out, const std::optional<double>& value) {
-  if (value) append_number(out, *value);  // empty cell: not applicable (no obstacle, one agent)
-}
 
 std::ofstream open_file(const fs::path& path) {
   std::ofstream f(path, std::ios::binary);
@@ -26,7 +32,15 @@ std::ofstream open_file(const fs::path& path) {
   return f;
 }
 
+constexpr std::size_t kTrajectoryNumbers = 7;  // x, y, z, vx, vy, vz, yaw
+
 }  // namespace
+
+// The last text of each number column: trajectory.csv's [agents][7] and metrics.csv's.
+struct RunWriter::Cache {
+  std::vector<NumberCache> trajectory;
+  std::array<NumberCache, kMetricsColumns.size()> metrics;
+};
 
 std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const StepMetrics& m) {
   return {m.t,
@@ -42,30 +56,46 @@ std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const Step
           static_cast<double>(m.filter_active)};
 }
 
-RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command)
+RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command,
+                     OutputFormat format)
     : out_dir_(std::move(out_dir)), command_(std::move(command)), model_(model) {
   output_ = std::make_unique<OutputStaging>(out_dir_);
   staging_ = output_->dir();
-  trajectory_ = open_file(staging_ / "trajectory.csv");
-  metrics_ = open_file(staging_ / "metrics.csv");
-  trajectory_ << "t,id,role,kind,x,y,z,vx,vy,vz,yaw\n";
-  for (const char* column : kMetricsColumns) {
-    if (column != kMetricsColumns.front()) metrics_ << ',';
-    metrics_ << column;
+  const bool csv = format != OutputFormat::kHdf5;
+  if (format != OutputFormat::kCsv) hdf5_ = std::make_unique<Hdf5RunFile>(staging_ / "run.h5", model);
+  if (csv) {
+    trajectory_ = std::make_unique<TextFile>(staging_ / "trajectory.csv");
+    metrics_ = std::make_unique<TextFile>(staging_ / "metrics.csv");
+    trajectory_->put("t,id,role,kind,x,y,z,vx,vy,vz,yaw\n");
+    for (const char* column : kMetricsColumns) {
+      if (column != kMetricsColumns.front()) metrics_->put(',');
+      metrics_->put(column);
+    }
+    metrics_->put('\n');
   }
-  metrics_ << '\n';
+  // What every row of an agent repeats, made once.
+  cache_ = std::make_unique<Cache>();
+  cache_->trajectory.resize(static_cast<std::size_t>(model.agent_count) * kTrajectoryNumbers);
+  for (int i = 0; i < model_.agent_count; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    agent_prefix_.push_back(',' + model_.ids[ui] + ',' + to_string(model_.agents[ui].role) + ',' +
+                            model_.kind_names[model_.kind[ui]] + ',');
+    const DynamicsSpec* dynamics = model_.agents[ui].dynamics;  // null: single integrator
+    unicycle_.push_back(dynamics != nullptr && dynamics->type == DynamicsType::kUnicycle ? 1 : 0);
+  }
   if (model_.spec.output.replay) {
     ReplayLimits limits;
     limits.samples = model_.spec.output.replay_samples;
     replay_ = std::make_unique<ReplayRecorder>(model_, limits);
   }
-  scene_.emplace(staging_, model);
+  scene_.emplace(staging_, model, csv);
 }
 
 RunWriter::~RunWriter() {
   if (committed_) return;
-  trajectory_.close();
-  metrics_.close();
+  trajectory_.reset();
+  metrics_.reset();
+  hdf5_.reset();
   if (scene_) scene_->close();
   output_.reset();  // removes the staging folder
 }
@@ -75,50 +105,62 @@ void RunWriter::record(const Simulation& sim) {
   const bool sampled = s.step % model_.spec.output.trajectory_every == 0 || sim.finished();
   scene_->record(sim, sampled);
   if (sampled) {
-    for (int i = 0; i < model_.agent_count; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      line_.clear();
-      append_number(line_, s.t);
-      line_ += ',';
-      line_ += model_.ids[ui];
-      line_ += ',';
-      line_ += to_string(model_.agents[ui].role);
-      line_ += ',';
-      line_ += model_.kind_names[model_.kind[ui]];
-      for (const double v : {s.position[ui].x, s.position[ui].y, s.position[ui].z, s.velocity[ui].x,
-                             s.velocity[ui].y, s.velocity[ui].z}) {
-        line_ += ',';
-        append_number(line_, v);
+    if (trajectory_) {
+      TextFile& f = *trajectory_;
+      char t[kMaxNumberText];
+      const std::string_view time(t, static_cast<std::size_t>(format_number(t, s.t) - t));
+      for (int i = 0; i < model_.agent_count; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        f.put(time);
+        f.put(agent_prefix_[ui]);
+        NumberCache* cell = cache_->trajectory.data() + ui * kTrajectoryNumbers;
+        const Vec3& p = s.position[ui];
+        const Vec3& v = s.velocity[ui];
+        cell[0].put(f, p.x);
+        f.put(',');
+        cell[1].put(f, p.y);
+        f.put(',');
+        cell[2].put(f, p.z);
+        f.put(',');
+        cell[3].put(f, v.x);
+        f.put(',');
+        cell[4].put(f, v.y);
+        f.put(',');
+        cell[5].put(f, v.z);
+        f.put(',');
+        // yaw: the heading of a unicycle (its state, rad); empty for the other dynamics, whose
+        // heading is not a state (the velocity's direction is atan2(vy, vx)).
+        if (unicycle_[ui] != 0) cell[6].put(f, s.heading[ui]);
+        f.put('\n');
       }
-      // yaw: the heading of a unicycle (its state, rad); empty for the other dynamics, whose
-      // heading is not a state (the velocity's direction is atan2(vy, vx)).
-      line_ += ',';
-      const DynamicsSpec* dynamics = model_.agents[ui].dynamics;  // null: single integrator
-      if (dynamics != nullptr && dynamics->type == DynamicsType::kUnicycle)
-        append_number(line_, s.heading[ui]);
-      line_ += '\n';
-      trajectory_ << line_;
+    }
+    if (hdf5_) {
+      hdf5_->append_sample(s);
+      hdf5_->append_agent_metrics(scene_->agent_formation_error(),
+                                  scene_->agent_containment_error());
     }
     if (replay_) replay_->record_frame(sim);
   }
   // In the order of the header: a value per column, empty where it does not apply.
   const auto row = metrics_row(sim.metrics());
-  line_.clear();
-  for (const std::optional<double>& v : row) {
-    if (&v != row.data()) line_ += ',';
-    append_optional(line_, v);
+  if (metrics_) {
+    TextFile& f = *metrics_;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c > 0) f.put(',');
+      // empty cell: not applicable (no obstacle, one agent)
+      if (row[c]) cache_->metrics[c].put(f, *row[c]);
+    }
+    f.put('\n');
   }
-  line_ += '\n';
-  metrics_ << line_;
-  if (replay_) replay_->record_metrics(sim);
+  if (hdf5_) hdf5_->append_metrics(row);
+  if (replay_) replay_->record_metrics(sim, row);
 }
 
 void RunWriter::commit(const Json& summary, const std::string& resolved_yaml,
                        const std::vector<std::pair<std::string, std::string>>& extra) {
-  trajectory_.close();
-  metrics_.close();
-  if (!trajectory_ || !metrics_)
-    throw std::runtime_error("writing " + staging_.string() + " failed");
+  if (trajectory_) trajectory_->close();
+  if (metrics_) metrics_->close();
+  if (hdf5_) hdf5_->close();
   scene_->commit(staging_);
   {
     std::ofstream f = open_file(staging_ / "summary.json");

@@ -1,20 +1,23 @@
 #include "cohort/io/scene_writer.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include "cohort/geometry/hull.hpp"
 #include "cohort/io/run_writer.hpp"
+#include "io/text_file.hpp"
 
 namespace cohort {
 namespace fs = std::filesystem;
 
 namespace {
 
-std::ofstream open_csv(const fs::path& path, const char* header) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-  f << header << '\n';
+std::unique_ptr<TextFile> open_csv(const fs::path& path, const char* header) {
+  auto f = std::make_unique<TextFile>(path);
+  f->put(header);
+  f->put('\n');
   return f;
 }
 
@@ -22,8 +25,13 @@ Json vec3(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 }  // namespace
 
-SceneWriter::SceneWriter(const fs::path& folder, const Model& model) : model_(model) {
-  agents_ = open_csv(folder / "agent_metrics.csv", "t,id,formation_error,containment_error");
+SceneWriter::SceneWriter(const fs::path& folder, const Model& model, bool agent_csv)
+    : model_(model) {
+  if (agent_csv)
+    agents_ = open_csv(folder / "agent_metrics.csv", "t,id,formation_error,containment_error");
+  const auto n = static_cast<std::size_t>(model.agent_count);
+  formation_error_.assign(n, std::numeric_limits<double>::quiet_NaN());
+  containment_error_.assign(n, std::numeric_limits<double>::quiet_NaN());
   obstacles_ = open_csv(folder / "obstacles.csv", "t,id,x,y,z");
   links_ = open_csv(folder / "links.csv", "t,receiver,sender,up");
   for (int i = 0; i < model.agent_count; ++i) {
@@ -32,6 +40,9 @@ SceneWriter::SceneWriter(const fs::path& folder, const Model& model) : model_(mo
   struck_at_.assign(faulty_.size(), -1.0);
   detected_at_.assign(faulty_.size(), -1.0);
 }
+
+SceneWriter::~SceneWriter() = default;
+SceneWriter::SceneWriter(SceneWriter&&) noexcept = default;
 
 void SceneWriter::record(const Simulation& sim, bool sampled) {
   const Model& m = model_;
@@ -49,50 +60,54 @@ void SceneWriter::record(const Simulation& sim, bool sampled) {
   // (2) against slot_reference with the offset it holds now; (4) the distance to its
   // containment_hull (tests/figures/figures_test.py checks they add up to metrics.csv).
   const std::vector<AgentMemory>& memory = sim.next_memory();
+  char t[kMaxNumberText];
+  const std::string_view time(t, static_cast<std::size_t>(format_number(t, s.t) - t));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < m.agent_count; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const AgentParams& a = m.agents[ui];
     const Vec3& p = s.position[ui];
+    formation_error_[ui] = nan;
+    containment_error_[ui] = nan;
     const int ref = slot_reference(m, s, memory, i);
     const bool slot = ref >= 0;
     bool contained = false;
-    double hull_distance = 0.0;
     if (a.control == ControlLaw::kContainment) {
       containment_hull(m, s, sim.links(), i, hull_points_, hull_, queue_);
       if (!hull_points_.empty()) {
         contained = true;
-        hull_distance = distance_to_hull(p, hull_points_);
+        containment_error_[ui] = distance_to_hull(p, hull_points_);
       }
     }
     if (!slot && !contained) continue;
-    line_.clear();
-    append_number(line_, s.t);
-    line_ += ',';
-    line_ += m.ids[ui];
-    line_ += ',';
     if (slot) {
       const Vec3 e = p - s.position[static_cast<std::size_t>(ref)] - memory[ui].offset;
-      append_number(line_, std::sqrt(norm_squared(e)));
+      formation_error_[ui] = std::sqrt(norm_squared(e));
     }
-    line_ += ',';
-    if (contained) append_number(line_, hull_distance);
-    line_ += '\n';
-    agents_ << line_;
+    if (!agents_) continue;
+    TextFile& f = *agents_;
+    f.put(time);
+    f.put(',');
+    f.put(m.ids[ui]);
+    f.put(',');
+    if (slot) put_number(f, formation_error_[ui]);
+    f.put(',');
+    if (contained) put_number(f, containment_error_[ui]);
+    f.put('\n');
   }
 
   for (std::size_t k = 0; k < s.obstacle_center.size(); ++k) {
     if (!first_ && m.obstacle_motion[k].type == PathType::kStatic) continue;
-    line_.clear();
-    append_number(line_, s.t);
-    line_ += ',';
-    line_ += m.obstacle_ids[k];
+    TextFile& f = *obstacles_;
+    f.put(time);
+    f.put(',');
+    f.put(m.obstacle_ids[k]);
     for (const double v :
          {s.obstacle_center[k].x, s.obstacle_center[k].y, s.obstacle_center[k].z}) {
-      line_ += ',';
-      append_number(line_, v);
+      f.put(',');
+      put_number(f, v);
     }
-    line_ += '\n';
-    obstacles_ << line_;
+    f.put('\n');
   }
   record_links(sim);
   first_ = false;
@@ -114,15 +129,16 @@ void SceneWriter::record_links(const Simulation& sim) {
     now_offsets_.push_back(static_cast<int>(now_sources_.size()));
   }
   if (!first_ && now_offsets_ == offsets_ && now_sources_ == sources_) return;
+  char t[kMaxNumberText];
+  const std::string_view time(t, static_cast<std::size_t>(format_number(t, sim.state().t) - t));
   const auto row = [&](int receiver, int sender, bool up) {
-    line_.clear();
-    append_number(line_, sim.state().t);
-    line_ += ',';
-    line_ += model_.ids[static_cast<std::size_t>(receiver)];
-    line_ += ',';
-    line_ += model_.ids[static_cast<std::size_t>(sender)];
-    line_ += up ? ",1\n" : ",0\n";
-    links_ << line_;
+    TextFile& f = *links_;
+    f.put(time);
+    f.put(',');
+    f.put(model_.ids[static_cast<std::size_t>(receiver)]);
+    f.put(',');
+    f.put(model_.ids[static_cast<std::size_t>(sender)]);
+    f.put(up ? ",1\n" : ",0\n");
   };
   // Both lists are ascending per receiver: merge them.
   for (int i = 0; i < g.nodes; ++i) {
@@ -148,15 +164,16 @@ void SceneWriter::record_links(const Simulation& sim) {
 }
 
 void SceneWriter::close() {
-  agents_.close();
-  obstacles_.close();
-  links_.close();
+  // Abandoned: the files go with the staging folder, unfinished.
+  agents_.reset();
+  obstacles_.reset();
+  links_.reset();
 }
 
 void SceneWriter::commit(const fs::path& folder) {
-  close();
-  if (!agents_ || !obstacles_ || !links_)
-    throw std::runtime_error("writing " + folder.string() + " failed");
+  if (agents_) agents_->close();
+  obstacles_->close();
+  links_->close();
   const Model& m = model_;
   Json agents = Json::array();
   for (int i = 0; i < m.agent_count; ++i) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,8 +38,10 @@ class COHORT_API ReplayRecorder {
 
   // With every row group written to trajectory.csv, in order.
   void record_frame(const Simulation& sim);
-  // With every metrics row.
+  // With every metrics row; `row` is metrics_row(sim.metrics()) when the caller has it.
   void record_metrics(const Simulation& sim);
+  void record_metrics(const Simulation& sim,
+                      std::span<const std::optional<double>> row);
 
   // The JSON object the page reads; `summary` is the run's summary.json.
   Json data(const Json& summary) const;
@@ -61,6 +64,7 @@ class COHORT_API ReplayRecorder {
   bool has_yaw_ = false;
   std::vector<int> link_frame_;  // replay frame index of each stored link set
   std::vector<std::vector<std::uint32_t>> link_edges_;  // (sender, receiver) pairs
+  std::vector<std::uint32_t> edge_scratch_;             // this frame's pairs
   std::int64_t link_entries_ = 0;
   std::vector<std::vector<std::optional<double>>> metrics_;  // [column][row], metrics.csv order
   std::vector<double> detected_at_;                          // [agents] s; < 0: never

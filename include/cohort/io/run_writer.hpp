@@ -1,6 +1,7 @@
 #pragma once
-// Writes a run's folder: trajectory.csv and metrics.csv as the run goes, summary.json,
-// scenario.resolved.yaml and replay.html (unless output.replay is false) at the end. Everything is
+// Writes a run's folder: trajectory.csv and metrics.csv (or run.h5, OutputFormat) as the run
+// goes, summary.json, scenario.resolved.yaml and replay.html (unless output.replay is false) at
+// the end. Everything is
 // written into a staging folder of this process beside the target (OutputStaging, output_dir.hpp)
 // and moved into place only by commit(), with the manifest .cohort-run.json; a run that is
 // interrupted or fails commits too, with its summary's status saying so. A process that dies
@@ -8,10 +9,10 @@
 
 #include <array>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -25,12 +26,28 @@
 
 namespace cohort {
 
+class TextFile;
+class Hdf5RunFile;
+
+// What holds the trajectory, the metrics and the per-agent errors:
+//   kCsv   trajectory.csv, metrics.csv, agent_metrics.csv (the default)
+//   kHdf5  run.h5 instead of those three (layout: docs/performance.md "Writing results")
+//   kBoth  all four, the same numbers in each
+// Everything else of the folder is the same for all three.
+enum class OutputFormat { kCsv, kHdf5, kBoth };
+
+// "csv", "hdf5" or "both"; nullopt for anything else.
+COHORT_API std::optional<OutputFormat> parse_output_format(std::string_view text);
+// True when this build can write run.h5 (configured with COHORT_WITH_HDF5, libhdf5 found).
+COHORT_API bool hdf5_available();
+
 class COHORT_API RunWriter {
  public:
   // Checks the target and creates the staging folder: throws OutputError when out_dir may not take
-  // a run (output_dir.hpp), std::runtime_error when a file cannot be made. `command` goes into the
-  // manifest ("run", "world", "python").
-  RunWriter(std::filesystem::path out_dir, const Model& model, std::string command = "run");
+  // a run (output_dir.hpp), std::runtime_error when a file cannot be made (or run.h5 is asked of a
+  // build without HDF5). `command` goes into the manifest ("run", "world", "python").
+  RunWriter(std::filesystem::path out_dir, const Model& model, std::string command = "run",
+            OutputFormat format = OutputFormat::kCsv);
   ~RunWriter();  // removes the staging folder unless commit() ran
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
@@ -53,11 +70,14 @@ class COHORT_API RunWriter {
   std::unique_ptr<OutputStaging> output_;
   std::filesystem::path staging_;  // output_->dir()
   const Model& model_;
-  std::ofstream trajectory_;
-  std::ofstream metrics_;
+  std::unique_ptr<TextFile> trajectory_, metrics_;  // null without CSV
+  std::unique_ptr<Hdf5RunFile> hdf5_;               // null without HDF5
   std::optional<SceneWriter> scene_;
   bool committed_ = false;
-  std::string line_;                        // reused row buffer
+  std::vector<std::string> agent_prefix_;  // [agents] ",id,role,kind," of trajectory.csv's rows
+  std::vector<char> unicycle_;             // [agents] 1: yaw is a state
+  struct Cache;
+  std::unique_ptr<Cache> cache_;            // the last text of every number column
   std::unique_ptr<ReplayRecorder> replay_;  // null when output.replay is false
 };
 

@@ -15,7 +15,8 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,10 +26,18 @@
 
 namespace cohort {
 
+class TextFile;
+
 class COHORT_API SceneWriter {
  public:
-  // Opens the CSV files in `folder`; throws std::runtime_error when it cannot.
-  SceneWriter(const std::filesystem::path& folder, const Model& model);
+  // Opens the CSV files in `folder` (agent_metrics.csv only with `agent_csv`: run.h5 holds the
+  // same values otherwise); throws std::runtime_error when it cannot.
+  SceneWriter(const std::filesystem::path& folder, const Model& model, bool agent_csv = true);
+  ~SceneWriter();
+  SceneWriter(SceneWriter&&) noexcept;
+  SceneWriter& operator=(SceneWriter&&) = delete;
+  SceneWriter(const SceneWriter&) = delete;
+  SceneWriter& operator=(const SceneWriter&) = delete;
 
   // The rows of the simulation's current moment; `sampled` is true at the trajectory's times.
   void record(const Simulation& sim, bool sampled);
@@ -38,12 +47,17 @@ class COHORT_API SceneWriter {
 
   void close();
 
+  // The per-agent errors of the last sampled record(), [agents] m: agent_metrics.csv's row
+  // values, NaN where it has no value (no slot, not contained).
+  std::span<const double> agent_formation_error() const { return formation_error_; }
+  std::span<const double> agent_containment_error() const { return containment_error_; }
+
  private:
   void record_links(const Simulation& sim);
 
   const Model& model_;
-  std::ofstream agents_, obstacles_, links_;
-  std::string line_;
+  std::unique_ptr<TextFile> agents_, obstacles_, links_;  // agents_ null without agent_csv
+  std::vector<double> formation_error_, containment_error_;  // [agents] m; NaN: none
   std::vector<int> offsets_, sources_;          // the links last written (CSR, live ends only)
   std::vector<int> now_offsets_, now_sources_;  // the links now, scratch
   bool first_ = true;
