@@ -119,16 +119,17 @@ struct Hdf5RunFile::Impl {
   }
 
   void string_attribute(hid_t object, const char* name, const std::string& value) {
+    // Variable-length UTF-8: h5py reads it as str, MATLAB's h5readatt as a char array.
     const Handle type(check_id(H5Tcopy(H5T_C_S1), "H5Tcopy"), H5Tclose);
-    check(H5Tset_size(type.get(), std::max<std::size_t>(1, value.size())), "H5Tset_size");
+    check(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size");
     check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset");
     const Handle space(check_id(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose);
     const Handle attribute(check_id(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT,
                                                H5P_DEFAULT),
                                     "H5Acreate2"),
                            H5Aclose);
-    std::string padded = value.empty() ? std::string(1, '\0') : value;
-    check(H5Awrite(attribute.get(), type.get(), padded.data()), "H5Awrite");
+    const char* text = value.c_str();
+    check(H5Awrite(attribute.get(), type.get(), &text), "H5Awrite");
   }
 
   template <class T>
