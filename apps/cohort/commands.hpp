@@ -16,7 +16,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool check = false;
   bool quiet = false;
-  bool plots = false;  // make the figures into the run folder at the end (plot_run)
+  bool plots = false;          // make the figures into the run folder at the end (plot_run)
   std::string format = "csv";  // csv | hdf5 | both (OutputFormat, run_writer.hpp)
 };
 

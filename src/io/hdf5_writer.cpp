@@ -113,9 +113,9 @@ struct Hdf5RunFile::Impl {
   }
 
   Handle group(const char* name) {
-    return {check_id(H5Gcreate2(file.get(), name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                     "H5Gcreate2"),
-            H5Gclose};
+    return {
+        check_id(H5Gcreate2(file.get(), name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2"),
+        H5Gclose};
   }
 
   void string_attribute(hid_t object, const char* name, const std::string& value) {
@@ -124,10 +124,10 @@ struct Hdf5RunFile::Impl {
     check(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size");
     check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset");
     const Handle space(check_id(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose);
-    const Handle attribute(check_id(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT,
-                                               H5P_DEFAULT),
-                                    "H5Acreate2"),
-                           H5Aclose);
+    const Handle attribute(
+        check_id(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 "H5Acreate2"),
+        H5Aclose);
     const char* text = value.c_str();
     check(H5Awrite(attribute.get(), type.get(), &text), "H5Awrite");
   }
@@ -212,11 +212,11 @@ struct Hdf5RunFile::Impl {
           "H5Sselect_hyperslab");
     const Handle memory_space(check_id(H5Screate_simple(rank, count, nullptr), "H5Screate_simple"),
                               H5Sclose);
-    const herr_t status =
-        c.integer ? H5Dwrite(c.dataset.get(), H5T_NATIVE_INT64, memory_space.get(),
-                             file_space.get(), H5P_DEFAULT, c.counts.data())
-                  : H5Dwrite(c.dataset.get(), H5T_NATIVE_DOUBLE, memory_space.get(),
-                             file_space.get(), H5P_DEFAULT, c.real.data());
+    const herr_t status = c.integer
+                              ? H5Dwrite(c.dataset.get(), H5T_NATIVE_INT64, memory_space.get(),
+                                         file_space.get(), H5P_DEFAULT, c.counts.data())
+                              : H5Dwrite(c.dataset.get(), H5T_NATIVE_DOUBLE, memory_space.get(),
+                                         file_space.get(), H5P_DEFAULT, c.real.data());
     check(status, "H5Dwrite");
     c.written += c.buffered;
     c.buffered = 0;
@@ -239,9 +239,9 @@ Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& path, const Model& model)
   // Errors are reported by the exception this class throws, not on stderr by the library.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) f.fail("this libhdf5 has no deflate filter");
-  f.file = {f.check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT),
-                       "H5Fcreate"),
-            H5Fclose};
+  f.file = {
+      f.check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), "H5Fcreate"),
+      H5Fclose};
   const hid_t root = f.file.get();
   const auto n = static_cast<hsize_t>(model.agent_count);
   f.string_attribute(root, "format", "cohort-run/1");

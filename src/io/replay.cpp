@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -20,15 +21,22 @@ int stride_for(std::int64_t items, std::int64_t budget) {
   return static_cast<int>(std::min<std::int64_t>(s, std::numeric_limits<int>::max()));
 }
 
-void append_le32(std::string& out, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((v >> (8 * k)) & 0xFFU));
-}
 
 template <class T>
 std::string packed(const std::vector<T>& values) {
+  static_assert(sizeof(T) == 4);
   std::string bytes;
-  bytes.reserve(values.size() * 4);
-  for (const T v : values) append_le32(bytes, std::bit_cast<std::uint32_t>(v));
+  if constexpr (std::endian::native == std::endian::little) {
+    // The values' own bytes are already little-endian: one copy.
+    bytes.resize(values.size() * 4);
+    if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+  } else {
+    bytes.reserve(values.size() * 4);
+    for (const T v : values) {
+      const auto u = std::bit_cast<std::uint32_t>(v);
+      for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((u >> (8 * k)) & 0xFFU));
+    }
+  }
   return base64(bytes);
 }
 
@@ -49,17 +57,18 @@ std::string base64(std::string_view bytes) {
   static constexpr char kDigits[] =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
+  // Whole groups written in place (no append per character), then the padded tail.
+  out.resize(bytes.size() / 3 * 4);
   std::size_t i = 0;
-  for (; i + 3 <= bytes.size(); i += 3) {
+  for (char* o = out.data(); i + 3 <= bytes.size(); i += 3, o += 4) {
     const std::uint32_t v =
         (static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16) |
         (static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8) |
         static_cast<unsigned char>(bytes[i + 2]);
-    out += kDigits[(v >> 18) & 63];
-    out += kDigits[(v >> 12) & 63];
-    out += kDigits[(v >> 6) & 63];
-    out += kDigits[v & 63];
+    o[0] = kDigits[(v >> 18) & 63];
+    o[1] = kDigits[(v >> 12) & 63];
+    o[2] = kDigits[(v >> 6) & 63];
+    o[3] = kDigits[v & 63];
   }
   if (i < bytes.size()) {
     std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16;
@@ -169,7 +178,128 @@ void ReplayRecorder::record_metrics(const Simulation& sim,
   }
 }
 
-Json ReplayRecorder::data(const Json& summary) const {
+Json ReplayRecorder::data(const Json& summary) const { return data(summary, true); }
+
+namespace {
+
+// JSON text the way Json::dump(-1) writes it, for the parts html() writes by hand: numbers
+// by nlohmann's own formatter (its Grisu2, not std::to_chars: the bytes must be dump()'s),
+// non-finite and absent values as null.
+void append_json_number(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buffer[64];
+  out.append(buffer, nlohmann::detail::to_chars(buffer, buffer + sizeof buffer, v));
+}
+
+template <class Range, class Put>
+void append_json_array(std::string& out, const Range& values, Put put) {
+  out += '[';
+  bool first = true;
+  for (const auto& v : values) {
+    if (!first) out += ',';
+    first = false;
+    put(out, v);
+  }
+  out += ']';
+}
+
+// A dumped value with every '<' written as \u003c (replay_html's rule).
+void append_escaped(std::string& out, const std::string& json) {
+  for (std::size_t from = 0; from < json.size();) {
+    const std::size_t lt = std::min(json.find('<', from), json.size());
+    out.append(json, from, lt - from);
+    if (lt < json.size()) out += "\\u003c";
+    from = lt + 1;
+  }
+}
+
+void append_dump(std::string& out, const Json& value) {
+  append_escaped(out, value.dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+// A base64 text as a JSON string: its alphabet needs no escapes.
+void append_base64(std::string& out, const std::string& text) {
+  out += '"';
+  out += text;
+  out += '"';
+}
+
+}  // namespace
+
+std::string ReplayRecorder::html(std::string_view page_template, const Json& summary) const {
+  const std::size_t at = page_template.find(kReplayPlaceholder);
+  if (at == std::string_view::npos)
+    throw std::runtime_error("the replay template has no placeholder");
+  const Json d = data(summary, false);
+  std::string out;
+  out.reserve(page_template.size() + t_.size() * 20 + position_.size() * 6 + yaw_.size() * 6 +
+              obstacle_center_.size() * 6 + metrics_.size() * metrics_.front().size() * 22 +
+              (std::size_t{1} << 16));
+  out.append(page_template.substr(0, at));
+  // The top-level object key by key, in data()'s order; frames and metrics by hand.
+  out += '{';
+  bool first = true;
+  for (auto it = d.begin(); it != d.end(); ++it) {
+    if (!first) out += ',';
+    first = false;
+    append_dump(out, Json(it.key()));
+    out += ':';
+    if (it.key() == "frames") {
+      out += "{\"stride\":";
+      append_dump(out, Json(frame_stride_));
+      out += ",\"trajectory_frames\":";
+      append_dump(out, Json(seen_frames_));
+      out += ",\"trajectory_every\":";
+      append_dump(out, Json(model_.spec.output.trajectory_every));
+      out += ",\"t\":";
+      append_json_array(out, t_, append_json_number);
+      out += ",\"position\":";
+      append_base64(out, packed(position_));
+      out += ",\"yaw\":";
+      if (has_yaw_) {
+        append_base64(out, packed(yaw_));
+      } else {
+        out += "null";
+      }
+      out += ",\"obstacle_center\":";
+      if (model_.obstacles_move) {
+        append_base64(out, packed(obstacle_center_));
+      } else {
+        out += "null";
+      }
+      out += '}';
+    } else if (it.key() == "metrics") {
+      out += "{\"stride\":";
+      append_dump(out, Json(metric_stride_));
+      out += ",\"rows\":";
+      append_dump(out, Json(metrics_.front().size()));
+      out += ",\"columns\":{";
+      for (std::size_t c = 0; c < kMetricsColumns.size(); ++c) {
+        if (c > 0) out += ',';
+        append_dump(out, Json(kMetricsColumns[c]));
+        out += ':';
+        append_json_array(out, metrics_[c], [](std::string& o, const std::optional<double>& v) {
+          if (v) {
+            append_json_number(o, *v);
+          } else {
+            o += "null";
+          }
+        });
+      }
+      out += "}}";
+    } else {
+      append_dump(out, it.value());
+    }
+  }
+  out += '}';
+  out.append(page_template.substr(at + kReplayPlaceholder.size()));
+  return out;
+}
+
+Json ReplayRecorder::data(const Json& summary, bool bulk) const {
   const Model& m = model_;
   const ScenarioSpec& spec = m.spec;
   Json d = Json::object();
@@ -227,14 +357,17 @@ Json ReplayRecorder::data(const Json& summary) const {
   }
   d["obstacles"] = std::move(obstacles);
 
-  d["frames"] = {
-      {"stride", frame_stride_},
-      {"trajectory_frames", seen_frames_},
-      {"trajectory_every", spec.output.trajectory_every},
-      {"t", t_},
-      {"position", packed(position_)},
-      {"yaw", has_yaw_ ? Json(packed(yaw_)) : Json(nullptr)},
-      {"obstacle_center", m.obstacles_move ? Json(packed(obstacle_center_)) : Json(nullptr)}};
+  d["frames"] = nullptr;  // in its place among the keys; html() writes it
+  if (bulk) {
+    d["frames"] = {
+        {"stride", frame_stride_},
+        {"trajectory_frames", seen_frames_},
+        {"trajectory_every", spec.output.trajectory_every},
+        {"t", t_},
+        {"position", packed(position_)},
+        {"yaw", has_yaw_ ? Json(packed(yaw_)) : Json(nullptr)},
+        {"obstacle_center", m.obstacles_move ? Json(packed(obstacle_center_)) : Json(nullptr)}};
+  }
   Json link_sets = Json::array();
   for (const auto& edges : link_edges_) link_sets.push_back(packed(edges));
   d["links"] = {{"range", m.has_range_links},
@@ -242,16 +375,19 @@ Json ReplayRecorder::data(const Json& summary) const {
                 {"frame", link_frame_},
                 {"edges", std::move(link_sets)}};
 
-  Json columns = Json::object();
-  for (std::size_t c = 0; c < kMetricsColumns.size(); ++c) {
-    Json column = Json::array();
-    for (const std::optional<double>& v : metrics_[c])
-      column.push_back(v ? Json(*v) : Json(nullptr));
-    columns[kMetricsColumns[c]] = std::move(column);
+  d["metrics"] = nullptr;
+  if (bulk) {
+    Json columns = Json::object();
+    for (std::size_t c = 0; c < kMetricsColumns.size(); ++c) {
+      Json column = Json::array();
+      for (const std::optional<double>& v : metrics_[c])
+        column.push_back(v ? Json(*v) : Json(nullptr));
+      columns[kMetricsColumns[c]] = std::move(column);
+    }
+    d["metrics"] = {{"stride", metric_stride_},
+                    {"rows", metrics_.front().size()},
+                    {"columns", std::move(columns)}};
   }
-  d["metrics"] = {{"stride", metric_stride_},
-                  {"rows", metrics_.front().size()},
-                  {"columns", std::move(columns)}};
 
   // Events for the charts: faults as injected and as first detected, the mission's phases.
   Json faults = Json::array();
@@ -312,12 +448,7 @@ std::string replay_html(std::string_view page_template, const Json& data) {
   out.reserve(page_template.size() + json.size() + 64);
   out.append(page_template.substr(0, at));
   // '<' occurs only inside JSON strings, where the escape reads back as '<'.
-  for (std::size_t from = 0; from < json.size();) {
-    const std::size_t lt = std::min(json.find('<', from), json.size());
-    out.append(json, from, lt - from);
-    if (lt < json.size()) out += "\\u003c";
-    from = lt + 1;
-  }
+  append_escaped(out, json);
   out.append(page_template.substr(at + kReplayPlaceholder.size()));
   return out;
 }

@@ -56,13 +56,13 @@ std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const Step
           static_cast<double>(m.filter_active)};
 }
 
-RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command,
-                     OutputFormat format)
+RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command, OutputFormat format)
     : out_dir_(std::move(out_dir)), command_(std::move(command)), model_(model) {
   output_ = std::make_unique<OutputStaging>(out_dir_);
   staging_ = output_->dir();
   const bool csv = format != OutputFormat::kHdf5;
-  if (format != OutputFormat::kCsv) hdf5_ = std::make_unique<Hdf5RunFile>(staging_ / "run.h5", model);
+  if (format != OutputFormat::kCsv)
+    hdf5_ = std::make_unique<Hdf5RunFile>(staging_ / "run.h5", model);
   if (csv) {
     trajectory_ = std::make_unique<TextFile>(staging_ / "trajectory.csv");
     metrics_ = std::make_unique<TextFile>(staging_ / "metrics.csv");
@@ -171,7 +171,7 @@ void RunWriter::commit(const Json& summary, const std::string& resolved_yaml,
   }
   if (replay_) {
     std::ofstream r = open_file(staging_ / "replay.html");
-    r << replay_html(replay_template(), replay_->data(summary));
+    r << replay_->html(replay_template(), summary);
     if (!r) throw std::runtime_error("writing " + staging_.string() + " failed");
   }
   for (const auto& [name, text] : extra) {

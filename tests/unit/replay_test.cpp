@@ -292,5 +292,31 @@ TEST(Replay, MetricsAreDecimatedToTheirBudget) {
   for (std::size_t r = 0; r < expected.size(); ++r) EXPECT_EQ(column[r].get<double>(), expected[r]);
 }
 
+// html() writes the big arrays by hand: it must give replay_html(data())'s bytes exactly, with
+// frames decimated, metrics decimated, moving obstacles and a '<' in the text.
+TEST(Replay, HandWrittenPageEqualsTheDumpedOne) {
+  const Model model = compile(load_scenario_text(kScenario, "replay_unit.yaml"));
+  for (const std::int64_t budget : {std::int64_t{600000}, std::int64_t{300}}) {
+    ReplayLimits limits;
+    limits.samples = budget;
+    limits.metric_rows = budget == 300 ? 40 : 20000;
+    ReplayRecorder recorder(model, limits);
+    Simulation sim(model);
+    const auto record = [&] {
+      if (sim.state().step % 3 == 0 || sim.finished()) recorder.record_frame(sim);
+      recorder.record_metrics(sim);
+    };
+    record();
+    while (!sim.finished()) {
+      sim.step();
+      record();
+    }
+    const Json summary = summarize(sim, 0.0);
+    const std::string page = "<html>" + std::string(kReplayPlaceholder) + "</html>";
+    EXPECT_EQ(recorder.html(page, summary), replay_html(page, recorder.data(summary)))
+        << "budget " << budget;
+  }
+}
+
 }  // namespace
 }  // namespace cohort

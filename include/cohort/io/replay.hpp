@@ -40,16 +40,21 @@ class COHORT_API ReplayRecorder {
   void record_frame(const Simulation& sim);
   // With every metrics row; `row` is metrics_row(sim.metrics()) when the caller has it.
   void record_metrics(const Simulation& sim);
-  void record_metrics(const Simulation& sim,
-                      std::span<const std::optional<double>> row);
+  void record_metrics(const Simulation& sim, std::span<const std::optional<double>> row);
 
   // The JSON object the page reads; `summary` is the run's summary.json.
   Json data(const Json& summary) const;
+  // replay_html(page_template, data(summary)), the same bytes, with the large arrays (frame
+  // times, metrics columns, the packed positions) written straight into the text instead of
+  // through a JSON tree of one node per number.
+  std::string html(std::string_view page_template, const Json& summary) const;
 
   int frame_stride() const { return frame_stride_; }
   int metric_stride() const { return metric_stride_; }
 
  private:
+  Json data(const Json& summary, bool bulk) const;  // bulk false: frames, metrics null
+
   const Model& model_;
   ReplayLimits limits_;
   std::int64_t planned_frames_ = 0;  // row groups trajectory.csv will hold if the run goes on

@@ -56,7 +56,7 @@ class COHORT_API SceneWriter {
   void record_links(const Simulation& sim);
 
   const Model& model_;
-  std::unique_ptr<TextFile> agents_, obstacles_, links_;  // agents_ null without agent_csv
+  std::unique_ptr<TextFile> agents_, obstacles_, links_;     // agents_ null without agent_csv
   std::vector<double> formation_error_, containment_error_;  // [agents] m; NaN: none
   std::vector<int> offsets_, sources_;          // the links last written (CSR, live ends only)
   std::vector<int> now_offsets_, now_sources_;  // the links now, scratch
