@@ -17,6 +17,7 @@ struct RunOptions {
   bool check = false;
   bool quiet = false;
   bool plots = false;          // make the figures into the run folder at the end (plot_run)
+  int compression = 1;         // run.h5's deflate level, 0-9 (0: none)
   std::string format = "csv";  // csv | hdf5 | both (OutputFormat, run_writer.hpp)
 };
 

@@ -49,6 +49,10 @@ int run(int argc, char** argv) {
                   "(the fast path for large runs); both")
       ->check(CLI::IsMember({"csv", "hdf5", "both"}))
       ->capture_default_str();
+  run->add_option("--compression", options.compression,
+                  "run.h5's deflate level, 0 (none: the fastest) to 9")
+      ->check(CLI::Range(0, 9))
+      ->capture_default_str();
 
   auto* plot =
       app.add_subcommand("plot", "Write the figures of a finished run or sweep (PNG and PDF)");

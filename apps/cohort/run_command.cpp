@@ -87,7 +87,7 @@ int run_scenario(const RunOptions& options) {
                                           ? std::filesystem::path("out") / model.spec.name
                                           : std::filesystem::path(options.out_dir);
     // Refuses an --out it may not write before anything runs (output_dir.hpp).
-    RunWriter writer(out, model, "run", format);
+    RunWriter writer(out, model, "run", format, options.compression);
     install_interrupt_handlers();
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model);

@@ -71,7 +71,7 @@ class PySimulation {
 
   // The run folder of `cohort run`, written by the library's RunWriter: the run is replayed from
   // t = 0 to this simulation's step (deterministic: the same bits), so every row is there.
-  void write(const std::string& out_dir, const std::string& format_name) const {
+  void write(const std::string& out_dir, const std::string& format_name, int compression) const {
     const std::optional<OutputFormat> format = parse_output_format(format_name);
     if (!format) {
       throw py::value_error("write(format=" + format_name + "): expected 'csv', 'hdf5' or 'both'");
@@ -80,9 +80,12 @@ class PySimulation {
       throw py::value_error("write(format=" + format_name +
                             "): this cohort was built without HDF5; use format='csv'");
     }
-    py::gil_scoped_release release;
     const Model& model = *scenario_.model;
-    RunWriter writer(out_dir, model, "python", *format);
+    if (compression < 0 || compression > 9)
+      throw py::value_error("write(compression=" + std::to_string(compression) +
+                            "): expected a deflate level in [0, 9]");
+    py::gil_scoped_release release;
+    RunWriter writer(out_dir, model, "python", *format, compression);
     Simulation replay(model, options_);
     writer.record(replay);
     while (!replay.finished() && replay.state().step < sim_->state().step) {
@@ -254,11 +257,13 @@ The run's summary as a dict with exactly the keys of summary.json, built by the 
 summary code and with the scenario's `expect:` block checked into summary["expect"]. Keys that
 do not apply are None. wall_time_s is the time spent constructing and stepping this Simulation.
 )doc")
-      .def("write", &PySimulation::write, py::arg("out_dir"), py::arg("format") = "csv", R"doc(
+      .def("write", &PySimulation::write, py::arg("out_dir"), py::arg("format") = "csv",
+           py::arg("compression") = kDefaultCompression, R"doc(
 Writes the run folder `cohort run --format FORMAT` writes (summary.json, trajectory.csv,
 metrics.csv, scenario.resolved.yaml, .cohort-run.json, ...) into out_dir with the library's
 RunWriter. format: "csv" (the default), "hdf5" (run.h5 in place of trajectory.csv, metrics.csv
-and agent_metrics.csv; read it back with cohort.trajectory / cohort.metrics, or h5py) or "both".
+and agent_metrics.csv; read it back with cohort.trajectory / cohort.metrics, or h5py) or "both";
+compression: run.h5's deflate level, 0 (none, the fastest) to 9.
 By the rules of `cohort run --out`: out_dir must not exist, be empty, or hold an earlier cohort run
 (whose files are replaced; other files stay); anything else raises cohort.OutputError before
 anything is written. The run is replayed from t = 0 up to this simulation's current step to do it

@@ -209,3 +209,38 @@ def test_write_says_how_the_run_ended_and_keeps_other_files(out_dir):
     assert [p.name for p in (out_dir / "theirs").iterdir()] == ["keep.txt"]
     with pytest.raises(FileExistsError):
         sim.write(str(out_dir / "part" / "notes.txt"))
+
+
+@pytest.mark.parametrize("format", ["csv", "hdf5"])
+def test_written_run_reads_back_as_the_simulation_has_it(format, out_dir):
+    # cohort.trajectory / cohort.metrics read either format into Simulation's own dicts.
+    pytest.importorskip("h5py")
+    sim = cohort.Simulation(cohort.Scenario.load("formation_containment_sine"))
+    sim.run()
+    sim.write(str(out_dir / format), format=format, compression=1)
+    files = {p.name for p in (out_dir / format).iterdir()}
+    assert ("run.h5" in files) == (format == "hdf5")
+    assert ("trajectory.csv" in files) == (format == "csv")
+    got, want = cohort.trajectory(out_dir / format), sim.trajectory()
+    assert list(got) == list(want)
+    for key in ("t", "positions", "velocities", "yaw"):
+        assert got[key].shape == want[key].shape, key
+        np.testing.assert_array_equal(got[key], want[key] + 0.0, err_msg=key)  # -0 is written 0
+    assert (got["ids"], got["roles"], got["kinds"]) == (want["ids"], want["roles"], want["kinds"])
+    got, want = cohort.metrics(out_dir / format), sim.metrics()
+    assert list(got) == list(want)
+    for key in want:
+        assert got[key].dtype == want[key].dtype, key
+        np.testing.assert_array_equal(got[key], want[key], err_msg=key)
+    # A Simulation itself is read too.
+    np.testing.assert_array_equal(cohort.trajectory(sim)["positions"],
+                                  sim.trajectory()["positions"])
+
+
+def test_write_refuses_an_unknown_format(out_dir):
+    sim = cohort.Simulation(cohort.Scenario.load("formation_square"))
+    with pytest.raises(ValueError, match="csv"):
+        sim.write(str(out_dir / "x"), format="parquet")
+    with pytest.raises(ValueError, match="deflate"):
+        sim.write(str(out_dir / "x"), format="hdf5", compression=12)
+    assert not (out_dir / "x").exists()

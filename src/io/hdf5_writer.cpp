@@ -21,7 +21,8 @@ struct Hdf5RunFile::Impl {};
 
 bool hdf5_built() { return false; }
 
-Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& /*path*/, const Model& /*model*/) {
+Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& /*path*/, const Model& /*model*/,
+                         int /*compression*/) {
   throw std::runtime_error(
       "this cohort was built without HDF5 (configure with libhdf5-dev installed and "
       "-DCOHORT_WITH_HDF5=ON); use --format csv");
@@ -40,9 +41,6 @@ namespace {
 // A chunk holds about this many values (512 KiB of doubles): big enough for deflate to find
 // the repeats across samples, small enough that a reader slicing one agent reads little.
 constexpr hsize_t kChunkValues = 65536;
-// Deflate level 1 after the byte shuffle: most of the size gain of higher levels (the shuffle
-// puts the doubles' slowly varying exponent bytes side by side) at a fraction of their time.
-constexpr unsigned kDeflateLevel = 1;
 
 // One HDF5 handle, closed by its own close function.
 class Handle {
@@ -98,6 +96,7 @@ struct Hdf5RunFile::Impl {
   std::vector<Column> agent_metrics;
   std::vector<Column> metrics;  // kMetricsColumns order
   std::vector<char> unicycle;   // [N]
+  int compression = 1;          // deflate level, 0 = none
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("cannot write " + path.string() + ": " + what);
@@ -158,8 +157,14 @@ struct Hdf5RunFile::Impl {
                        H5Sclose);
     const Handle properties(check_id(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"), H5Pclose);
     check(H5Pset_chunk(properties.get(), rank, chunk), "H5Pset_chunk");
-    check(H5Pset_shuffle(properties.get()), "H5Pset_shuffle");
-    check(H5Pset_deflate(properties.get(), kDeflateLevel), "H5Pset_deflate");
+    // The byte shuffle puts the doubles' slowly varying sign and exponent bytes side by side,
+    // which is most of what deflate finds.
+    if (compression > 0) check(H5Pset_shuffle(properties.get()), "H5Pset_shuffle");
+    if (compression > 0) {
+      check(H5Pset_deflate(properties.get(), static_cast<unsigned>(compression)), "H5Pset_deflate");
+    }
+    // Every chunk is written whole: filling it first would be wasted work.
+    check(H5Pset_fill_time(properties.get(), H5D_FILL_TIME_NEVER), "H5Pset_fill_time");
     if (!integer) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       check(H5Pset_fill_value(properties.get(), H5T_NATIVE_DOUBLE, &nan), "H5Pset_fill_value");
@@ -231,14 +236,17 @@ struct Hdf5RunFile::Impl {
 
 bool hdf5_built() { return true; }
 
-Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& path, const Model& model)
+Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& path, const Model& model, int compression)
     : impl_(std::make_unique<Impl>()) {
   Impl& f = *impl_;
+  if (compression < 0 || compression > 9) f.fail("the deflate level must be in [0, 9]");
+  f.compression = compression;
   f.path = path;
   f.model = &model;
   // Errors are reported by the exception this class throws, not on stderr by the library.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) f.fail("this libhdf5 has no deflate filter");
+  if (compression > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0)
+    f.fail("this libhdf5 has no deflate filter");
   f.file = {
       f.check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), "H5Fcreate"),
       H5Fclose};

@@ -27,9 +27,10 @@ namespace cohort {
 
 class Hdf5RunFile {
  public:
-  // Creates `path` and its datasets; throws std::runtime_error when it cannot (or, in a build
+  // Creates `path` and its datasets, compressed with deflate at `compression` in [0, 9] (0: none,
+  // the chunks stored as they are); throws std::runtime_error when it cannot (or, in a build
   // without HDF5, always).
-  Hdf5RunFile(const std::filesystem::path& path, const Model& model);
+  Hdf5RunFile(const std::filesystem::path& path, const Model& model, int compression);
   ~Hdf5RunFile();  // closes without flushing what is buffered when close() did not run
   Hdf5RunFile(const Hdf5RunFile&) = delete;
   Hdf5RunFile& operator=(const Hdf5RunFile&) = delete;

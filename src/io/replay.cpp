@@ -21,7 +21,6 @@ int stride_for(std::int64_t items, std::int64_t budget) {
   return static_cast<int>(std::min<std::int64_t>(s, std::numeric_limits<int>::max()));
 }
 
-
 template <class T>
 std::string packed(const std::vector<T>& values) {
   static_assert(sizeof(T) == 4);

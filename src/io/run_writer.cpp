@@ -56,13 +56,14 @@ std::array<std::optional<double>, kMetricsColumns.size()> metrics_row(const Step
           static_cast<double>(m.filter_active)};
 }
 
-RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command, OutputFormat format)
+RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command, OutputFormat format,
+                     int compression)
     : out_dir_(std::move(out_dir)), command_(std::move(command)), model_(model) {
   output_ = std::make_unique<OutputStaging>(out_dir_);
   staging_ = output_->dir();
   const bool csv = format != OutputFormat::kHdf5;
   if (format != OutputFormat::kCsv)
-    hdf5_ = std::make_unique<Hdf5RunFile>(staging_ / "run.h5", model);
+    hdf5_ = std::make_unique<Hdf5RunFile>(staging_ / "run.h5", model, compression);
   if (csv) {
     trajectory_ = std::make_unique<TextFile>(staging_ / "trajectory.csv");
     metrics_ = std::make_unique<TextFile>(staging_ / "metrics.csv");

@@ -36,6 +36,10 @@ class Hdf5RunFile;
 // Everything else of the folder is the same for all three.
 enum class OutputFormat { kCsv, kHdf5, kBoth };
 
+// run.h5's deflate level unless told otherwise: level 1 after the byte shuffle keeps most of
+// what higher levels save at a fraction of their time (docs/performance.md).
+inline constexpr int kDefaultCompression = 1;
+
 // "csv", "hdf5" or "both"; nullopt for anything else.
 COHORT_API std::optional<OutputFormat> parse_output_format(std::string_view text);
 // True when this build can write run.h5 (configured with COHORT_WITH_HDF5, libhdf5 found).
@@ -46,8 +50,9 @@ class COHORT_API RunWriter {
   // Checks the target and creates the staging folder: throws OutputError when out_dir may not take
   // a run (output_dir.hpp), std::runtime_error when a file cannot be made (or run.h5 is asked of a
   // build without HDF5). `command` goes into the manifest ("run", "world", "python").
+  // `compression`: run.h5's deflate level in [0, 9] (0: none).
   RunWriter(std::filesystem::path out_dir, const Model& model, std::string command = "run",
-            OutputFormat format = OutputFormat::kCsv);
+            OutputFormat format = OutputFormat::kCsv, int compression = kDefaultCompression);
   ~RunWriter();  // removes the staging folder unless commit() ran
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
