@@ -20,6 +20,7 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
 
 for config in "csv" "hdf5 --compression 1" "hdf5 --compression 0" "both"; do
   read -r format level <<<"${config/--compression /}"
+  [[ $format != csv && -z ${level:-} ]] && level=1  # the default deflate level
   : >"$work/cpu"
   : >"$work/rss"
   for ((r = 0; r < rounds; r++)); do
