@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "io/scenario_fields.hpp"
+
 namespace cohort::io {
 namespace {
 
@@ -93,8 +95,9 @@ class Applier {
                                 std::to_string(current.size()), " (0-based index)"));
           }
         } else {
-          // Elements are named by `id`; faults, which have none, by the `agent` they stop.
-          const char* id_key = canonical == "faults" ? "agent" : "id";
+          // Elements are named by the key kListIds gives: `id`, or for a fault the `agent` it
+          // stops.
+          const std::string id_key(list_id_key(canonical));
           std::string ids;
           for (std::size_t k = 0; k < current.size(); ++k) {
             const YAML::Node element = current[k];
@@ -110,9 +113,8 @@ class Applier {
             }
           }
           if (index == current.size()) {
-            fail(canonical,
-                 cat("no element with ", std::string(id_key), " '", segment, "' in '", canonical,
-                     "'; use an index or one of the ", std::string(id_key), "s: ", ids));
+            fail(canonical, cat("no element with ", id_key, " '", segment, "' in '", canonical,
+                                "'; use an index or one of the ", id_key, "s: ", ids));
           }
         }
         canonical = index_path(canonical, index);

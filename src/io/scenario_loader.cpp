@@ -12,7 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <string_view>
 #include <unordered_map>
 #include <unordered_set>
@@ -22,125 +21,114 @@
 #include "cohort/model.hpp"
 #include "cohort/simulation.hpp"
 #include "io/overrides.hpp"
+#include "io/scenario_fields.hpp"
 #include "io/yaml_reader.hpp"
+
+// The tables of io/scenario_fields.hpp read every key that needs nothing but its own value; what
+// is here reads the rest (required keys, keys that name agents or kinds) and makes the
+// cross-field checks, at the key each one blames.
+
+namespace cohort::io {
+
+// `motion:`: `type` first, then only the keys of that type.
+PathSpec read_motion(const Value& value) {
+  const MapReader map(value, "a motion map");
+  check_fields(map, kMotionFields);
+  PathSpec motion;
+  const Value type = map.require("type", "type: " + enum_choices<PathType>());
+  motion.type = read_enum<PathType>(type);
+  check_variant(map, kMotionFields, variant_bit(motion.type),
+                "to motion type " + std::string(to_string(motion.type)));
+  read_fields(map, kMotionFields, motion, variant_bit(motion.type));
+  if (motion.type == PathType::kWaypoints && motion.waypoints.empty()) {
+    map.get("waypoints")
+        .value_or(type)
+        .fail("motion type waypoints needs a non-empty list 'waypoints: [[x, y, z], ...]'");
+  }
+  return motion;
+}
+
+void read_allow(const Value& value, GraphSpec& out, const Field<GraphSpec>& /*f*/) {
+  for (const Value& item : read_list(value, "assumption names")) {
+    const std::string name = item.node.IsScalar() ? item.node.Scalar() : "";
+    if (std::find(std::begin(kAllowNames), std::end(kAllowNames), name) == std::end(kAllowNames)) {
+      const std::string guess = name.empty() ? "" : nearest(name, kAllowNames);
+      item.fail("expected one of " + join(kAllowNames, "|") + ", got " + describe(item.node) +
+                (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+    }
+    out.allow.push_back(name);
+  }
+}
+
+// Entry k of `formations` is the formation for k + 1 followers: k + 1 points.
+void read_formations(const Value& value, ResilienceSpec& r, const Field<ResilienceSpec>& /*f*/) {
+  r.where = value.where();
+  const std::vector<Value> entries =
+      read_list(value, "formations (entry k a list of k + 1 points)");
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const Value& entry = entries[k];
+    const auto count = [](std::size_t n) {
+      return std::to_string(n) + (n == 1 ? " point" : " points");
+    };
+    const std::string need = "exactly " + count(k + 1) +
+                             " (entry k is the formation for k + 1 followers, so formations[" +
+                             std::to_string(k) + "] has " + std::to_string(k + 1) + ")";
+    if (!entry.node.IsSequence()) {
+      entry.fail("expected a list of " + need + ", got " + describe(entry.node));
+    }
+    const std::vector<Value> points = read_list(entry, "points [x, y, z]");
+    if (points.size() != k + 1) {
+      const bool numbers =
+          !points.empty() && std::all_of(points.begin(), points.end(),
+                                         [](const Value& p) { return p.node.IsScalar(); });
+      entry.fail("expected " + need + ", got " +
+                 (numbers ? "a single point (a list of " + std::to_string(points.size()) +
+                                " numbers); write one point as [[x, y, z]]"
+                          : count(points.size())));
+    }
+    std::vector<Vec3> offsets;
+    offsets.reserve(points.size());
+    for (const Value& point : points) offsets.push_back(read_vec3(point, kCoordinate));
+    r.formations.push_back(std::move(offsets));
+  }
+}
+
+void check_controller(const MapReader& map, const ControllerSpec& c) {
+  if (c.k_max < c.k_f || c.k_max < c.k_c) {
+    const std::string bound =
+        "k_max >= k_f (" + format_number(c.k_f) + ") and >= k_c (" + format_number(c.k_c) + ")";
+    const auto k_max = map.get("k_max");
+    const auto culprit = k_max ? k_max : map.get(c.k_max < c.k_f ? "k_f" : "k_c");
+    culprit.value_or(map.self())
+        .fail("expected " + bound + ", got k_max " + format_number(c.k_max));
+  }
+}
+
+void check_apf(const MapReader& map, const ApfSpec& apf) {
+  if (apf.d_min >= apf.d_max) {
+    if (auto d_min = map.get("d_min")) {
+      d_min->fail("expected d_min in (0, d_max) = (0, " + format_number(apf.d_max) + "), got " +
+                  format_number(apf.d_min));
+    }
+    map.get("d_max")->fail("expected d_max > d_min (" + format_number(apf.d_min) + "), got " +
+                           format_number(apf.d_max));
+  }
+}
+
+}  // namespace cohort::io
 
 namespace cohort {
 namespace {
 
+using io::check_fields;
 using io::MapReader;
-using io::read_enum_field;
-using io::read_field;
+using io::read_fields;
 using io::Value;
 
-constexpr std::string_view kTopKeys[] = {"name",
-                                         "description",
-                                         "seed",
-                                         "dt",
-                                         "duration",
-                                         "stop",
-                                         "controller",
-                                         "apf",
-                                         "kinds",
-                                         "agents",
-                                         "obstacles",
-                                         "generate",
-                                         "scaling",
-                                         "faults",
-                                         "resilience",
-                                         "mission",
-                                         "graph",
-                                         "metrics",
-                                         "output",
-                                         "expect",
-                                         "network",
-                                         "safety",
-                                         "allow_initial_overlap"};
-constexpr std::string_view kSafetyKeys[] = {"filter", "gamma"};
-constexpr std::string_view kNetworkKeys[] = {"delay", "drop", "outages"};
-constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
-constexpr std::string_view kStopKeys[] = {"goals_reached", "mission_done"};
-constexpr std::string_view kControllerKeys[] = {"k_f",
-                                                "gamma",
-                                                "k_c",
-                                                "mu",
-                                                "switching",
-                                                "boundary_layer",
-                                                "k_att",
-                                                "adaptive",
-                                                "adaptation_rate",
-                                                "adaptation_leak",
-                                                "k_max"};
-constexpr std::string_view kApfKeys[] = {"enabled",     "k_rep",     "d_safe",      "d_max",
-                                         "d_min",       "escape",    "stall_speed", "stall_time",
-                                         "escape_gain", "stall_pull"};
-constexpr std::string_view kDynamicsKeys[] = {"type", "accel_max", "velocity_gain", "lookahead",
-                                              "omega_max"};
-constexpr std::string_view kKindKeys[] = {"radius",           "u_max",         "sensor_range",
-                                          "senses_obstacles", "senses_agents", "comm_range",
-                                          "planar",           "dynamics"};
-constexpr std::string_view kAgentKeys[] = {"id",
-                                           "role",
-                                           "kind",
-                                           "control",
-                                           "radius",
-                                           "u_max",
-                                           "sensor_range",
-                                           "senses_obstacles",
-                                           "senses_agents",
-                                           "comm_range",
-                                           "planar",
-                                           "dynamics",
-                                           "start",
-                                           "start_region",
-                                           "heading",
-                                           "offset",
-                                           "reference",
-                                           "goal",
-                                           "goal_tolerance",
-                                           "motion",
-                                           "hears",
-                                           "hears_only_listed",
-                                           "comm_nearest_leaders",
-                                           "external"};
 constexpr std::string_view kRegionKeys[] = {"min", "max"};
-constexpr std::string_view kMotionKeys[] = {"type",  "speed",     "amplitude", "frequency",
-                                            "phase", "waypoints", "loop",      "velocity"};
-constexpr std::string_view kStaticKeys[] = {"type"};
-constexpr std::string_view kSinusoidKeys[] = {"type", "speed", "amplitude", "frequency", "phase"};
-constexpr std::string_view kWaypointsKeys[] = {"type", "speed", "waypoints", "loop"};
-constexpr std::string_view kVelocityKeys[] = {"type", "velocity"};
-constexpr std::string_view kObstacleKeys[] = {"id",     "shape",        "center", "radius",
-                                              "height", "half_extents", "yaw",    "motion"};
-constexpr std::string_view kSphereKeys[] = {"id", "shape", "center", "radius", "motion"};
-constexpr std::string_view kCylinderKeys[] = {"id",     "shape",  "center",
-                                              "radius", "height", "motion"};
-constexpr std::string_view kBoxKeys[] = {"id", "shape", "center", "half_extents", "yaw", "motion"};
-constexpr std::string_view kGenerateKeys[] = {
-    "swarms",          "leaders", "followers", "spacing",   "formation_radius",
-    "obstacle_radius", "speed",   "amplitude", "frequency", "kind"};
-constexpr std::string_view kScalingKeys[] = {"enabled", "look_ahead", "stations",
-                                             "margin",  "min_factor", "rate"};
-constexpr std::string_view kFaultKeys[] = {"agent", "at", "mode", "drift_velocity"};
-constexpr std::string_view kStopFaultKeys[] = {"agent", "at", "mode"};
-constexpr std::string_view kResilienceKeys[] = {"heartbeat_timeout", "reconfigure", "elect_leader",
-                                                "formations"};
-constexpr std::string_view kMissionKeys[] = {
-    "explorers", "rescuers",     "lost",      "allocation",  "formation_radius", "search",
-    "area",      "lane_spacing", "safe_zone", "safe_radius", "settle_error",     "rescued_hold"};
-constexpr std::string_view kAllocationNames[] = {"auto", "fixed"};  // index 0 = automatic
-constexpr std::string_view kSearchNames[] = {"sweep", "known"};     // index 0 = sweep
-constexpr std::string_view kGraphKeys[] = {"allow"};
-constexpr std::string_view kAllowNames[] = {"spanning_tree", "leader_reachable", "hull"};
-constexpr std::string_view kMetricsKeys[] = {"settling_tolerance"};
-constexpr std::string_view kOutputKeys[] = {"trajectory_every", "replay", "replay_samples"};
-constexpr std::string_view kExpectKeys[] = {"min", "max", "equals"};
+constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
 
 constexpr const char* kNameRule = "a name of letters, digits, '_' and '-'";
-
-// generate.swarms: at least 3 agents each (target + 2 leaders), so more could never fit kMaxAgents.
-constexpr int kMaxSwarms = static_cast<int>(kMaxAgents / 3);
-// output.replay_samples: positions replay.html keeps (24 bytes each in memory while running).
-constexpr int kMaxReplaySamples = 10'000'000;
 
 bool is_valid_name(std::string_view name) {
   if (name.empty()) return false;
@@ -172,67 +160,21 @@ std::string list_names(const std::vector<std::string>& names) {
   return io::join(views, ", ");
 }
 
-void read_dynamics(const Value& value, DynamicsSpec& out) {
-  const MapReader map(value, "a dynamics map");
-  map.check_keys(kDynamicsKeys);
-  read_enum_field(map, "type", out.type);
-  read_field(map, "accel_max", out.accel_max, io::kRate);
-  read_field(map, "velocity_gain", out.velocity_gain, io::kRate);
-  read_field(map, "lookahead", out.lookahead, io::kBodySize);
-  read_field(map, "omega_max", out.omega_max, io::kRate);
+// The ids of `agents`, in order, and the agent of each id.
+std::vector<std::string> agent_ids(const std::vector<AgentSpec>& agents) {
+  std::vector<std::string> ids;
+  ids.reserve(agents.size());
+  for (const AgentSpec& a : agents) ids.push_back(a.id);
+  return ids;
 }
 
-// The per-body fields KindSpec and AgentSpec share; absent keys keep what `out` holds.
-template <class Body>
-void read_body(const MapReader& map, Body& out) {
-  read_field(map, "radius", out.radius, io::kBodySize);
-  read_field(map, "u_max", out.u_max, io::kSpeed);
-  read_field(map, "sensor_range", out.sensor_range, io::kLength);
-  read_field(map, "senses_obstacles", out.senses_obstacles);
-  read_field(map, "senses_agents", out.senses_agents);
-  read_field(map, "comm_range", out.comm_range, io::kLengthOrZero);
-  read_field(map, "planar", out.planar);
-  if (auto dynamics = map.get("dynamics")) read_dynamics(*dynamics, out.dynamics);
-}
-
-PathSpec read_motion(const Value& value) {
-  const MapReader map(value, "a motion map");
-  map.check_keys(kMotionKeys);
-  PathSpec motion;
-  const Value type = map.require("type", "type: " + io::enum_choices<PathType>());
-  motion.type = io::read_enum<PathType>(type);
-  std::span<const std::string_view> known = kStaticKeys;
-  switch (motion.type) {
-    case PathType::kStatic:
-      break;
-    case PathType::kSinusoid:
-      known = kSinusoidKeys;
-      break;
-    case PathType::kWaypoints:
-      known = kWaypointsKeys;
-      break;
-    case PathType::kVelocity:
-      known = kVelocityKeys;
-      break;
-  }
-  map.check_keys(known, kMotionKeys, "to motion type " + std::string(to_string(motion.type)));
-  read_field(map, "speed", motion.speed, io::kSpeedOrZero);
-  read_field(map, "amplitude", motion.amplitude, io::kLengthOrZero);
-  read_field(map, "frequency", motion.frequency, io::kFrequency);
-  read_field(map, "phase", motion.phase, io::kAngle);
-  read_field(map, "loop", motion.loop);
-  read_field(map, "velocity", motion.velocity, io::kVelocity);
-  const auto waypoints = map.get("waypoints");
-  if (waypoints) {
-    for (const Value& point : io::read_list(*waypoints, "points [x, y, z]")) {
-      motion.waypoints.push_back(io::read_vec3(point, io::kCoordinate));
-    }
-  }
-  if (motion.type == PathType::kWaypoints && motion.waypoints.empty()) {
-    (waypoints ? *waypoints : type)
-        .fail("motion type waypoints needs a non-empty list 'waypoints: [[x, y, z], ...]'");
-  }
-  return motion;
+// Fails at `node` unless `id` is one of `ids`.
+void expect_agent_id(const Value& node, const std::string& id,
+                     const std::vector<std::string>& ids) {
+  if (std::find(ids.begin(), ids.end(), id) != ids.end()) return;
+  node.fail(
+      "unknown agent id '" + id + "'" + suggestion(id, ids) +
+      (ids.empty() ? "; no agents are listed under 'agents'" : "; agents: " + list_names(ids)));
 }
 
 RegionSpec read_region(const Value& value) {
@@ -249,28 +191,34 @@ RegionSpec read_region(const Value& value) {
   return region;
 }
 
-std::vector<KindSpec> read_kinds(const Value& value) {
+// A kind, and an agent with nothing of its own but that kind (what read_agent starts from).
+struct Kind {
+  KindSpec spec;
+  AgentSpec agent;
+};
+
+std::vector<Kind> read_kinds(const Value& value) {
   const MapReader kinds(value, "a map of kind name to kind");
-  std::vector<KindSpec> out;
+  std::vector<Kind> out;
   for (const auto& [name, body] : kinds.entries()) {
-    KindSpec kind;
-    kind.name = name;
     if (!is_valid_name(name)) body.fail("expected a kind name: " + std::string(kNameRule));
     const MapReader map(body, "a kind map");
-    map.check_keys(kKindKeys);
-    read_body(map, kind);
+    check_fields(map, io::kBodyFields<KindSpec>);
+    Kind kind;
+    kind.spec.name = name;
+    read_fields(map, io::kBodyFields<KindSpec>, kind.spec);
+    read_fields(map, io::kBodyFields<AgentSpec>, kind.agent);
     out.push_back(std::move(kind));
   }
   return out;
 }
 
 // The kind called `name` (read from `node`); fails at `node` when `kinds` has no such key.
-const KindSpec& find_kind(const Value& node, const std::string& name,
-                          const std::vector<KindSpec>& kinds) {
+const Kind& find_kind(const Value& node, const std::string& name, const std::vector<Kind>& kinds) {
   std::vector<std::string> names;
-  for (const KindSpec& k : kinds) {
-    if (k.name == name) return k;
-    names.push_back(k.name);
+  for (const Kind& k : kinds) {
+    if (k.spec.name == name) return k;
+    names.push_back(k.spec.name);
   }
   node.fail("unknown kind '" + name + "'" + suggestion(name, names) +
             (names.empty() ? "; no kinds are defined under 'kinds'"
@@ -285,27 +233,21 @@ struct AgentRefs {
   std::vector<Value> hears;
 };
 
-AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, AgentRefs& refs) {
+AgentSpec read_agent(const Value& value, const std::vector<Kind>& kinds, AgentRefs& refs) {
   const MapReader map(value, "an agent map");
-  map.check_keys(kAgentKeys);
-  AgentSpec agent;
+  check_fields(map, io::kAgentHeadFields, io::kBodyFields<AgentSpec>, io::kAgentTailFields);
   refs.id = map.require("id", "id: " + std::string(kNameRule));
-  agent.id = read_name(refs.id, "an agent id");
-  agent.role = io::read_enum<Role>(map.require("role", "role: " + io::enum_choices<Role>()));
-
+  std::string id = read_name(refs.id, "an agent id");
+  const Role role = io::read_enum<Role>(map.require("role", "role: " + io::enum_choices<Role>()));
+  // Resolution order: the agent's own key, its kind's, the built-in default.
+  AgentSpec agent;
   if (auto kind = map.get("kind")) {
-    agent.kind = io::read_string(*kind);
-    const KindSpec* found = &find_kind(*kind, agent.kind, kinds);
-    agent.radius = found->radius;
-    agent.u_max = found->u_max;
-    agent.sensor_range = found->sensor_range;
-    agent.senses_obstacles = found->senses_obstacles;
-    agent.senses_agents = found->senses_agents;
-    agent.comm_range = found->comm_range;
-    agent.planar = found->planar;
-    agent.dynamics = found->dynamics;
+    const std::string name = io::read_string(*kind);
+    agent = find_kind(*kind, name, kinds).agent;
+    agent.kind = name;
   }
-
+  agent.id = std::move(id);
+  agent.role = role;
   switch (agent.role) {
     case Role::kTarget:
       agent.control = ControlLaw::kPath;
@@ -320,7 +262,7 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
   const auto control = map.get("control");
   if (control) agent.control = io::read_enum<ControlLaw>(*control);
   refs.control = control;
-  read_body(map, agent);
+  read_fields(map, io::kBodyFields<AgentSpec>, agent);
 
   const auto start = map.get("start");
   const auto region = map.get("start_region");
@@ -334,44 +276,37 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
   }
   if (start) agent.start = io::read_vec3(*start, io::kCoordinate);
   if (region) agent.start_region = read_region(*region);
-
-  read_field(map, "heading", agent.heading, io::kAngle);
-  read_field(map, "offset", agent.offset, io::kCoordinate);
+  read_fields(map, io::kAgentTailFields, agent);
   if (auto reference = map.get("reference")) {
     agent.reference = io::read_string(*reference);
     refs.reference = reference;
   }
-  if (auto goal = map.get("goal")) agent.goal = io::read_vec3(*goal, io::kCoordinate);
-  read_field(map, "goal_tolerance", agent.goal_tolerance, io::kLength);
-  if (auto motion = map.get("motion")) agent.motion = read_motion(*motion);
   if (auto hears = map.get("hears")) {
     for (const Value& heard : io::read_list(*hears, "agent ids")) {
       agent.hears.push_back(io::read_string(heard));
       refs.hears.push_back(heard);
     }
   }
-  if (auto external = map.get("external")) agent.external = io::read_bool(*external);
-  if (auto only = map.get("hears_only_listed")) {
-    agent.hears_only_listed = io::read_bool(*only);
-    if (agent.hears_only_listed && !(agent.comm_range > 0.0)) {
+
+  // Cross-field checks.
+  if (auto only = map.get("hears_only_listed"); only && agent.hears_only_listed) {
+    if (!(agent.comm_range > 0.0)) {
       only->fail(
           "hears_only_listed needs comm_range > 0 (the listed agents are heard only within it), "
           "got comm_range " +
           io::format_number(agent.comm_range) + "; give 'comm_range' here or in the kind");
     }
-    if (agent.hears_only_listed && agent.hears.empty()) {
+    if (agent.hears.empty()) {
       only->fail(
           "hears_only_listed needs a non-empty 'hears: [ids]' naming the agents this one may "
           "hear");
     }
   }
-  if (auto nearest = map.get("comm_nearest_leaders")) {
-    read_field(map, "comm_nearest_leaders", agent.comm_nearest_leaders, 0, 1000);
-    if (agent.comm_nearest_leaders > 0 && !(agent.comm_range > 0.0)) {
-      nearest->fail(
-          "comm_nearest_leaders limits the links within comm_range, so it needs "
-          "comm_range > 0; give 'comm_range' here or in the kind");
-    }
+  if (auto nearest = map.get("comm_nearest_leaders");
+      nearest && agent.comm_nearest_leaders > 0 && !(agent.comm_range > 0.0)) {
+    nearest->fail(
+        "comm_nearest_leaders limits the links within comm_range, so it needs "
+        "comm_range > 0; give 'comm_range' here or in the kind");
   }
   if (agent.control == ControlLaw::kGoal && !agent.goal) {
     control->fail("control goal needs a goal point: add 'goal: [x, y, z]'");
@@ -418,14 +353,13 @@ void check_agent_refs(const std::vector<AgentSpec>& agents, const std::vector<Ag
 
 ObstacleSpec read_obstacle(const Value& value, std::size_t index, std::optional<Value>& id_node) {
   const MapReader map(value, "an obstacle map");
-  map.check_keys(kObstacleKeys);
+  check_fields(map, io::kObstacleFields);
   ObstacleSpec obstacle;
   obstacle.shape = io::read_enum<ObstacleShape>(
       map.require("shape", "shape: " + io::enum_choices<ObstacleShape>()));
-  std::span<const std::string_view> known = kSphereKeys;
-  if (obstacle.shape == ObstacleShape::kCylinder) known = kCylinderKeys;
-  if (obstacle.shape == ObstacleShape::kBox) known = kBoxKeys;
-  map.check_keys(known, kObstacleKeys, "to shape " + std::string(to_string(obstacle.shape)));
+  const std::uint32_t shape = io::variant_bit(obstacle.shape);
+  io::check_variant(map, io::kObstacleFields, shape,
+                    "to shape " + std::string(to_string(obstacle.shape)));
 
   id_node = map.get("id");
   obstacle.id =
@@ -438,13 +372,11 @@ ObstacleSpec read_obstacle(const Value& value, std::size_t index, std::optional<
                 std::to_string(half.node.size()));
     }
     obstacle.half_extents = io::read_vec3(half, io::kLength);
-    read_field(map, "yaw", obstacle.yaw, io::kAngle);
   } else {
     obstacle.radius =
         io::read_number(map.require("radius", "radius: a number in (0, 1e6]"), io::kLength);
-    read_field(map, "height", obstacle.height, io::kLengthOrZero);
   }
-  if (auto motion = map.get("motion")) obstacle.motion = read_motion(*motion);
+  read_fields(map, io::kObstacleFields, obstacle, shape);
   obstacle.where = value.where();
   obstacle.where.key = value.path + " (id " + obstacle.id + ")";
   return obstacle;
@@ -532,7 +464,7 @@ std::vector<ExpectCheck> read_expect(const Value& value) {
                                  : "; did you mean '" + guess + "'?"));
     }
     const MapReader map(bounds, "a map with any of min, max, equals");
-    map.check_keys(kExpectKeys);
+    io::check_fields(map, io::kExpectFields);
     ExpectCheck check;
     check.path = path;
     if (auto min = map.get("min")) check.min = io::read_number(*min, io::kFinite);
@@ -557,72 +489,14 @@ std::vector<ExpectCheck> read_expect(const Value& value) {
   return out;
 }
 
-void read_controller(const Value& value, ControllerSpec& c) {
-  const MapReader map(value, "a controller map");
-  map.check_keys(kControllerKeys);
-  read_field(map, "k_f", c.k_f, io::kRate);
-  read_field(map, "gamma", c.gamma, io::kSpeedOrZero);
-  read_field(map, "k_c", c.k_c, io::kRate);
-  read_field(map, "mu", c.mu, io::kSpeedOrZero);
-  read_enum_field(map, "switching", c.switching);
-  read_field(map, "boundary_layer", c.boundary_layer, io::kLength);
-  read_field(map, "k_att", c.k_att, io::kRate);
-  read_field(map, "adaptive", c.adaptive);
-  read_field(map, "adaptation_rate", c.adaptation_rate, io::kRateOrZero);
-  read_field(map, "adaptation_leak", c.adaptation_leak, io::kRateOrZero);
-  read_field(map, "k_max", c.k_max, io::kRate);
-  if (c.k_max < c.k_f || c.k_max < c.k_c) {
-    const std::string bound = "k_max >= k_f (" + io::format_number(c.k_f) + ") and >= k_c (" +
-                              io::format_number(c.k_c) + ")";
-    const auto k_max = map.get("k_max");
-    const auto culprit = k_max ? k_max : map.get(c.k_max < c.k_f ? "k_f" : "k_c");
-    (culprit ? *culprit : value)
-        .fail("expected " + bound + ", got k_max " + io::format_number(c.k_max));
-  }
-}
-
-void read_apf(const Value& value, ApfSpec& apf) {
-  const MapReader map(value, "an apf map");
-  map.check_keys(kApfKeys);
-  read_field(map, "enabled", apf.enabled);
-  read_field(map, "k_rep", apf.k_rep, io::kRate);
-  read_field(map, "d_safe", apf.d_safe, io::kBodySizeOrZero);
-  read_field(map, "d_max", apf.d_max, io::kLength);
-  read_field(map, "d_min", apf.d_min, io::kLength);
-  read_field(map, "escape", apf.escape);
-  read_field(map, "stall_speed", apf.stall_speed, io::kSpeed);
-  read_field(map, "stall_time", apf.stall_time, io::kTime);
-  read_field(map, "stall_pull", apf.stall_pull, io::kSpeed);
-  read_field(map, "escape_gain", apf.escape_gain, io::kRate);
-  if (apf.d_min >= apf.d_max) {
-    if (auto d_min = map.get("d_min")) {
-      d_min->fail("expected d_min in (0, d_max) = (0, " + io::format_number(apf.d_max) + "), got " +
-                  io::format_number(apf.d_min));
-    }
-    map.get("d_max")->fail("expected d_max > d_min (" + io::format_number(apf.d_min) + "), got " +
-                           io::format_number(apf.d_max));
-  }
-}
-
 // `generate:`. The lattice bounds keep every swarm's start clear of its neighbours' (spacing) and
 // of the obstacles between them (obstacle_radius).
-GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kinds) {
+GenerateSpec read_generate(const Value& value, const std::vector<Kind>& kinds) {
   const MapReader map(value, "a generate map");
-  map.check_keys(kGenerateKeys);
+  check_fields(map, io::kGenerateFields);
   GenerateSpec g;
-  read_field(map, "swarms", g.swarms, 0, kMaxSwarms);
-  read_field(map, "leaders", g.leaders, 2, 1000);
-  read_field(map, "followers", g.followers, 0, 1000);
-  read_field(map, "spacing", g.spacing, io::kLength);
-  read_field(map, "formation_radius", g.formation_radius, io::kLength);
-  read_field(map, "obstacle_radius", g.obstacle_radius, io::kLengthOrZero);
-  read_field(map, "speed", g.speed, io::kSpeedOrZero);
-  read_field(map, "amplitude", g.amplitude, io::kLengthOrZero);
-  read_field(map, "frequency", g.frequency, io::kFrequency);
-  if (auto kind = map.get("kind")) {
-    g.kind = io::read_string(*kind);
-    if (!g.kind.empty()) find_kind(*kind, g.kind, kinds);
-  }
+  read_fields(map, io::kGenerateFields, g);
+  if (auto kind = map.get("kind"); kind && !g.kind.empty()) find_kind(*kind, g.kind, kinds);
 
   const auto spacing = map.get("spacing");
   const auto radius = map.get("formation_radius");
@@ -632,11 +506,11 @@ GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kind
       spacing->fail("expected spacing > 2 * (formation_radius + 1) = " +
                     io::format_number(min_spacing) + ", got " + io::format_number(g.spacing));
     }
-    (radius ? *radius : value)
-        .fail("expected formation_radius < spacing / 2 - 1 = " +
-              io::format_number(g.spacing / 2.0 - 1.0) + " with the default spacing " +
-              io::format_number(g.spacing) + ", got " + io::format_number(g.formation_radius) +
-              "; or give a larger 'spacing'");
+    radius.value_or(value).fail("expected formation_radius < spacing / 2 - 1 = " +
+                                io::format_number(g.spacing / 2.0 - 1.0) +
+                                " with the default spacing " + io::format_number(g.spacing) +
+                                ", got " + io::format_number(g.formation_radius) +
+                                "; or give a larger 'spacing'");
   }
   const double max_obstacle = g.spacing / 2.0 - g.formation_radius - 1.0;
   if (!(g.obstacle_radius < max_obstacle)) {
@@ -646,7 +520,7 @@ GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kind
                      " (so no obstacle overlaps a swarm's start)" + ", got " +
                      io::format_number(g.obstacle_radius));
     }
-    (spacing ? *spacing : (radius ? *radius : value))
+    (spacing ? *spacing : radius.value_or(value))
         .fail("the default obstacle_radius " + io::format_number(g.obstacle_radius) +
               " needs spacing / 2 - formation_radius - 1 > " +
               io::format_number(g.obstacle_radius) + ", got " + io::format_number(max_obstacle) +
@@ -666,45 +540,27 @@ GenerateSpec read_generate(const Value& value, const std::vector<KindSpec>& kind
   return g;
 }
 
-// `scaling:`; absent keys keep their defaults.
-void read_scaling(const Value& value, ScalingSpec& s) {
-  const MapReader map(value, "a scaling map");
-  map.check_keys(kScalingKeys);
-  read_field(map, "enabled", s.enabled);
-  read_field(map, "look_ahead", s.look_ahead, io::kLength);
-  read_field(map, "stations", s.stations, 1, 1000);
-  read_field(map, "margin", s.margin, io::kLengthOrZero);
-  read_field(map, "min_factor", s.min_factor, io::Range{0.0, true, 1.0, false});
-  read_field(map, "rate", s.rate, io::kRate);
-}
-
 // `faults:`, after the agents: each names an agent of `agents`, at most one fault per agent.
 std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSpec>& agents) {
-  std::vector<std::string> ids;
-  ids.reserve(agents.size());
-  for (const AgentSpec& a : agents) ids.push_back(a.id);
-  const std::unordered_set<std::string_view> known(ids.begin(), ids.end());
+  const std::vector<std::string> ids = agent_ids(agents);
   std::map<std::string, std::size_t> seen;
   std::vector<FaultSpec> out;
   const std::vector<Value> list = io::read_list(value, "faults {agent, at, mode, drift_velocity}");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const MapReader map(list[i], "a fault map {agent, at, mode, drift_velocity}");
-    map.check_keys(kFaultKeys);
+    check_fields(map, io::kFaultFields);
     FaultSpec fault;
-    read_enum_field(map, "mode", fault.mode);
+    if (auto mode = map.get("mode")) fault.mode = io::read_enum<FaultMode>(*mode);
+    const std::uint32_t mode = io::variant_bit(fault.mode);
     if (fault.mode != FaultMode::kDrift) {
-      map.check_keys(kStopFaultKeys, kFaultKeys,
-                     "to fault mode " + std::string(to_string(fault.mode)) +
-                         " (a stopped agent does not move; use 'mode: drift' to give it a "
-                         "drift_velocity)");
+      io::check_variant(map, io::kFaultFields, mode,
+                        "to fault mode " + std::string(to_string(fault.mode)) +
+                            " (a stopped agent does not move; use 'mode: drift' to give it a "
+                            "drift_velocity)");
     }
     const Value agent = map.require("agent", "agent: the id of an agent of 'agents'");
     fault.agent = io::read_string(agent);
-    if (!known.contains(fault.agent)) {
-      agent.fail(
-          "unknown agent id '" + fault.agent + "'" + suggestion(fault.agent, ids) +
-          (ids.empty() ? "; no agents are listed under 'agents'" : "; agents: " + list_names(ids)));
-    }
+    expect_agent_id(agent, fault.agent, ids);
     const auto [it, inserted] = seen.emplace(fault.agent, i);
     if (!inserted) {
       agent.fail("agent '" + fault.agent + "' already has a fault (faults[" +
@@ -712,7 +568,7 @@ std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSp
     }
     fault.at =
         io::read_number(map.require("at", "at: the time of the fault in s, >= 0"), io::kTimeOrZero);
-    read_field(map, "drift_velocity", fault.drift_velocity, io::kVelocity);
+    read_fields(map, io::kFaultFields, fault, mode);
     fault.where = list[i].where();
     out.push_back(std::move(fault));
   }
@@ -722,27 +578,22 @@ std::vector<FaultSpec> read_faults(const Value& value, const std::vector<AgentSp
 // `network:`: delay, loss and outages of the links; outages name agents of `agents`.
 NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agents) {
   const MapReader map(value, "a network map {delay, drop, outages}");
-  map.check_keys(kNetworkKeys);
+  check_fields(map, io::kNetworkFields);
   NetworkSpec n;
-  read_field(map, "delay", n.delay, io::kTimeOrZero);
-  read_field(map, "drop", n.drop, io::Range{0.0, false, 1.0, true});
+  read_fields(map, io::kNetworkFields, n);
   const auto outages = map.get("outages");
   if (!outages) return n;
-  std::vector<std::string> ids;
-  ids.reserve(agents.size());
-  for (const AgentSpec& a : agents) ids.push_back(a.id);
-  const std::unordered_set<std::string_view> known(ids.begin(), ids.end());
-  const std::vector<Value> list = io::read_list(*outages, "outages {from, to, start, end}");
-  for (const Value& item : list) {
+  const std::vector<std::string> ids = agent_ids(agents);
+  for (const Value& item : io::read_list(*outages, "outages {from, to, start, end}")) {
     const MapReader o(item, "an outage map {from, to, start, end}");
     o.check_keys(kOutageKeys);
     OutageSpec out;
-    for (const char* key : {"from", "to"}) {
+    for (std::string* field : {&out.from, &out.to}) {
+      const char* key = field == &out.from ? "from" : "to";
       const Value id = o.require(key, std::string(key) + ": an agent id");
-      std::string& field = std::string(key) == "from" ? out.from : out.to;
-      field = io::read_string(id);
-      if (!known.contains(field)) {
-        id.fail("unknown agent id '" + field + "'" + suggestion(field, ids) +
+      *field = io::read_string(id);
+      if (std::find(ids.begin(), ids.end(), *field) == ids.end()) {
+        id.fail("unknown agent id '" + *field + "'" + suggestion(*field, ids) +
                 "; agents: " + list_names(ids));
       }
     }
@@ -758,46 +609,6 @@ NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agent
     n.outages.push_back(std::move(out));
   }
   return n;
-}
-
-// `resilience:`. Entry k of `formations` is the formation for k + 1 followers: k + 1 points.
-void read_resilience(const Value& value, ResilienceSpec& r) {
-  const MapReader map(value, "a resilience map");
-  map.check_keys(kResilienceKeys);
-  read_field(map, "heartbeat_timeout", r.heartbeat_timeout, io::kTime);
-  read_field(map, "reconfigure", r.reconfigure);
-  read_field(map, "elect_leader", r.elect_leader);
-  const auto formations = map.get("formations");
-  if (!formations) return;
-  r.where = formations->where();
-  const std::vector<Value> entries =
-      io::read_list(*formations, "formations (entry k a list of k + 1 points)");
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    const Value& entry = entries[k];
-    const auto count = [](std::size_t n) {
-      return std::to_string(n) + (n == 1 ? " point" : " points");
-    };
-    const std::string need = "exactly " + count(k + 1) +
-                             " (entry k is the formation for k + 1 followers, so formations[" +
-                             std::to_string(k) + "] has " + std::to_string(k + 1) + ")";
-    if (!entry.node.IsSequence()) {
-      entry.fail("expected a list of " + need + ", got " + io::describe(entry.node));
-    }
-    const std::vector<Value> points = io::read_list(entry, "points [x, y, z]");
-    if (points.size() != k + 1) {
-      const bool numbers =
-          !points.empty() && std::all_of(points.begin(), points.end(),
-                                         [](const Value& p) { return p.node.IsScalar(); });
-      entry.fail("expected " + need + ", got " +
-                 (numbers ? "a single point (a list of " + std::to_string(points.size()) +
-                                " numbers); write one point as [[x, y, z]]"
-                          : count(points.size())));
-    }
-    std::vector<Vec3> offsets;
-    offsets.reserve(points.size());
-    for (const Value& point : points) offsets.push_back(io::read_vec3(point, io::kCoordinate));
-    r.formations.push_back(std::move(offsets));
-  }
 }
 
 // `mission.area`: the field to search, a non-empty rectangle in x-y (z is not used).
@@ -819,11 +630,9 @@ RegionSpec read_area(const Value& value) {
 // list and once; every explorer has control mission; the rescuers split evenly, >= 2 each.
 MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agents) {
   const MapReader map(value, "a mission map");
-  map.check_keys(kMissionKeys);
+  check_fields(map, io::kMissionFields);
   MissionSpec m;
-  std::vector<std::string> ids;
-  ids.reserve(agents.size());
-  for (const AgentSpec& a : agents) ids.push_back(a.id);
+  const std::vector<std::string> ids = agent_ids(agents);
   std::unordered_map<std::string_view, const AgentSpec*> by_id;
   for (const AgentSpec& a : agents) by_id.emplace(a.id, &a);
   // Each id listed so far: the element that listed it and the list's role.
@@ -832,12 +641,8 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
     std::vector<std::string> out;
     for (const Value& item : io::read_list(list, "agent ids")) {
       std::string id = io::read_string(item);
-      const auto found = by_id.find(id);
-      if (found == by_id.end()) {
-        item.fail("unknown agent id '" + id + "'" + suggestion(id, ids) +
-                  (ids.empty() ? "; no agents are listed under 'agents'"
-                               : "; agents: " + list_names(ids)));
-      }
+      expect_agent_id(item, id, ids);
+      const AgentSpec& found = *by_id.at(id);
       const auto [it, inserted] = listed.emplace(id, std::pair{item.path, role});
       if (!inserted) {
         if (std::string_view(it->second.second) == role) {
@@ -847,8 +652,8 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
         item.fail("'" + id + "' is already " + it->second.second + " (" + it->second.first +
                   "); an agent takes one mission role: explorer, rescuer or lost");
       }
-      if (explorer && found->second->control != ControlLaw::kMission) {
-        item.fail("explorer '" + id + "' has control " + to_string(found->second->control) +
+      if (explorer && found.control != ControlLaw::kMission) {
+        item.fail("explorer '" + id + "' has control " + to_string(found.control) +
                   "; an explorer needs 'control: mission' in its agent entry");
       }
       out.push_back(std::move(id));
@@ -876,11 +681,7 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
   }
   if (auto lost = map.get("lost")) m.lost = read_ids(*lost, "lost", false);
 
-  if (auto allocation = map.get("allocation")) {
-    m.automatic_allocation = io::read_choice(*allocation, kAllocationNames) == 0;
-  }
-  read_field(map, "formation_radius", m.formation_radius, io::kLength);
-  if (auto search = map.get("search")) m.sweep = io::read_choice(*search, kSearchNames) == 0;
+  read_fields(map, io::kMissionFields, m);
   if (m.sweep) {
     m.area = read_area(map.require(
         "area",
@@ -888,12 +689,8 @@ MissionSpec read_mission(const Value& value, const std::vector<AgentSpec>& agent
   } else if (auto area = map.get("area")) {
     m.area = read_area(*area);
   }
-  read_field(map, "lane_spacing", m.lane_spacing, io::kLength);
   m.safe_zone = io::read_vec3(map.require("safe_zone", "safe_zone: [x, y], where everyone returns"),
                               io::kCoordinate);
-  read_field(map, "safe_radius", m.safe_radius, io::kLength);
-  read_field(map, "settle_error", m.settle_error, io::kLength);
-  read_field(map, "rescued_hold", m.rescued_hold, io::kTimeOrZero);
   m.where = value.where();
   return m;
 }
@@ -917,53 +714,19 @@ void check_mission_control(const ScenarioSpec& spec, const std::vector<AgentRefs
   }
 }
 
-GraphSpec read_graph(const Value& value) {
-  const MapReader map(value, "a graph map");
-  map.check_keys(kGraphKeys);
-  GraphSpec graph;
-  if (auto allow = map.get("allow")) {
-    for (const Value& item : io::read_list(*allow, "assumption names")) {
-      const std::string name = item.node.IsScalar() ? item.node.Scalar() : "";
-      if (std::find(std::begin(kAllowNames), std::end(kAllowNames), name) ==
-          std::end(kAllowNames)) {
-        const std::string guess = name.empty() ? "" : io::nearest(name, kAllowNames);
-        item.fail("expected one of " + io::join(kAllowNames, "|") + ", got " +
-                  io::describe(item.node) +
-                  (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
-      }
-      graph.allow.push_back(name);
-    }
-  }
-  return graph;
-}
-
 ScenarioSpec interpret(const Value& root) {
   const MapReader top(root, "a scenario map");
-  top.check_keys(kTopKeys);
+  check_fields(top, io::kTopFields);
   ScenarioSpec spec;
   spec.name = read_name(top.require("name", "name: " + std::string(kNameRule)), "a scenario name");
-  read_field(top, "description", spec.description);
-  if (auto seed = top.get("seed")) spec.seed = io::read_uint64(*seed);
-  read_field(top, "dt", spec.dt, io::Range{0.0, true, 1.0, false});
-  read_field(top, "duration", spec.duration, io::kTime);
-  read_field(top, "allow_initial_overlap", spec.allow_initial_overlap);
-  if (auto stop = top.get("stop")) {
-    const MapReader map(*stop, "a stop map");
-    map.check_keys(kStopKeys);
-    read_field(map, "goals_reached", spec.stop.goals_reached);
-    read_field(map, "mission_done", spec.stop.mission_done);
-  }
-  if (auto controller = top.get("controller")) read_controller(*controller, spec.controller);
-  if (auto apf = top.get("apf")) read_apf(*apf, spec.apf);
-  if (auto safety = top.get("safety")) {
-    const MapReader map(*safety, "a safety map {filter, gamma}");
-    map.check_keys(kSafetyKeys);
-    read_enum_field(map, "filter", spec.safety.filter);
-    read_field(map, "gamma", spec.safety.gamma, io::Range{0.0, true, 1.0, false});
-  }
-  if (auto kinds = top.get("kinds")) spec.kinds = read_kinds(*kinds);
+  // Every key and section that needs only itself (io::kTopFields), then the ones that name
+  // kinds or agents.
+  read_fields(top, io::kTopFields, spec);
+  std::vector<Kind> kinds;
+  if (auto list = top.get("kinds")) kinds = read_kinds(*list);
+  for (const Kind& kind : kinds) spec.kinds.push_back(kind.spec);
 
-  if (auto generate = top.get("generate")) spec.generate = read_generate(*generate, spec.kinds);
+  if (auto generate = top.get("generate")) spec.generate = read_generate(*generate, kinds);
 
   // With generated swarms the list may be empty or missing; without, there must be an agent.
   const bool generated = spec.generate.swarms > 0;
@@ -983,7 +746,7 @@ ScenarioSpec interpret(const Value& root) {
   }
   std::vector<AgentRefs> refs(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
-    AgentSpec agent = read_agent(items[i], spec.kinds, refs[i]);
+    AgentSpec agent = read_agent(items[i], kinds, refs[i]);
     agent.where = items[i].where();
     agent.where.key = items[i].path + " (id " + agent.id + ")";
     spec.agents.push_back(std::move(agent));
@@ -998,32 +761,17 @@ ScenarioSpec interpret(const Value& root) {
       ObstacleSpec obstacle = read_obstacle(list[i], i, id_node);
       const auto [it, inserted] = seen.emplace(obstacle.id, i);
       if (!inserted) {
-        (id_node ? *id_node : list[i])
-            .fail("duplicate obstacle id '" + obstacle.id + "' (also obstacles[" +
-                  std::to_string(it->second) + "]); give every obstacle its own id");
+        id_node.value_or(list[i]).fail("duplicate obstacle id '" + obstacle.id +
+                                       "' (also obstacles[" + std::to_string(it->second) +
+                                       "]); give every obstacle its own id");
       }
       spec.obstacles.push_back(std::move(obstacle));
     }
   }
-  if (auto scaling = top.get("scaling")) read_scaling(*scaling, spec.scaling);
   if (auto faults = top.get("faults")) spec.faults = read_faults(*faults, spec.agents);
-  if (auto resilience = top.get("resilience")) read_resilience(*resilience, spec.resilience);
   if (auto mission = top.get("mission")) spec.mission = read_mission(*mission, spec.agents);
   if (auto network = top.get("network")) spec.network = read_network(*network, spec.agents);
   check_mission_control(spec, refs);
-  if (auto graph = top.get("graph")) spec.graph = read_graph(*graph);
-  if (auto metrics = top.get("metrics")) {
-    const MapReader map(*metrics, "a metrics map");
-    map.check_keys(kMetricsKeys);
-    read_field(map, "settling_tolerance", spec.metrics.settling_tolerance, io::kLength);
-  }
-  if (auto output = top.get("output")) {
-    const MapReader map(*output, "an output map");
-    map.check_keys(kOutputKeys);
-    read_field(map, "trajectory_every", spec.output.trajectory_every, 1, 1000000000);
-    read_field(map, "replay", spec.output.replay);
-    read_field(map, "replay_samples", spec.output.replay_samples, 1, kMaxReplaySamples);
-  }
   if (auto expect = top.get("expect")) spec.expect = read_expect(*expect);
 
   // What the run will need, refused at the key that asks for too much (compile checks again).
