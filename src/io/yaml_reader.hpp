@@ -167,27 +167,4 @@ E read_enum(const Value& value) {
 // `choices`; fails with the choices and the nearest one when it is none of them.
 std::size_t read_choice(const Value& value, std::span<const std::string_view> choices);
 
-// Optional fields: leave `out` alone when `key` is absent.
-inline void read_field(const MapReader& map, std::string_view key, double& out,
-                       const Range& range) {
-  if (auto v = map.get(key)) out = read_number(*v, range);
-}
-// Integers in [min, max] (counts, steps).
-inline void read_field(const MapReader& map, std::string_view key, int& out, int min, int max) {
-  if (auto v = map.get(key)) out = read_int(*v, min, max);
-}
-inline void read_field(const MapReader& map, std::string_view key, bool& out) {
-  if (auto v = map.get(key)) out = read_bool(*v);
-}
-inline void read_field(const MapReader& map, std::string_view key, std::string& out) {
-  if (auto v = map.get(key)) out = read_string(*v);
-}
-inline void read_field(const MapReader& map, std::string_view key, Vec3& out, const Range& range) {
-  if (auto v = map.get(key)) out = read_vec3(*v, range);
-}
-template <class E>
-void read_enum_field(const MapReader& map, std::string_view key, E& out) {
-  if (auto v = map.get(key)) out = read_enum<E>(*v);
-}
-
 }  // namespace cohort::io
