@@ -20,7 +20,6 @@
 // The default of a key is the default member initializer of its spec struct (spec.hpp): the
 // table writes it from a value-initialised struct instead of repeating it.
 
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <ranges>
