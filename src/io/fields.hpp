@@ -337,6 +337,16 @@ void write_fields(Writer& w, const Table& table, const TableStruct<Table>& in,
   write_fields(w, table, in, variant, [](std::string_view) { return false; });
 }
 
+// `{key: text, ...}` on one line: a small map inside a flow list (outages, regions).
+template <class Table>
+std::string flow_map(const Table& table, const TableStruct<Table>& in) {
+  std::string out = "{";
+  for (const auto& f : table) {
+    out += (out.size() > 1 ? ", " : "") + std::string(f.key) + ": " + f.write(in, f);
+  }
+  return out + "}";
+}
+
 // ---- Nested sections: a member that is a map with a table of its own. ----
 
 // After reading: the section's cross-field check, at the keys it blames.

@@ -43,9 +43,13 @@ inline std::string point_list(const std::vector<Vec3>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) out += (i ? ", " : "") + format_vec3(points[i]);
   return out + "]";
 }
-inline std::string region_text(const RegionSpec& r) {
-  return "{min: " + format_vec3(r.min) + ", max: " + format_vec3(r.max) + "}";
-}
+
+// `{min: [x, y, z], max: [x, y, z]}`: a start region, the mission's area.
+inline constexpr Field<RegionSpec> kRegionFields[] = {
+    field<&RegionSpec::min>("min", kCoordinate, "m", "lowest corner").needed(),
+    field<&RegionSpec::max>("max", kCoordinate, "m", "highest corner").needed(),
+};
+inline std::string region_text(const RegionSpec& r) { return flow_map(kRegionFields, r); }
 
 // ---- controller, apf, safety, stop, metrics, output, scaling ----
 
@@ -292,6 +296,14 @@ inline constexpr Field<MissionSpec> kMissionFields[] = {
     field<&MissionSpec::rescued_hold>("rescued_hold", kTimeOrZero, "s", "inside this long"),
 };
 
+// One element of `network.outages`: `to` hears nothing from `from` in [start, end).
+inline constexpr Field<OutageSpec> kOutageFields[] = {
+    field<&OutageSpec::from>("from", "the sender's id").needed(),
+    field<&OutageSpec::to>("to", "the receiver's id").needed(),
+    field<&OutageSpec::start>("start", kTimeOrZero, "s", "when the outage begins").needed(),
+    field<&OutageSpec::end>("end", kTimeOrZero, "s", "when it ends").needed(),
+};
+
 inline constexpr Field<NetworkSpec> kNetworkFields[] = {
     field<&NetworkSpec::delay>("delay", kTimeOrZero, "s", "latency of every message"),
     field<&NetworkSpec::drop>("drop", kProbability, "", "probability a message is lost"),
@@ -300,9 +312,7 @@ inline constexpr Field<NetworkSpec> kNetworkFields[] = {
         +[](const NetworkSpec& n, const Field<NetworkSpec>& /*f*/) {
           std::string list = "[";
           for (const OutageSpec& o : n.outages) {
-            if (list.size() > 1) list += ", ";
-            list += "{from: " + quote(o.from) + ", to: " + quote(o.to) +
-                    ", start: " + format_number(o.start) + ", end: " + format_number(o.end) + "}";
+            list += (list.size() > 1 ? ", " : "") + flow_map(kOutageFields, o);
           }
           return list + "]";
         }),

@@ -96,6 +96,7 @@ std::vector<ScenarioKey> scenario_keys() {
   describe("resilience", io::kResilienceFields, out);
   describe("mission", io::kMissionFields, out);
   describe("network", io::kNetworkFields, out);
+  describe("outages", io::kOutageFields, out);
   describe("graph", io::kGraphFields, out);
   describe("metrics", io::kMetricsFields, out);
   describe("output", io::kOutputFields, out);

@@ -124,9 +124,6 @@ using io::MapReader;
 using io::read_fields;
 using io::Value;
 
-constexpr std::string_view kRegionKeys[] = {"min", "max"};
-constexpr std::string_view kOutageKeys[] = {"from", "to", "start", "end"};
-
 constexpr const char* kNameRule = "a name of letters, digits, '_' and '-'";
 
 bool is_valid_name(std::string_view name) {
@@ -178,7 +175,7 @@ void expect_agent_id(const Value& node, const std::string& id,
 
 RegionSpec read_region(const Value& value) {
   const MapReader map(value, "a region {min: [x, y, z], max: [x, y, z]}");
-  map.check_keys(kRegionKeys);
+  check_fields(map, io::kRegionFields);
   RegionSpec region;
   region.min = io::read_vec3(map.require("min", "min: [x, y, z]"), io::kCoordinate);
   const Value max = map.require("max", "max: [x, y, z]");
@@ -478,7 +475,7 @@ NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agent
   const std::vector<std::string> ids = agent_ids(agents);
   for (const Value& item : io::read_list(*outages, "outages {from, to, start, end}")) {
     const MapReader o(item, "an outage map {from, to, start, end}");
-    o.check_keys(kOutageKeys);
+    check_fields(o, io::kOutageFields);
     OutageSpec out;
     for (std::string* field : {&out.from, &out.to}) {
       const char* key = field == &out.from ? "from" : "to";
@@ -506,7 +503,7 @@ NetworkSpec read_network(const Value& value, const std::vector<AgentSpec>& agent
 // `mission.area`: the field to search, a non-empty rectangle in x-y (z is not used).
 RegionSpec read_area(const Value& value) {
   const MapReader map(value, "an area {min: [x, y], max: [x, y]}");
-  map.check_keys(kRegionKeys);
+  check_fields(map, io::kRegionFields);
   RegionSpec area;
   area.min = io::read_vec3(map.require("min", "min: [x, y]"), io::kCoordinate);
   const Value max = map.require("max", "max: [x, y]");
