@@ -13,6 +13,7 @@
 #include "cohort/dynamics/dynamics.hpp"
 #include "cohort/geometry/hull.hpp"
 #include "cohort/geometry/shapes.hpp"
+#include "cohort/resilience/corridor.hpp"
 
 namespace cohort {
 namespace {
@@ -67,33 +68,19 @@ const DynamicsSpec& single_integrator() {
   return kSingle;
 }
 
-// Writes agent j's message in place (building it on the stack and copying it in stalled on
-// store forwarding: measured, docs/performance.md).
-// `Snapshot` is the State or a delayed copy of what agents published (anything with t, position,
-// velocity, memory and heartbeat).
+// Agent j's message from a snapshot, in place (make_message, the one a DDS agent publishes
+// through too). `Snapshot` is the State or a delayed copy of what agents published (anything with
+// t, position, velocity, memory and heartbeat).
 template <class Snapshot>
 void publish(const Model& model, const Snapshot& state, int j, Message& m) {
   const auto uj = static_cast<std::size_t>(j);
   const AgentParams& a = model.agents[uj];
-  const AgentMemory& memory = state.memory[uj];
-  m.sender = j;
-  m.role = a.role;
-  m.control = memory.acting;
-  m.position = state.position[uj];
-  m.velocity = state.velocity[uj];
-  // A reference sends h = 0: (7) and (15) use p_k itself for it. The offset is the one in use
-  // (reconfigured, scaled).
-  m.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
-  m.stamp = state.t;
-  m.scale = memory.scale;
-  m.scale_heading = memory.scale_heading;
-  m.scale_stamp = memory.scale_stamp;
-  m.heartbeats = {};
+  std::span<const double> table;
   if (model.heartbeat_width > 0 && a.group != nullptr && a.group->heartbeats) {
     const auto width = static_cast<std::size_t>(model.heartbeat_width);
-    m.heartbeats =
-        std::span<const double>(state.heartbeat.data() + uj * width, a.group->members.size());
+    table = std::span<const double>(state.heartbeat.data() + uj * width, a.group->members.size());
   }
+  make_message(a, state.memory[uj], state.position[uj], state.velocity[uj], state.t, table, m);
 }
 
 // Insertion sort: a sensor sees a handful of bodies, already nearly in order cell by cell, where

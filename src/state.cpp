@@ -1,5 +1,6 @@
 #include "cohort/state.hpp"
 
+#include "cohort/agent/decision.hpp"
 #include "cohort/model.hpp"
 
 namespace cohort {

@@ -8,10 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/params.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/graph/digraph.hpp"
+#include "cohort/mission/mission_plan.hpp"
+#include "cohort/resilience/formation_group.hpp"
 #include "cohort/spatial/point_grid.hpp"
 #include "cohort/spec.hpp"
 

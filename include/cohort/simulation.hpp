@@ -107,6 +107,9 @@ class COHORT_API Simulation {
     std::int32_t apf_clamped = 0;
     FilterOutcome filter = FilterOutcome::kUnchanged;
   };
+  // The size docs/ARCHITECTURE.md quotes ("Memory").
+  static_assert(sizeof(Commitment) == 48,
+                "Commitment changed size: update docs/ARCHITECTURE.md (Memory) and this check");
   const std::vector<Commitment>& commitments() const { return decisions_; }
   // Each agent's memory as decided at state().t (what it carries into the next step).
   const std::vector<AgentMemory>& next_memory() const { return memory_next_; }

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 

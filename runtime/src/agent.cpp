@@ -166,17 +166,8 @@ int agent_loop(const AgentOptions& options) {
     // Its state at the step, for those that hear it (and a pose for anyone listening).
     if (published < view->step) {
       Message own;
-      own.sender = i;
-      own.role = self.role;
-      own.control = memory.acting;
-      own.position = view->position;
-      own.velocity = view->velocity;
-      own.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
-      own.stamp = view->t;
-      own.scale = memory.scale;
-      own.scale_heading = memory.scale_heading;
-      own.scale_stamp = memory.scale_stamp;
-      own.heartbeats = std::span<const double>(table.data(), table.size());
+      make_message(self, memory, view->position, view->velocity, view->t,
+                   std::span<const double>(table.data(), table.size()), own);
       state_writer.write(to_msg(view->step, own));
       PoseStampedMsg pose{};
       pose.header.stamp = ros_time(view->t);

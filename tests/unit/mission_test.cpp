@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "cohort/agent.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/mission/explorer.hpp"
 #include "cohort/model.hpp"

@@ -12,7 +12,7 @@
 // here is whatever repels it most: an obstacle or another agent's body (a lost robot sitting on
 // the line to a rescuer's slot makes the same trap).
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"

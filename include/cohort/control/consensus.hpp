@@ -4,7 +4,7 @@
 
 #include <span>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/vec3.hpp"
 

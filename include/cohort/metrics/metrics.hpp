@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/graph/digraph.hpp"
 #include "cohort/state.hpp"

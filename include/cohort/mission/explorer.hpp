@@ -4,7 +4,8 @@
 // projection then moves there with the goal law and its own APF, and the rescuers follow it in
 // formation (15)+(9).
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/vocabulary.hpp"
+#include "cohort/mission/mission_plan.hpp"
 #include "cohort/export.hpp"
 
 namespace cohort {

@@ -4,6 +4,7 @@
 
 #include <span>
 
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/vec3.hpp"
@@ -16,11 +17,7 @@ struct ObstacleView {
   Vec3 center;
 };
 
-struct CorridorReading {
-  double left = 0.0;         // m: least free distance to the left of the heading over the stations
-  double right = 0.0;        // m: the same to the right
-  bool constrained = false;  // some ray hit an obstacle within `range`
-};
+// Its reading, CorridorReading, is part of the agent's vocabulary (agent/vocabulary.hpp).
 
 // Casts rays sideways (in the x-y plane, perpendicular to `heading`, at the height of `from`) from
 // `stations` points spaced evenly along the heading from `from` out to `ahead` metres, and returns

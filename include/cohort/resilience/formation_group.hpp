@@ -9,10 +9,27 @@
 #include <span>
 #include <vector>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/params.hpp"
 #include "cohort/export.hpp"
+#include "cohort/spec.hpp"
+#include "cohort/vec3.hpp"
 
 namespace cohort {
+
+// A formation: its reference agent (leader or virtual target) and the agents holding slots
+// around it. The group's make-up is configuration every member knows; which members are alive
+// each one learns from the heartbeats it hears (Algorithm 1, SPEC "Reconfiguration").
+struct COHORT_API FormationGroup {
+  std::vector<int> members;    // agent indices: [0] the reference, then the slot holders ascending
+  std::vector<Vec3> original;  // [members] their offsets h as configured (reference: 0), m
+  const AgentParams* reference = nullptr;  // the reference's own record (its motion, for election)
+  const ResilienceSpec* resilience = nullptr;
+  const ScalingSpec* scaling = nullptr;
+  bool heartbeats = false;  // members gossip heartbeat tables
+  double radius = 0.0;      // m: the largest |h| of its slots (how far it reaches behind)
+  // The member index of agent `index`, or -1.
+  int member_of(int index) const;
+};
 
 // Members whose heartbeat is no older than `timeout` at time t (bit k = member k).
 COHORT_API std::uint64_t alive_members(std::span<const double> table, double t, double timeout);

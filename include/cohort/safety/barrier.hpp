@@ -14,7 +14,7 @@
 
 #include <span>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/safety/qp.hpp"
 

@@ -1,4 +1,4 @@
-#include "cohort/agent.hpp"
+#include "cohort/agent/decision.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,6 +10,7 @@
 #include "cohort/control/consensus.hpp"
 #include "cohort/control/path.hpp"
 #include "cohort/mission/explorer.hpp"
+#include "cohort/mission/mission_plan.hpp"
 #include "cohort/resilience/formation_group.hpp"
 #include "cohort/safety/barrier.hpp"
 
@@ -30,11 +31,6 @@ Vec3 coincident_direction(int self, int other) {
 }
 
 }  // namespace
-
-const ControlProfile& default_profile() {
-  static const ControlProfile kDefault{};
-  return kDefault;
-}
 
 AgentMemory initial_memory(const AgentParams& self) {
   AgentMemory m;
