@@ -13,6 +13,7 @@
 #include "cohort/dynamics/dynamics.hpp"
 #include "cohort/geometry/hull.hpp"
 #include "cohort/geometry/shapes.hpp"
+#include "cohort/network/simulated_network.hpp"
 #include "cohort/resilience/corridor.hpp"
 
 namespace cohort {
@@ -37,50 +38,22 @@ constexpr int kParallelAgents = 4096;
 constexpr int kAllPairsAgents = 32;
 constexpr std::size_t kAllPairsObstacles = 32;
 
-// Safety pairs (violations, collisions) a thread's tally holds in a step and the run's record
-// holds in all, before either grows (once per doubling).
+// Safety pairs (violations, collisions) a thread's tally holds in a step before it grows (once
+// per doubling).
 constexpr std::size_t kSafetyPairs = 1024;
-
-// Adds the entries of `fresh` (scratch, sorted here) that `set` (sorted, distinct) lacks, by a
-// merge from the back: no allocation while `set` has the capacity, O(|set| + |fresh| log) only
-// in a step that brings something new.
-template <class T>
-void merge_into(std::vector<T>& set, std::vector<T>& fresh) {
-  if (fresh.empty()) return;
-  std::sort(fresh.begin(), fresh.end());
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < fresh.size(); ++k) {
-    if (kept > 0 && fresh[kept - 1] == fresh[k]) continue;
-    if (std::binary_search(set.begin(), set.end(), fresh[k])) continue;
-    fresh[kept++] = fresh[k];
-  }
-  if (kept == 0) return;
-  std::size_t i = set.size();
-  std::size_t j = kept;
-  set.resize(i + kept);
-  for (std::size_t out = set.size(); j > 0;) {
-    set[--out] = i > 0 && fresh[j - 1] < set[i - 1] ? set[--i] : fresh[--j];
-  }
-}
 
 const DynamicsSpec& single_integrator() {
   static const DynamicsSpec kSingle{};
   return kSingle;
 }
 
-// Agent j's message from a snapshot, in place (make_message, the one a DDS agent publishes
-// through too). `Snapshot` is the State or a delayed copy of what agents published (anything with
-// t, position, velocity, memory and heartbeat).
-template <class Snapshot>
-void publish(const Model& model, const Snapshot& state, int j, Message& m) {
+// Agent j's message from the State, in place (make_message, the one a DDS agent publishes
+// through too).
+void publish(const Model& model, const State& state, int j, Message& m) {
   const auto uj = static_cast<std::size_t>(j);
   const AgentParams& a = model.agents[uj];
-  std::span<const double> table;
-  if (model.heartbeat_width > 0 && a.group != nullptr && a.group->heartbeats) {
-    const auto width = static_cast<std::size_t>(model.heartbeat_width);
-    table = std::span<const double>(state.heartbeat.data() + uj * width, a.group->members.size());
-  }
-  make_message(a, state.memory[uj], state.position[uj], state.velocity[uj], state.t, table, m);
+  make_message(a, state.memory[uj], state.position[uj], state.velocity[uj], state.t,
+               heartbeat_table(model, std::span<const double>(state.heartbeat), j), m);
 }
 
 // Insertion sort: a sensor sees a handful of bodies, already nearly in order cell by cell, where
@@ -127,14 +100,8 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   bad_state_.assign(n, 0);
   heartbeat_next_ = state_.heartbeat;
   memory_next_ = state_.memory;
-  const NetworkSpec& net = model.spec.network;
-  network_ = net.delay > 0.0 || net.drop > 0.0 || !net.outages.empty();
-  if (network_) {
-    delay_steps_ = std::llround(net.delay / model.spec.dt);
-    history_.resize(static_cast<std::size_t>(delay_steps_) + 1);
-    last_heard_.resize(n);
-    record_published();
-  }
+  network_ = SimulatedNetwork(model);
+  if (network_.enabled()) network_.record(state_);
   scratch_.resize(static_cast<std::size_t>(threads_));
   // Capacities up front, so the step does not grow them later on: what a sensor or an inbox can
   // hold, capped for large scenarios (a crowd denser than the cap grows its buffer once).
@@ -156,99 +123,17 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
     s.tally.obstacle_violations.reserve(kSafetyPairs);
     s.tally.collisions.reserve(kSafetyPairs);
   }
-  // The run's records, so that new entries (a first violation, a reconfiguration after a fault)
-  // do not allocate inside the step: the safety pairs up to a fixed count, the alive sets as many
-  // as the scheduled faults can produce (every live member of a group may see each of its faults
-  // at its own moment).
-  record_.safety.obstacle_violations.reserve(kSafetyPairs);
-  record_.safety.agent_violations.reserve(kSafetyPairs);
-  record_.safety.collisions.reserve(kSafetyPairs);
-  std::size_t alive_sets = 0;
-  for (const FormationGroup& g : model.groups) {
-    if (!g.heartbeats) continue;
-    std::size_t faults = 0;
-    for (int i : g.members)
-      faults += std::isfinite(model.fault_at[static_cast<std::size_t>(i)]) ? 1 : 0;
-    alive_sets += g.members.size() * (faults + 1);
-  }
-  record_.reconfigurations.reserve(alive_sets);
+  record_.reserve(model);
   chunks_.resize((n + kChunk - 1) / kChunk);
   // One cell covers the widest query: a sensor range, or a pair that can break (6).
   cell_ = std::max(
       {model.max_sensor_range, 2.0 * model.max_radius + 2.0 * model.spec.apf.d_safe, 1e-3});
   obstacle_grid_.build(model.obstacle_geometry, state_.obstacle_center, cell_, cell_);
-  observe();
+  decide_and_measure();  // the decisions at t = 0, which the first step() applies
+  stop_if_infeasible();
 }
 
 Simulation::~Simulation() = default;
-
-namespace {
-
-// A uniform draw in [0, 1) that depends only on (seed, step, receiver, sender): message loss is
-// the same whatever the thread count or visiting order.
-double link_draw(std::uint64_t seed, std::int64_t step, int receiver, int sender) {
-  std::uint64_t x = seed ^ (static_cast<std::uint64_t>(step) * 0x9E3779B97F4A7C15ULL) ^
-                    (static_cast<std::uint64_t>(receiver) << 32) ^
-                    static_cast<std::uint64_t>(sender);
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ULL;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBULL;
-  x ^= x >> 31;
-  return static_cast<double>(x >> 11) * 0x1.0p-53;
-}
-
-}  // namespace
-
-std::size_t Simulation::receive_over_network(int i, std::span<const int> senders,
-                                             std::vector<Message>& inbox) const {
-  // What arrives now was published `delay` steps ago; a message lost (or on a link in an outage)
-  // leaves the receiver with the last one it had from that sender.
-  const Model& m = model_;
-  const NetworkSpec& net = m.spec.network;
-  const std::int64_t sent_step = state_.step - delay_steps_;
-  const Published* sent = sent_step < 0
-                              ? nullptr
-                              : &history_[static_cast<std::size_t>(
-                                    sent_step % static_cast<std::int64_t>(history_.size()))];
-  auto& last = last_heard_[static_cast<std::size_t>(i)];
-  std::size_t received = 0;
-  for (int j : senders) {
-    if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
-    bool lost =
-        sent == nullptr || (net.drop > 0.0 && link_draw(m.spec.seed, state_.step, i, j) < net.drop);
-    for (const Model::Outage& o : m.outages) {
-      lost = lost || (o.to == i && o.from == j && state_.t >= o.start && state_.t < o.end);
-    }
-    const auto cached =
-        std::find_if(last.begin(), last.end(), [j](const auto& e) { return e.first == j; });
-    if (!lost) {
-      publish(m, *sent, j, inbox[received]);
-      Message copy = inbox[received];
-      copy.heartbeats = {};  // a stale table would read as fresh: keep none
-      if (cached == last.end()) {
-        last.emplace_back(j, copy);
-      } else {
-        cached->second = copy;
-      }
-      ++received;
-    } else if (cached != last.end()) {
-      inbox[received++] = cached->second;
-    }
-  }
-  return received;
-}
-
-void Simulation::record_published() {
-  // The ring of what agents published, for delayed delivery.
-  Published& slot =
-      history_[static_cast<std::size_t>(state_.step % static_cast<std::int64_t>(history_.size()))];
-  slot.t = state_.t;
-  slot.position = state_.position;
-  slot.velocity = state_.velocity;
-  slot.memory = state_.memory;
-  slot.heartbeat = state_.heartbeat;
-}
 
 const Digraph& Simulation::links() const {
   return model_.has_range_links ? range_links_ : model_.fixed_graph;
@@ -261,171 +146,193 @@ Observation Simulation::observe_agent(int i, std::vector<Message>& inbox,
   return observe_into(i, inbox, obstacles, agents, candidates, nullptr);
 }
 
-Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
-                                     std::vector<SensedObstacle>& obstacles,
-                                     std::vector<SensedAgent>& agents, std::vector<int>& candidates,
-                                     SafetyTally* tally) const {
+void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
+                                 std::vector<int>& candidates, SafetyTally* safety) const {
+  // The signed surface distance and normal of the obstacles within range; with a tally, the (5)
+  // margins of those near enough to matter.
   const Model& m = model_;
   const auto ui = static_cast<std::size_t>(i);
   const AgentParams& a = m.agents[ui];
   const Vec3& p = state_.position[ui];
-  const bool brute = brute_;
+  const double range = a.sensor_range;
+  const double d_safe = m.spec.apf.d_safe;
+  obstacles.clear();
+  if ((!a.senses_obstacles && safety == nullptr) || m.obstacle_geometry.empty()) return;
+  // Beyond this, an obstacle is neither sensed nor near enough to set the tally's minimum. The
+  // all-pairs search has no cell: it skips an obstacle that is out of sensor range and can
+  // neither lower the minimum so far nor break (5) (so the minimum stays exact).
+  const double sensed = a.senses_obstacles ? range : -1.0;
+  const auto reach = [&] {
+    if (!brute_) return cell_;
+    if (safety == nullptr) return sensed;
+    return std::max(sensed, std::max(safety->min_obstacle, 0.0) + a.radius + d_safe);
+  };
+  const auto visit = [&](int q) {
+    const auto uq = static_cast<std::size_t>(q);
+    const Vec3& c = state_.obstacle_center[uq];
+    // A cheap lower bound first: the x-y distance to the centre less the shape's x-y extent.
+    const double dx = p.x - c.x, dy = p.y - c.y, bound = reach() + m.obstacle_xy_extent[uq];
+    if (dx * dx + dy * dy > bound * bound) return;
+    const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
+    if (a.senses_obstacles && s.distance <= range)
+      obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
+    if (safety != nullptr) {
+      const double margin = obstacle_effective_distance(s.distance, a.radius, d_safe);  // (5)
+      safety->min_obstacle = std::min(safety->min_obstacle, margin);
+      if (margin < 0.0) safety->obstacle_violations.emplace_back(i, q);
+      if (s.distance < a.radius) safety->collisions.emplace_back(i, -1 - q);
+    }
+  };
+  if (brute_) {
+    for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) visit(q);
+  } else if (obstacle_grid_.sorted()) {
+    // The grid's reach (one cell) covers the sensor range and the tally's horizon.
+    obstacle_grid_.for_each_candidate(p, visit);
+  } else {
+    candidates.clear();
+    obstacle_grid_.for_each_candidate(p, [&](int q) { candidates.push_back(q); });
+    std::sort(candidates.begin(), candidates.end());
+    for (int q : candidates) visit(q);
+  }
+}
+
+void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents, SafetyTally* safety) const {
+  // Other agents with a body within range, in ascending index; with a tally, the (6) margins of
+  // each pair (i, j > i) near enough to matter.
+  const Model& m = model_;
+  const auto ui = static_cast<std::size_t>(i);
+  const AgentParams& a = m.agents[ui];
+  const Vec3& p = state_.position[ui];
   const double range = a.sensor_range;
   const double r2 = range * range;
   const double d_safe = m.spec.apf.d_safe;
-  // The same neighbour query also tallies (5)-(6) for the metrics, when asked to: one pass over
-  // the neighbourhood serves the agent's sensor and the safety measurement.
-  const bool body = a.role != Role::kTarget;
-  SafetyTally* const safety = body ? tally : nullptr;
-
-  // Sense, obstacles: the signed surface distance and normal of those within range.
-  obstacles.clear();
-  if ((a.senses_obstacles || safety != nullptr) && !m.obstacle_geometry.empty()) {
-    // Beyond this, an obstacle is neither sensed nor near enough to set the tally's minimum. The
-    // all-pairs search has no cell: it skips an obstacle that is out of sensor range and can
-    // neither lower the minimum so far nor break (5) (so the minimum stays exact).
-    const double sensed = a.senses_obstacles ? range : -1.0;
-    const auto reach = [&] {
-      if (!brute) return cell_;
-      if (safety == nullptr) return sensed;
-      return std::max(sensed, std::max(safety->min_obstacle, 0.0) + a.radius + d_safe);
-    };
-    const auto visit = [&](int q) {
-      const auto uq = static_cast<std::size_t>(q);
-      const Vec3& c = state_.obstacle_center[uq];
-      // A cheap lower bound first: the x-y distance to the centre less the shape's x-y extent.
-      const double dx = p.x - c.x, dy = p.y - c.y, bound = reach() + m.obstacle_xy_extent[uq];
-      if (dx * dx + dy * dy > bound * bound) return;
-      const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
-      if (a.senses_obstacles && s.distance <= range)
-        obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
-      if (safety != nullptr) {
-        const double margin = obstacle_effective_distance(s.distance, a.radius, d_safe);  // (5)
-        safety->min_obstacle = std::min(safety->min_obstacle, margin);
-        if (margin < 0.0) safety->obstacle_violations.emplace_back(i, q);
-        if (s.distance < a.radius) safety->collisions.emplace_back(i, -1 - q);
-      }
-    };
-    if (brute) {
-      for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) visit(q);
-    } else {
-      // The grid's reach (one cell) covers the sensor range and the tally's horizon.
-      if (obstacle_grid_.sorted()) {
-        obstacle_grid_.for_each_candidate(p, visit);
-      } else {
-        candidates.clear();
-        obstacle_grid_.for_each_candidate(p, [&](int q) { candidates.push_back(q); });
-        std::sort(candidates.begin(), candidates.end());
-        for (int q : candidates) visit(q);
-      }
-    }
-  }
-
-  // Sense, bodies: other agents with a body within range, in ascending index.
   agents.clear();
-  if (a.senses_agents || safety != nullptr) {
-    const auto visit = [&](int j) {
-      const auto uj = static_cast<std::size_t>(j);
-      const double r_j = m.body_radius[uj];
-      if (j == i || r_j < 0.0) return;
-      const Vec3& q = state_.position[uj];
-      const double d2 = norm_squared(q - p);
-      if (a.senses_agents && d2 <= r2)
-        agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
-      if (safety != nullptr && j > i) {  // each pair once, (6)
-        // The square root only for pairs that can lower the minimum or break (6).
-        const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
-        if (d2 < reach * reach) {
-          const double dist = std::sqrt(d2);
-          const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
-          safety->min_agent = std::min(safety->min_agent, margin);
-          if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
-          if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
-        }
+  if (!a.senses_agents && safety == nullptr) return;
+  const auto visit = [&](int j) {
+    const auto uj = static_cast<std::size_t>(j);
+    const double r_j = m.body_radius[uj];
+    if (j == i || r_j < 0.0) return;
+    const Vec3& q = state_.position[uj];
+    const double d2 = norm_squared(q - p);
+    if (a.senses_agents && d2 <= r2)
+      agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
+    if (safety != nullptr && j > i) {  // each pair once, (6)
+      // The square root only for pairs that can lower the minimum or break (6).
+      const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
+      if (d2 < reach * reach) {
+        const double dist = std::sqrt(d2);
+        const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
+        safety->min_agent = std::min(safety->min_agent, margin);
+        if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
+        if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
       }
-    };
-    if (brute) {
-      for (int j : m.physical) visit(j);
-    } else {
-      agent_grid_.for_each_within(p, safety != nullptr ? std::max(range, cell_) : range, visit);
-      sort_by_index(agents);
     }
+  };
+  if (brute_) {
+    for (int j : m.physical) visit(j);
+  } else {
+    agent_grid_.for_each_within(p, safety != nullptr ? std::max(range, cell_) : range, visit);
+    sort_by_index(agents);
   }
+}
 
-  // Communicate: the state each in-neighbour published at t. The buffer only grows: every field
-  // is written, so no element needs initialising first.
+std::size_t Simulation::communicate(int i, std::vector<Message>& inbox) const {
+  // The state each in-neighbour published at t, or what the simulated network delivered. The
+  // buffer only grows: every field is written, so no element needs initialising first.
   const std::span<const int> senders = links().in_neighbours(i);
   if (inbox.size() < senders.size()) inbox.resize(senders.size());
+  if (network_.enabled()) return network_.receive(i, senders, state_, inbox);
   std::size_t received = 0;
-  if (!network_) {
-    for (int j : senders) {
-      if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
-      publish(m, state_, j, inbox[received++]);
-    }
-  } else {
-    received = receive_over_network(i, senders, inbox);
+  for (int j : senders) {
+    if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
+    publish(model_, state_, j, inbox[received++]);
   }
+  return received;
+}
 
+CorridorReading Simulation::sense_corridor(int i, std::span<const SensedObstacle> obstacles) const {
   // The look-ahead sensor of a formation's acting leader when scaling is on (10)-(11).
-  CorridorReading corridor;
+  const Model& m = model_;
+  const auto ui = static_cast<std::size_t>(i);
+  const AgentParams& a = m.agents[ui];
   const AgentMemory& memory = state_.memory[ui];
-  if (a.group != nullptr && a.group->scaling->enabled && a.senses_obstacles &&
-      memory.leader == a.member) {
-    const double speed = std::hypot(state_.velocity[ui].x, state_.velocity[ui].y);
-    const double heading = speed > 1e-3 ? std::atan2(state_.velocity[ui].y, state_.velocity[ui].x)
-                                        : memory.scale_heading;
-    std::array<ObstacleView, 64> views;
-    std::size_t count = 0;
-    for (const SensedObstacle& o : obstacles) {
-      if (count == views.size()) break;
-      const auto uq = static_cast<std::size_t>(o.obstacle);
-      views[count++] = {&m.obstacle_geometry[uq], state_.obstacle_center[uq]};
-    }
-    const ScalingSpec& sc = *a.group->scaling;
-    // From behind the formation's last slot to `look_ahead` in front: the factor holds until the
-    // whole formation is through, not only its leader.
-    const Vec3 along{std::cos(heading), std::sin(heading), 0.0};
-    const double behind = a.group->radius;
-    corridor = measure_corridor(p - along * behind, along, sc.look_ahead + behind, range,
-                                sc.stations, std::span(views.data(), count));
+  if (a.group == nullptr || !a.group->scaling->enabled || !a.senses_obstacles ||
+      memory.leader != a.member) {
+    return {};
   }
+  const Vec3& velocity = state_.velocity[ui];
+  const double speed = std::hypot(velocity.x, velocity.y);
+  const double heading = speed > 1e-3 ? std::atan2(velocity.y, velocity.x) : memory.scale_heading;
+  std::array<ObstacleView, 64> views;
+  std::size_t count = 0;
+  for (const SensedObstacle& o : obstacles) {
+    if (count == views.size()) break;
+    const auto uq = static_cast<std::size_t>(o.obstacle);
+    views[count++] = {&m.obstacle_geometry[uq], state_.obstacle_center[uq]};
+  }
+  const ScalingSpec& sc = *a.group->scaling;
+  // From behind the formation's last slot to `look_ahead` in front: the factor holds until the
+  // whole formation is through, not only its leader.
+  const Vec3 along{std::cos(heading), std::sin(heading), 0.0};
+  const double behind = a.group->radius;
+  return measure_corridor(state_.position[ui] - along * behind, along, sc.look_ahead + behind,
+                          a.sensor_range, sc.stations, std::span(views.data(), count));
+}
+
+Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
+                                     std::vector<SensedObstacle>& obstacles,
+                                     std::vector<SensedAgent>& agents, std::vector<int>& candidates,
+                                     SafetyTally* tally) const {
+  const auto ui = static_cast<std::size_t>(i);
+  // The same neighbour query also tallies (5)-(6) for the metrics, when asked to: one pass over
+  // the neighbourhood serves the agent's sensor and the safety measurement.
+  SafetyTally* const safety = model_.agents[ui].role != Role::kTarget ? tally : nullptr;
+  sense_obstacles(i, obstacles, candidates, safety);
+  sense_agents(i, agents, safety);
+  const std::size_t received = communicate(i, inbox);
 
   Observation obs;
   obs.t = state_.t;
-  obs.position = p;
+  obs.position = state_.position[ui];
   obs.velocity = state_.velocity[ui];
   obs.inbox = std::span<const Message>(inbox.data(), received);
-  obs.corridor = corridor;
-  if (a.group != nullptr && a.group->heartbeats) {
-    obs.heartbeats = std::span<const double>(
-        state_.heartbeat.data() + ui * static_cast<std::size_t>(m.heartbeat_width),
-        a.group->members.size());
-  }
+  obs.corridor = sense_corridor(i, obstacles);
+  obs.heartbeats = heartbeat_table(model_, std::span<const double>(state_.heartbeat), i);
   obs.obstacles = obstacles;
   obs.agents = agents;
   return obs;
 }
 
-void Simulation::observe() {
-  const Model& m = model_;
-  const int n = m.agent_count;
-  const bool brute = brute_;
+void Simulation::decide_and_measure() {
+  index();
+  decide_all();
+  if (options_.external_decisions) return;  // commit_supplied() measures
+  const auto t0 = Clock::now();
+  measure();
+  profile_.measure += seconds_since(t0);
+}
 
-  // Index: the grids the neighbour queries read, and the range links.
-  auto t0 = Clock::now();
-  if (!brute) {
+void Simulation::index() {
+  // The grids the neighbour queries read, and the range links.
+  const Model& m = model_;
+  const auto t0 = Clock::now();
+  if (!brute_) {
     agent_grid_.build(state_.position, cell_, parallel_ ? threads_ : 1);
     if (m.obstacles_move) {
       obstacle_grid_.build(m.obstacle_geometry, state_.obstacle_center, cell_, cell_);
     }
   }
   if (m.has_range_links) {
-    communication_graph(m, state_.position, brute ? nullptr : &agent_grid_, range_links_);
+    communication_graph(m, state_.position, brute_ ? nullptr : &agent_grid_, range_links_);
   }
   profile_.index += seconds_since(t0);
+}
 
+void Simulation::decide_all() {
   // Sense, communicate and decide, agent by agent from the snapshot at t.
-  t0 = Clock::now();
+  const Model& m = model_;
+  const int n = m.agent_count;
+  const auto t0 = Clock::now();
   for (Scratch& s : scratch_) s.tally.clear();
   const auto decide_agent = [&](int i, Scratch& s) {
     const auto ui = static_cast<std::size_t>(i);
@@ -435,16 +342,12 @@ void Simulation::observe() {
       memory_next_[ui] = state_.memory[ui];
       return;
     }
+    // What the simulated network lets through to i this step (only i's entries change).
+    if (network_.enabled()) network_.deliver(i, links().in_neighbours(i), state_);
     const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
     if (options_.external_decisions) return;  // supply() brings the decision
-    const AgentParams& a = m.agents[ui];
-    std::span<double> table;
-    if (a.group != nullptr && a.group->heartbeats) {
-      table = std::span<double>(
-          heartbeat_next_.data() + ui * static_cast<std::size_t>(m.heartbeat_width),
-          a.group->members.size());
-    }
-    const Command d = decide_into(a, state_.memory[ui], obs, memory_next_[ui], table);
+    const Command d = decide_into(m.agents[ui], state_.memory[ui], obs, memory_next_[ui],
+                                  heartbeat_table(m, std::span<double>(heartbeat_next_), i));
     decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
   };
   // A parallel region costs microseconds to open even with `if (false)` (libgomp builds a team
@@ -458,76 +361,56 @@ void Simulation::observe() {
     for (int i = 0; i < n; ++i) decide_agent(i, scratch_.front());
   }
   profile_.decide += seconds_since(t0);
-  if (options_.external_decisions) return;  // commit_supplied() measures
-
-  t0 = Clock::now();
-  measure();
-  profile_.measure += seconds_since(t0);
 }
 
-void Simulation::measure() {
+void Simulation::measure_block(int c, Scratch& s) {
+  // One block of kChunk agents: its partial sums, in agent order.
   const Model& m = model_;
-  const int n = m.agent_count;
-  const double d_safe = m.spec.apf.d_safe;
-  const bool brute = brute_;
-  const int chunk_count = static_cast<int>(chunks_.size());
+  ChunkTotals& t = chunks_[static_cast<std::size_t>(c)];
+  t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
+  t.min_scale = 1.0;
+  t.followers_inside = t.apf_clamped = t.filter_active = 0;
+  t.infeasible = -1;
+  const int end = std::min(m.agent_count, (c + 1) * kChunk);
+  for (int i = c * kChunk; i < end; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const AgentParams& a = m.agents[ui];
+    const Vec3& p = state_.position[ui];
+    const Commitment& d = decisions_[ui];
+    t.xi_sq += d.xi_sq;
+    t.zeta_sq += d.zeta_sq;
+    t.apf_clamped += d.apf_clamped;
+    t.filter_active += d.filter == FilterOutcome::kProjected ? 1 : 0;
+    if (d.filter == FilterOutcome::kInfeasible && t.infeasible < 0) t.infeasible = i;
 
-  const auto measure_chunk = [&](int c, Scratch& s) {
-    ChunkTotals& t = chunks_[static_cast<std::size_t>(c)];
-    t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
-    t.min_scale = 1.0;
-    t.followers_inside = t.apf_clamped = t.filter_active = 0;
-    t.infeasible = -1;
-    const int end = std::min(n, (c + 1) * kChunk);
-    for (int i = c * kChunk; i < end; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      const AgentParams& a = m.agents[ui];
-      const Vec3& p = state_.position[ui];
-      const Commitment& d = decisions_[ui];
-      t.xi_sq += d.xi_sq;
-      t.zeta_sq += d.zeta_sq;
-      t.apf_clamped += d.apf_clamped;
-      t.filter_active += d.filter == FilterOutcome::kProjected ? 1 : 0;
-      if (d.filter == FilterOutcome::kInfeasible && t.infeasible < 0) t.infeasible = i;
+    // (2): formation error against the reference each slot is defined from: the acting
+    // leader in this agent's view and the offset it holds now (reconfigured, scaled). Failed
+    // agents and elected leaders hold no slot.
+    const int ref = slot_reference(m, state_, memory_next_, i);
+    if (ref >= 0) {
+      t.formation_sq += norm_squared(p - state_.position[static_cast<std::size_t>(ref)] -
+                                     memory_next_[ui].offset);
+    }
+    if (a.group != nullptr && state_.failed[ui] == 0)
+      t.min_scale = std::min(t.min_scale, memory_next_[ui].scale);
 
-      // (2): formation error against the reference each slot is defined from: the acting
-      // leader in this agent's view and the offset it holds now (reconfigured, scaled). Failed
-      // agents and elected leaders hold no slot.
-      const int ref = slot_reference(m, state_, memory_next_, i);
-      if (ref >= 0) {
-        t.formation_sq += norm_squared(p - state_.position[static_cast<std::size_t>(ref)] -
-                                       memory_next_[ui].offset);
-      }
-      if (a.group != nullptr && state_.failed[ui] == 0)
-        t.min_scale = std::min(t.min_scale, memory_next_[ui].scale);
-
-      // (4)/(12): distance to the hull of the leaders that reach the follower.
-      if (a.control == ControlLaw::kContainment) {
-        containment_hull(m, state_, links(), i, s.hull, s.candidates, s.queue);
-        if (!s.hull.empty()) {
-          const double h = distance_to_hull(p, s.hull);
-          t.containment_sq += h * h;
-          t.followers_inside += h <= kInsideTolerance ? 1 : 0;
-        }
+    // (4)/(12): distance to the hull of the leaders that reach the follower.
+    if (a.control == ControlLaw::kContainment) {
+      containment_hull(m, state_, links(), i, s.hull, s.candidates, s.queue);
+      if (!s.hull.empty()) {
+        const double h = distance_to_hull(p, s.hull);
+        t.containment_sq += h * h;
+        t.followers_inside += h <= kInsideTolerance ? 1 : 0;
       }
     }
-  };
-  if (parallel_) {
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int c = 0; c < chunk_count; ++c) {
-      measure_chunk(c, scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
-    }
-  } else {
-    for (int c = 0; c < chunk_count; ++c) measure_chunk(c, scratch_.front());
   }
+}
 
-  // Add the blocks up in block order.
+StepMetrics Simulation::sum_blocks() {
+  // The blocks added up in block order, so the sums do not depend on the thread count.
   StepMetrics row;
   row.t = state_.t;
   double formation_sq = 0, xi_sq = 0, zeta_sq = 0, containment_sq = 0;
-  double min_agent = std::numeric_limits<double>::infinity();
-  double min_obstacle = min_agent;
-  SafetyRecord& safety = record_.safety;
   for (const ChunkTotals& t : chunks_) {
     formation_sq += t.formation_sq;
     xi_sq += t.xi_sq;
@@ -537,30 +420,32 @@ void Simulation::measure() {
     row.scale = std::min(row.scale, t.min_scale);
     row.apf_clamped += t.apf_clamped;
     row.filter_active += t.filter_active;
-    if (t.infeasible >= 0 && record_.filter_infeasible_agent < 0) {
-      record_.filter_infeasible_agent = t.infeasible;
-      record_.filter_infeasible_t = state_.t;
-    }
-  }
-  // The safety tallies of the decide pass: a minimum and sets, so thread order cannot matter.
-  for (Scratch& sc : scratch_) {
-    SafetyTally& t = sc.tally;
-    min_agent = std::min(min_agent, t.min_agent);
-    min_obstacle = std::min(min_obstacle, t.min_obstacle);
-    merge_into(safety.obstacle_violations, t.obstacle_violations);
-    merge_into(safety.agent_violations, t.agent_violations);
-    merge_into(safety.collisions, t.collisions);
+    if (t.infeasible >= 0) record_.note_infeasible(t.infeasible, state_.t);
   }
   row.formation_error = std::sqrt(formation_sq);
   row.xi_norm = std::sqrt(xi_sq);
   row.zeta_norm = std::sqrt(zeta_sq);
   row.containment_error = std::sqrt(containment_sq);
+  return row;
+}
 
+void Simulation::measure_margins(StepMetrics& row) {
+  // The safety tallies of the decide pass: a minimum and sets, so thread order cannot matter.
+  const Model& m = model_;
+  const double d_safe = m.spec.apf.d_safe;
+  double min_agent = std::numeric_limits<double>::infinity();
+  double min_obstacle = min_agent;
+  for (Scratch& sc : scratch_) {
+    SafetyTally& t = sc.tally;
+    min_agent = std::min(min_agent, t.min_agent);
+    min_obstacle = std::min(min_obstacle, t.min_obstacle);
+    record_.add_safety_pairs(t.obstacle_violations, t.agent_violations, t.collisions);
+  }
   // The minima over all pairs. A pair outside one cell of each other has a margin above
   // cell - (r_i + r_j + 2 d_safe); when nothing closer was found, search wider.
   if (m.physical.size() >= 2) {
     const double horizon = cell_ - 2.0 * m.max_radius - 2.0 * d_safe;
-    if (brute || min_agent <= horizon) {
+    if (brute_ || min_agent <= horizon) {
       row.min_agent_margin = min_agent;
     } else {
       row.min_agent_margin = exact_min_agent_margin(min_agent);
@@ -570,94 +455,39 @@ void Simulation::measure() {
     // Obstacles whose box is farther than a cell from a body are farther than a cell from it.
     const double horizon = cell_ - m.max_radius - d_safe;
     row.min_obstacle_margin =
-        brute || min_obstacle <= horizon ? min_obstacle : exact_min_obstacle_margin(min_obstacle);
-  }
-  if (row.min_obstacle_margin) {
-    if (!safety.min_obstacle_margin || *row.min_obstacle_margin < *safety.min_obstacle_margin)
-      safety.min_obstacle_margin = row.min_obstacle_margin;
-  }
-  if (row.min_agent_margin) {
-    if (!safety.min_agent_margin || *row.min_agent_margin < *safety.min_agent_margin)
-      safety.min_agent_margin = row.min_agent_margin;
-  }
-
-  // Scaling events: a formation starting to shrink.
-  const bool scaled = row.scale < 1.0 - 1e-9;
-  if (scaled && !record_.scaled) ++record_.scale_events;
-  record_.scaled = scaled;
-  record_.min_scale = std::min(record_.min_scale, row.scale);
-  metrics_ = row;
-  if (m.heartbeat_width > 0) measure_resilience();
-  if (!m.missions.empty()) measure_mission();
-  record_.max_formation_error = std::max(record_.max_formation_error, row.formation_error);
-  if (row.formation_error > m.spec.metrics.settling_tolerance) record_.last_unsettled_t = state_.t;
-  record_.apf_clamped += row.apf_clamped;
-  record_.filter_active += row.filter_active;
-  if (record_.filter_infeasible_agent >= 0 && error_.empty()) {
-    // Stop rather than take a step that breaks (5)-(6): the commands at t are not applied.
-    error_ = "safety filter: no command within u_max keeps (5)-(6) for agent ";
-    error_.append(m.ids[static_cast<std::size_t>(record_.filter_infeasible_agent)])
-        .append(" at t = ")
-        .append(std::to_string(state_.t))
-        .append(" s");
+        brute_ || min_obstacle <= horizon ? min_obstacle : exact_min_obstacle_margin(min_obstacle);
   }
 }
 
-void Simulation::measure_resilience() {
-  // What the members' views say about the faults: first detection of each failed agent, live
-  // agents taken for failed, alive sets formations were rebuilt for, agents acting as leader.
-  const Model& m = model_;
-  if (record_.detected_at.empty())
-    record_.detected_at.assign(static_cast<std::size_t>(m.agent_count), -1.0);
-  double last_fault = 0.0;
-  for (double at : m.fault_at) {
-    if (std::isfinite(at)) last_fault = std::max(last_fault, at);
-  }
-  const bool settled = state_.t >= last_fault + 3.0 * m.spec.resilience.heartbeat_timeout + 1.0;
-  for (std::size_t g = 0; g < m.groups.size(); ++g) {
-    const FormationGroup& group = m.groups[g];
-    if (!group.heartbeats) continue;
-    const std::size_t size = group.members.size();
-    const std::uint64_t everyone = size >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << size) - 1;
-    int leaders = 0;
-    for (std::size_t k = 0; k < size; ++k) {
-      const auto i = static_cast<std::size_t>(group.members[k]);
-      if (state_.failed[i] != 0) continue;
-      const AgentMemory& view = memory_next_[i];
-      if (view.leader == static_cast<int>(k)) ++leaders;
-      if (view.assigned != everyone) {
-        // A set kept flat (reserved in the constructor): a lookup, and an insert only when new.
-        auto& seen = record_.reconfigurations;
-        const std::pair<int, std::uint64_t> entry{static_cast<int>(g), view.assigned};
-        const auto at = std::lower_bound(seen.begin(), seen.end(), entry);
-        if (at == seen.end() || *at != entry) seen.insert(at, entry);
-      }
-      for (std::size_t j = 0; j < size; ++j) {
-        const auto other = static_cast<std::size_t>(group.members[j]);
-        if ((view.alive >> j & 1u) != 0) continue;
-        if (state_.failed[other] != 0) {
-          if (record_.detected_at[other] < 0.0) record_.detected_at[other] = state_.t;
-        } else {
-          ++record_.false_alarms;
-        }
-      }
+void Simulation::measure() {
+  // The objectives on the true state at t, per block of agents in parallel, then the margins and
+  // the run's record.
+  const int chunk_count = static_cast<int>(chunks_.size());
+  if (parallel_) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int c = 0; c < chunk_count; ++c) {
+      measure_block(c, scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
     }
-    if (settled)
-      record_.max_leaders_after_settle = std::max(record_.max_leaders_after_settle, leaders);
+  } else {
+    for (int c = 0; c < chunk_count; ++c) measure_block(c, scratch_.front());
   }
+  StepMetrics row = sum_blocks();
+  measure_margins(row);
+  metrics_ = row;
+  const Model& m = model_;
+  record_.add_row(m, row);
+  if (m.heartbeat_width > 0) record_.measure_resilience(m, state_, memory_next_);
+  if (!m.missions.empty()) record_.measure_mission(m, memory_next_, state_.t);
 }
 
-void Simulation::measure_mission() {
-  // The phases as the explorers' own memories have them.
-  bool all_done = true;
-  for (const AgentParams& a : model_.agents) {
-    if (a.mission == nullptr) continue;
-    const MissionPhase phase = memory_next_[static_cast<std::size_t>(a.index)].phase;
-    double& first = record_.phase_at[static_cast<std::size_t>(phase)];
-    if (first < 0.0) first = state_.t;
-    all_done = all_done && phase == MissionPhase::kDone;
-  }
-  if (all_done && record_.done_at < 0.0) record_.done_at = state_.t;
+void Simulation::stop_if_infeasible() {
+  // Stop rather than take a step that breaks (5)-(6): the commands at t are not applied.
+  if (record_.filter_infeasible_agent < 0 || !error_.empty()) return;
+  error_ = "safety filter: no command within u_max keeps (5)-(6) for agent ";
+  error_.append(model_.ids[static_cast<std::size_t>(record_.filter_infeasible_agent)])
+      .append(" at t = ")
+      .append(std::to_string(state_.t))
+      .append(" s");
 }
 
 double Simulation::exact_min_agent_margin(double at_most) const {
@@ -791,11 +621,14 @@ void Simulation::step() {
   state_.heartbeat.swap(heartbeat_next_);
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
-  if (network_) record_published();
+  if (network_.enabled()) network_.record(state_);
   profile_.act += seconds_since(t0);
   ++profile_.steps;
 
-  observe();
+  // Then at the new t: index, sense, communicate, decide, measure; a command the safety filter
+  // could not make safe stops the run here, before anything applies it.
+  decide_and_measure();
+  stop_if_infeasible();
 }
 
 void Simulation::supply(int i, const Commitment& decision, const AgentMemory& next) {
@@ -808,6 +641,7 @@ void Simulation::commit_supplied() {
   const auto t0 = Clock::now();
   measure();
   profile_.measure += seconds_since(t0);
+  stop_if_infeasible();
 }
 
 void Simulation::fail(int i) {

@@ -13,7 +13,9 @@
 #include "cohort/export.hpp"
 #include "cohort/graph/digraph.hpp"
 #include "cohort/metrics/metrics.hpp"
+#include "cohort/metrics/run_record.hpp"
 #include "cohort/model.hpp"
+#include "cohort/network/simulated_network.hpp"
 #include "cohort/spatial/obstacle_grid.hpp"
 #include "cohort/spatial/point_grid.hpp"
 #include "cohort/state.hpp"
@@ -44,35 +46,6 @@ struct StepProfile {
   double act = 0;      // integrating the dynamics
   double measure = 0;  // the objectives and safety margins
   std::int64_t steps = 0;
-};
-
-// What the run has seen so far, beyond the current row.
-struct RunRecord {
-  double max_formation_error = 0.0;
-  double last_unsettled_t = -1.0;  // last time formation_error exceeded the settling tolerance
-  std::int64_t apf_clamped = 0;    // singular APF terms, summed over steps
-  // The safety filter: agent-steps whose command it changed, and the first agent for which no
-  // command kept (5)-(6) (the run stops there; -1 = never).
-  std::int64_t filter_active = 0;
-  int filter_infeasible_agent = -1;
-  double filter_infeasible_t = -1.0;
-  SafetyRecord safety;
-  // Scaling (10)-(11): the smallest factor in use, and how often a formation began to shrink.
-  double min_scale = 1.0;
-  int scale_events = 0;
-  bool scaled = false;
-  // Faults: when a live member first saw each failed agent as failed (-1 = not yet), live members
-  // seen as failed (false alarms, agent-steps), the alive sets formations were rebuilt for, and
-  // the most agents acting as one formation's leader at once after the elections settled.
-  std::vector<double> detected_at;  // [agents]
-  std::int64_t false_alarms = 0;
-  // (group, alive set) pairs, sorted, each once; flat so that a new one needs no allocation
-  // within the capacity reserved from the Model.
-  std::vector<std::pair<int, std::uint64_t>> reconfigurations;
-  int max_leaders_after_settle = 0;
-  // The rescue mission: when the first explorer entered each phase (-1 = never), by MissionPhase.
-  std::array<double, 5> phase_at{-1.0, -1.0, -1.0, -1.0, -1.0};
-  double done_at = -1.0;  // when every explorer was done
 };
 
 class COHORT_API Simulation {
@@ -141,7 +114,6 @@ class COHORT_API Simulation {
   struct Scratch;  // per-thread observation and measurement buffers
   struct ChunkTotals;
 
-  void observe();  // index, sense, communicate, decide and measure at state_.t
   // Safety events found while sensing (the metrics' share of the neighbour query).
   struct SafetyTally {
     double min_agent = 1e300;     // min (6) margin over the pairs (i, j > i) seen
@@ -155,12 +127,30 @@ class COHORT_API Simulation {
       collisions.clear();
     }
   };
+
+  // What a step does after act, at state_.t (and the constructor at t = 0): index(), then
+  // decide_all() (sense, communicate, decide per agent), then measure().
+  void decide_and_measure();
+  void index();       // the grids and the range links
+  void decide_all();  // per agent, in parallel, from the snapshot at t
+  // Agent i's observation at t in the caller's buffers; with a tally, its share of (5)-(6).
   Observation observe_into(int i, std::vector<Message>& inbox,
                            std::vector<SensedObstacle>& obstacles, std::vector<SensedAgent>& agents,
                            std::vector<int>& candidates, SafetyTally* tally) const;
+  void sense_obstacles(int i, std::vector<SensedObstacle>& obstacles, std::vector<int>& candidates,
+                       SafetyTally* safety) const;
+  void sense_agents(int i, std::vector<SensedAgent>& agents, SafetyTally* safety) const;
+  std::size_t communicate(int i, std::vector<Message>& inbox) const;  // messages received
+  CorridorReading sense_corridor(int i, std::span<const SensedObstacle> obstacles) const;
+  // The objectives at t: per block, the blocks' sums, the margins, then the run's record.
   void measure();
+  void measure_block(int c, Scratch& s);
+  StepMetrics sum_blocks();
+  void measure_margins(StepMetrics& row);
   double exact_min_agent_margin(double at_most) const;
   double exact_min_obstacle_margin(double at_most) const;
+  // The run stops where the safety filter found no command that keeps (5)-(6).
+  void stop_if_infeasible();
 
   const Model& model_;
   SimulationOptions options_;
@@ -184,24 +174,7 @@ class COHORT_API Simulation {
   std::vector<std::uint8_t> bad_state_;   // [agents] act(): 1 where the state turned non-finite
   std::vector<double> heartbeat_next_;    // [agents * heartbeat_width] tables decided at t
   std::vector<AgentMemory> memory_next_;  // [agents] memories decided at t
-  void measure_resilience();
-  // Network faults (network:): delayed, lost and cut messages.
-  struct Published {
-    double t = 0.0;
-    std::vector<Vec3> position, velocity;
-    std::vector<AgentMemory> memory;
-    std::vector<double> heartbeat;
-  };
-  std::size_t receive_over_network(int i, std::span<const int> senders,
-                                   std::vector<Message>& inbox) const;
-  void record_published();
-  bool network_ = false;  // the scenario delays, drops or cuts messages
-  std::int64_t delay_steps_ = 0;
-  std::vector<Published> history_;  // [delay_steps + 1] ring of what agents published
-  mutable std::vector<std::vector<std::pair<int, Message>>>
-      last_heard_;  // [agents] per receiver:
-                    // the last message from each sender (only i writes [i])
-  void measure_mission();
+  SimulatedNetwork network_;              // the scenario's `network:`, if any
 };
 
 }  // namespace cohort
