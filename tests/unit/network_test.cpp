@@ -112,6 +112,44 @@ agents:
   EXPECT_LE(seen - 8.0, 0.5 + 0.2 + 0.1);
 }
 
+TEST(Network, ObservingIsPureAndFreshMessagesCarryTheirTable) {
+  // observe_agent only reads: asking twice at the same step gives the same inbox, and asking
+  // does not change what the step itself delivers later (the run's bits).
+  const Model m = compile(load_scenario_text(R"(name: hb
+dt: 0.1
+duration: 3
+network: {drop: 0.5}
+resilience: {heartbeat_timeout: 0.5, elect_leader: true}
+agents:
+  - {id: L, role: leader, control: path, start: [0, 0], hears: [A], motion: {type: velocity, velocity: [0.1, 0]}}
+  - {id: A, role: follower, control: formation, offset: [-1, 0], hears: [L], start: [-1, 0]}
+)",
+                                             "t.yaml"));
+  Simulation asked(m, {1});
+  Simulation left(m, {1});
+  int fresh = 0, stale = 0;
+  while (!asked.finished()) {
+    bool any = false;
+    const Message first = heard(asked, 1, any);
+    const Message again = heard(asked, 1, any);
+    EXPECT_EQ(first.stamp, again.stamp);
+    EXPECT_EQ(first.heartbeats.size(), again.heartbeats.size());
+    if (any) {
+      // A message that got through this step carries L's table (2 members); a stale one none.
+      const bool is_fresh = first.stamp == asked.state().t;
+      EXPECT_EQ(first.heartbeats.size(), is_fresh ? 2U : 0U) << asked.state().t;
+      (is_fresh ? fresh : stale) += 1;
+    }
+    asked.step();
+    left.step();
+  }
+  EXPECT_GT(fresh, 0);
+  EXPECT_GT(stale, 0);
+  EXPECT_EQ(std::memcmp(asked.state().position.data(), left.state().position.data(),
+                        asked.state().position.size() * sizeof(Vec3)),
+            0);
+}
+
 }  // namespace
 }  // namespace cohort
 
