@@ -10,18 +10,28 @@ SRC=${COHORT_SOURCE_DIR:?COHORT_SOURCE_DIR names the source tree}
 
 # Every file a file reaches through quoted includes ("cohort/..." from include/, the rest from
 # src/ or beside the file), itself included; the generated export header is not in the tree.
-declare -A seen
-reach() {
-  local file=$1 inc target
-  [[ -n ${seen[$file]:-} ]] && return
-  seen[$file]=1
+declare -A seen direct
+includes() {  # the files FILE includes directly, resolved, once per file
+  local file=$1 inc target list=""
   while IFS= read -r inc; do
     if [[ $inc == cohort/* ]]; then target=$SRC/include/$inc
     elif [[ -f $SRC/src/$inc ]]; then target=$SRC/src/$inc
     else target=$(dirname "$file")/$inc; fi
-    [[ -f $target ]] && reach "$(realpath "$target")"
+    [[ -f $target ]] && list+="$(realpath "$target")"$'\n'
   done < <(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$file")
+  direct[$file]=$list
 }
+reach() {
+  local file=$1 next
+  [[ -n ${seen[$file]:-} ]] && return
+  seen[$file]=1
+  [[ -n ${direct[$file]+set} ]] || includes "$file"
+  while IFS= read -r next; do
+    [[ -n $next ]] && reach "$next"
+  done <<<"${direct[$file]}"
+}
+# Read every file's includes once, here, so the closures (in subshells) only look them up.
+while IFS= read -r f; do includes "$(realpath "$f")"; done < <(find "$SRC/include" "$SRC/src" -name '*.[ch]pp')
 closure() {  # closure FILE: prints what FILE reaches, relative to the tree
   seen=()
   reach "$(realpath "$1")"
