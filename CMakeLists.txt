@@ -113,16 +113,30 @@ endif()
 
 if(COHORT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
+  # The command line as a library (cohort::cli, apps/cohort/include/cohort/cli.hpp): the cohort
+  # executable is main.cpp over it, and a user's project gets the same CLI with its own laws
+  # registered (examples/custom_controller). Always static: it is linked into one executable.
   file(GLOB COHORT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/*.cpp)
+  list(REMOVE_ITEM COHORT_APP_SOURCES ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
   if(COHORT_HAVE_DDS)
     file(GLOB COHORT_DDS_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/dds/*.cpp)
     list(APPEND COHORT_APP_SOURCES ${COHORT_DDS_APP_SOURCES})
   endif()
-  add_executable(cohort_cli ${COHORT_APP_SOURCES})
+  add_library(cohort_cli_lib STATIC ${COHORT_APP_SOURCES})
+  add_library(cohort::cli ALIAS cohort_cli_lib)
+  set_target_properties(cohort_cli_lib PROPERTIES OUTPUT_NAME cohort_cli EXPORT_NAME cli
+                                                  POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(cohort_cli_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/apps/cohort/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # CLI11 is header-only and only in the library's sources: nothing of it reaches the users.
+  target_link_libraries(cohort_cli_lib PUBLIC cohort::cohort
+                                       PRIVATE $<BUILD_INTERFACE:CLI11::CLI11> $<BUILD_INTERFACE:cohort_options>)
+  add_executable(cohort_cli ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
   set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
-  target_link_libraries(cohort_cli PRIVATE cohort::cohort CLI11::CLI11 cohort_options)
+  target_link_libraries(cohort_cli PRIVATE cohort::cli cohort_options)
   # The figure script (`cohort plot`, `run --plots`) goes next to the binary: bin/../share/cohort;
-  # the source tree's copy is the fallback.
+  # an installed tree's copy and then the source tree's are the fallbacks (a user's own CLI lives
+  # in its own build tree).
   set(COHORT_FIGURES_SCRIPT ${PROJECT_SOURCE_DIR}/plot/cohort_figures.py)
   set(COHORT_FIGURES_COPY ${CMAKE_BINARY_DIR}/share/cohort/cohort_figures.py)
   add_custom_command(OUTPUT ${COHORT_FIGURES_COPY}
@@ -137,11 +151,12 @@ if(COHORT_BUILD_APPS)
                      COMMENT "Copying the sweep figure script to share/cohort")
   add_custom_target(cohort_figures_script ALL DEPENDS ${COHORT_FIGURES_COPY} ${COHORT_SWEEP_FIGURES_COPY})
   add_dependencies(cohort_cli cohort_figures_script)
-  target_compile_definitions(cohort_cli PRIVATE COHORT_FIGURES_SOURCE="${COHORT_FIGURES_SCRIPT}")
-  target_compile_definitions(cohort_cli PRIVATE COHORT_VERSION="${PROJECT_VERSION}")
+  target_compile_definitions(cohort_cli_lib PRIVATE COHORT_FIGURES_SOURCE="${COHORT_FIGURES_SCRIPT}"
+                             COHORT_FIGURES_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/cohort"
+                             COHORT_VERSION="${PROJECT_VERSION}")
   if(COHORT_HAVE_DDS)
-    target_link_libraries(cohort_cli PRIVATE cohort::dds)
-    target_compile_definitions(cohort_cli PRIVATE COHORT_HAVE_DDS)
+    target_link_libraries(cohort_cli_lib PRIVATE cohort::dds)
+    target_compile_definitions(cohort_cli_lib PRIVATE COHORT_HAVE_DDS)
   endif()
 endif()
 

@@ -31,11 +31,15 @@ constexpr const char* kRunScript = "cohort_figures.py";
 constexpr const char* kSweepScript = "cohort_sweep_figures.py";  // a sweep folder's figures
 
 // Where a figure script is: next to the binary (<prefix>/share/cohort, the build copies it
-// there), else in the source tree the binary was built from (plot/, beside cohort_figures.py).
+// there), else where the package was installed (a user's own CLI over cohort::cli), else in the
+// source tree the library was built from (plot/, beside cohort_figures.py).
 fs::path find_script(const char* name, std::vector<fs::path>& tried) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "cohort" / name);
+#ifdef COHORT_FIGURES_INSTALLED
+  tried.push_back(fs::path(COHORT_FIGURES_INSTALLED) / name);
+#endif
 #ifdef COHORT_FIGURES_SOURCE
   tried.push_back(fs::path(COHORT_FIGURES_SOURCE).parent_path() / name);
 #endif
