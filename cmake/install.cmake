@@ -1,6 +1,6 @@
 # Installs libcohort, its public headers (include/cohort/** and the generated cohort/export.hpp),
 # the CMake package (find_package(cohort CONFIG) gives cohort::cohort), and, when built, the CLI
-# with its figure script. The built-in scenarios and the replay page are compiled into the
+# with its figure script, and the command line as a library (cohort::cli). The built-in scenarios and the replay page are compiled into the
 # library, so an installed tree needs nothing from the source tree.
 set(COHORT_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cohort)
 
@@ -11,6 +11,18 @@ install(TARGETS cohort EXPORT cohortTargets
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cohort ${COHORT_GENERATED_INCLUDE}/cohort
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp")
+# The command line as a library (cohort::cli, cohort/cli.hpp) and, with DDS, the runtime it links.
+if(COHORT_BUILD_APPS)
+  install(TARGETS cohort_cli_lib EXPORT cohortTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/apps/cohort/include/cohort/cli.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cohort)
+  if(COHORT_HAVE_DDS)
+    install(TARGETS cohort_dds cohort_msgs EXPORT cohortTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  endif()
+endif()
+set(COHORT_CLI ${COHORT_BUILD_APPS})
+set(COHORT_DDS ${COHORT_HAVE_DDS})
 install(EXPORT cohortTargets NAMESPACE cohort:: DESTINATION ${COHORT_CMAKE_INSTALL_DIR})
 
 # What the package must find for its users: nlohmann_json always (public headers); yaml-cpp and
@@ -26,6 +38,7 @@ install(FILES ${CMAKE_BINARY_DIR}/cohortConfig.cmake ${CMAKE_BINARY_DIR}/cohortC
         DESTINATION ${COHORT_CMAKE_INSTALL_DIR})
 
 if(COHORT_BUILD_APPS)
+  install(FILES ${PROJECT_SOURCE_DIR}/plot/cohort_sweep_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cohort)
   install(TARGETS cohort_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # `cohort plot` looks for the script in bin/../share/cohort (plot_command.cpp).
   install(FILES ${COHORT_FIGURES_SCRIPT} DESTINATION ${CMAKE_INSTALL_DATADIR}/cohort)

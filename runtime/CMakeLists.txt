@@ -15,16 +15,21 @@ get_target_property(COHORT_MSGS_SOURCES cohort_msgs_idl INTERFACE_SOURCES)
 get_target_property(COHORT_MSGS_INCLUDES cohort_msgs_idl INTERFACE_INCLUDE_DIRECTORIES)
 add_library(cohort_msgs STATIC ${COHORT_MSGS_SOURCES})
 add_dependencies(cohort_msgs cohort_msgs_idl_generate)
-target_include_directories(cohort_msgs PUBLIC ${COHORT_MSGS_INCLUDES})
+target_include_directories(cohort_msgs PUBLIC $<BUILD_INTERFACE:${COHORT_MSGS_INCLUDES}>)
 target_link_libraries(cohort_msgs PUBLIC CycloneDDS::ddsc)
 set_target_properties(cohort_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB COHORT_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cohort_dds STATIC ${COHORT_DDS_SOURCES})
 add_library(cohort::dds ALIAS cohort_dds)
-target_include_directories(cohort_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(cohort_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cohort_dds PUBLIC cohort::cohort PRIVATE cohort_msgs cohort_options)
+target_link_libraries(cohort_dds PUBLIC cohort::cohort
+                                 PRIVATE cohort_msgs $<BUILD_INTERFACE:cohort_options>)
+# Installed (archives only, cmake/install.cmake) because the installed cohort::cli links them;
+# their headers stay private.
+set_target_properties(cohort_dds PROPERTIES EXPORT_NAME dds)
+set_target_properties(cohort_msgs PROPERTIES EXPORT_NAME dds_msgs)
 
 # DDS Security (docs/security.md): Cyclone's authentication, access control and cryptography
 # plugins. Debian's libddsc0debian keeps them in a private folder, so the runtime names them by

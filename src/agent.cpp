@@ -7,22 +7,12 @@
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/avoidance/escape.hpp"
-#include "cohort/control/consensus.hpp"
-#include "cohort/control/path.hpp"
-#include "cohort/mission/explorer.hpp"
+#include "cohort/control/law.hpp"
 #include "cohort/resilience/formation_group.hpp"
 #include "cohort/safety/barrier.hpp"
 
 namespace cohort {
 namespace {
-
-// Adaptive gain law (report §4.1 names it as the fix for its steady tracking error):
-// k' = rate |e|^2 - leak (k - k0), kept in [k0, k_max].
-double adapt(double k, double k0, const Vec3& error, const ControllerSpec& g, double dt) {
-  if (!g.adaptive) return k;
-  const double rate = g.adaptation_rate * norm_squared(error) - g.adaptation_leak * (k - k0);
-  return std::clamp(k + rate * dt, k0, g.k_max);
-}
 
 // A direction for two agents at the same point: opposite for the two, fixed by their indices.
 Vec3 coincident_direction(int self, int other) {
@@ -43,6 +33,9 @@ AgentMemory initial_memory(const AgentParams& self) {
   m.slot = self.offset;
   m.offset = self.offset;
   m.acting = self.control;
+  if (self.control == ControlLaw::kCustom && self.law != nullptr && self.law->law->initial) {
+    self.law->law->initial(self, self.law->values(), m);
+  }
   if (self.group != nullptr) {
     const std::size_t n = self.group->members.size();
     m.leader = 0;
@@ -170,12 +163,6 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
   // the profile); the memory is written where the caller keeps it, not copied there afterwards
   // (a store-forwarding stall, docs/performance.md).
   next = memory;
-  Vec3 xi, zeta, avoidance;
-  std::int32_t clamped = 0;
-  const ControllerSpec& g = self.profile->gains;
-  const ApfSpec& apf = self.profile->apf;
-  const double dt = self.profile->dt;
-  const Vec3& p = obs.position;
 
   // A formation member works out who is alive, who leads, its slot and its scale.
   Vec3 offset = self.offset;
@@ -203,42 +190,32 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
   }
   next.offset = offset;
 
-  // Nominal command by the law in use.
-  Vec3 nominal;
-  switch (next.acting) {
-    case ControlLaw::kFormation:
-      // (7)/(15) then (9)
-      xi = formation_error(p, offset, obs.inbox);
-      nominal = consensus_control(xi, memory.k_f, g.gamma, g.switching, g.boundary_layer);
-      next.k_f = adapt(memory.k_f, g.k_f, xi, g, dt);
-      break;
-    case ControlLaw::kContainment:
-      // (13)/(16) then (14)
-      zeta = containment_error(p, obs.inbox);
-      nominal = consensus_control(zeta, memory.k_c, g.mu, g.switching, g.boundary_layer);
-      next.k_c = adapt(memory.k_c, g.k_c, zeta, g, dt);
-      break;
-    case ControlLaw::kPath:
-      // (18): the velocity that lands on the prescribed path at t + dt.
-      nominal = motion == nullptr ? (origin + shift - p) / dt
-                                  : (path_position(*motion, origin, obs.t + dt) + shift - p) / dt;
-      break;
-    case ControlLaw::kGoal:
-      nominal = has_goal ? (goal - p) * g.k_att : Vec3{};
-      break;
-    case ControlLaw::kNone:
-      break;
-    case ControlLaw::kMission: {
-      // The explorer's plan picks the point; the goal law takes it there (APF below).
-      const Vec3 to = self.mission != nullptr ? explorer_goal(self, memory, obs, next) : p;
-      nominal = Vec3{to.x - p.x, to.y - p.y, 0.0} * g.k_att;
-      break;
-    }
-  }
+  // Nominal command by the law in use, through the registry like any user's law
+  // (control/law.hpp): the built-ins (7)(9), (13)(14), (15)-(17), path, goal, none, mission and
+  // every registered law see the same inputs.
+  const LawBinding* binding = next.acting == ControlLaw::kCustom ? self.law : nullptr;
+  const Law& law = binding != nullptr
+                       ? *binding->law
+                       : law_registry().builtin(
+                             next.acting == ControlLaw::kCustom ? ControlLaw::kNone : next.acting);
+  const LawInput input{self,   obs,
+                       memory, binding != nullptr ? binding->values() : std::span<const double>{},
+                       offset, LawTrack{motion, origin, goal, has_goal, shift}};
+  const LawOutput out = law.decide(input, next);
+  return after_law(self, memory, obs, law, out, next);
+}
+
+Command after_law(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                  const Law& law, const LawOutput& out, AgentMemory& next) {
+  Vec3 avoidance;
+  std::int32_t clamped = 0;
+  const ApfSpec& apf = self.profile->apf;
+  const Vec3& p = obs.position;
+  Vec3 nominal = out.u;
 
   // (26)-(27): repulsion from what the agent's own sensor sees. Path-driven agents follow their
   // prescription exactly and agents told to hold still hold still: neither avoids.
-  if (apf.enabled && next.acting != ControlLaw::kPath && next.acting != ControlLaw::kNone) {
+  if (apf.enabled && law.apf) {
     Vec3 total;
     for (const SensedObstacle& o : obs.obstacles) {
       // (19) effective distance; grad d is the surface normal.
@@ -276,7 +253,7 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
 
   // The safety filter: the closest command that keeps (5)-(6) at t + dt (safety/barrier.hpp).
   FilterOutcome filter = FilterOutcome::kUnchanged;
-  if (self.barrier && next.acting != ControlLaw::kNone) {
+  if (self.barrier && law.filter) {
     std::array<HalfSpace, kMaxHalfSpaces> conditions;
     const BarrierConditions bc = barrier_conditions(self, obs, conditions);
     const Projection safe =
@@ -289,7 +266,7 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
       u = safe.u;
     }
   }
-  return {u, xi, zeta, avoidance, clamped, filter};
+  return {u, out.xi, out.zeta, avoidance, clamped, filter};
 }
 
 Decision decide(const AgentParams& self, const AgentMemory& memory, const Observation& obs,

@@ -18,6 +18,30 @@
 namespace cohort {
 namespace {
 
+// A registered law and its parameters for agent `a` (control/law.hpp); the loader checked them
+// already, a spec built in code is checked here.
+const LawBinding& bind_registered_law(const AgentSpec& a, std::deque<LawBinding>& out) {
+  SourceLocation where = a.where;
+  where.key += ".control";
+  const Law* law = law_registry().find(a.law.name);
+  if (law == nullptr || law->builtin != ControlLaw::kCustom) {
+    throw ScenarioError(where, "no control law '" + a.law.name + "' is registered");
+  }
+  LawBinding b;
+  const LawParamCheck check = bind_law(*law, a.law.params, a.law.values, b);
+  if (check.unknown >= 0) {
+    throw ScenarioError(where, "control law '" + law->name + "' has no parameter '" +
+                                   a.law.params[static_cast<std::size_t>(check.unknown)] + "'");
+  }
+  if (check.out_of_range >= 0) {
+    throw ScenarioError(where, "parameter '" +
+                                   a.law.params[static_cast<std::size_t>(check.out_of_range)] +
+                                   "' of control law '" + law->name + "' is out of its range");
+  }
+  out.push_back(b);
+  return out.back();
+}
+
 bool is_reference_law(ControlLaw law) {
   return law == ControlLaw::kPath || law == ControlLaw::kGoal || law == ControlLaw::kNone ||
          law == ControlLaw::kMission;
@@ -786,6 +810,7 @@ Model compile(ScenarioSpec spec) {
     p.goal = a.goal.value_or(Vec3{});
     p.profile = &m.profiles.front();
     p.dynamics = &m.dynamics[i];
+    if (a.control == ControlLaw::kCustom) p.law = &bind_registered_law(a, m.laws);
     if (a.control == ControlLaw::kPath) {
       // Paths must be within the agent's speed bound (1), or the agent cannot follow them.
       const double needed = path_max_speed(a.motion);

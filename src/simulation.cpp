@@ -82,8 +82,10 @@ void publish(const Model& model, const Snapshot& state, int j, Message& m) {
   m.position = state.position[uj];
   m.velocity = state.velocity[uj];
   // A reference sends h = 0: (7) and (15) use p_k itself for it. The offset is the one in use
-  // (reconfigured, scaled).
-  m.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
+  // (reconfigured, scaled); a registered law sends its h too (a distance formation needs it).
+  m.offset = memory.acting == ControlLaw::kFormation || memory.acting == ControlLaw::kCustom
+                 ? memory.offset
+                 : Vec3{};
   m.stamp = state.t;
   m.scale = memory.scale;
   m.scale_heading = memory.scale_heading;

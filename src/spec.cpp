@@ -11,7 +11,8 @@ constexpr EnumName<Role> kRoles[] = {
 constexpr EnumName<ControlLaw> kControlLaws[] = {
     {ControlLaw::kFormation, "formation"}, {ControlLaw::kContainment, "containment"},
     {ControlLaw::kPath, "path"},           {ControlLaw::kGoal, "goal"},
-    {ControlLaw::kNone, "none"},           {ControlLaw::kMission, "mission"}};
+    {ControlLaw::kNone, "none"},           {ControlLaw::kMission, "mission"},
+    {ControlLaw::kCustom, "custom"}};
 constexpr EnumName<Switching> kSwitchings[] = {
     {Switching::kSign, "sign"}, {Switching::kSaturation, "saturation"}, {Switching::kTanh, "tanh"}};
 constexpr EnumName<DynamicsType> kDynamicsTypes[] = {

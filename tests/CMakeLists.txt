@@ -139,4 +139,11 @@ if(COHORT_INSTALL AND COHORT_BUILD_APPS AND NOT COHORT_SANITIZE)
                    ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-out/cmake-export
                    ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
   set_tests_properties(package.cmake_export PROPERTIES TIMEOUT 600)
+  # examples/custom_controller: a user's own law and command line (cohort::cli) on the package.
+  add_test(NAME package.custom_controller
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/custom_controller_test.sh
+                   ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-out/custom-controller
+                   ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}"
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package.custom_controller PROPERTIES TIMEOUT 600)
 endif()

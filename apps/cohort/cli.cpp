@@ -25,6 +25,7 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("cohort ") + COHORT_VERSION);
 
   app.add_subcommand("list", "List the built-in scenarios");
+  app.add_subcommand("laws", "List the control laws this program knows, with their parameters");
 
   auto* validate =
       app.add_subcommand("validate", "Check a scenario and print its agents and graph");
@@ -157,6 +158,7 @@ int run(int argc, char** argv) {
     return code;
 #endif
   if (app.got_subcommand("list")) return cohort::cli::list_scenarios();
+  if (app.got_subcommand("laws")) return cohort::cli::list_laws();
   if (app.got_subcommand("plot")) return cohort::cli::plot_run(plot_options);
   if (app.got_subcommand("bench")) return cohort::cli::bench(bench_options);
   if (app.got_subcommand("sweep")) return cohort::cli::sweep(sweep_options);

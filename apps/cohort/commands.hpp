@@ -50,6 +50,8 @@ struct SweepOptions {
 };
 
 int list_scenarios();
+// The registered control laws and their parameter tables (control/law.hpp).
+int list_laws();
 int sweep(const SweepOptions& options);
 int bench(const BenchOptions& options);
 int bench_one(const BenchOptions& options, long agents, int threads);

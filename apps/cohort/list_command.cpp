@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "cohort/control/law.hpp"
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "commands.hpp"
@@ -26,6 +27,18 @@ int list_scenarios() {
   }
   for (const auto& [name, description] : rows) {
     std::cout << name << std::string(width + 2 - name.size(), ' ') << description << '\n';
+  }
+  return 0;
+}
+
+// Every registered law, then its parameters: name, default, range, unit, what it does.
+int list_laws() {
+  for (const Law& law : law_registry().laws()) {
+    std::cout << law.name << "  " << law.doc << '\n';
+    for (const LawParameter& p : law.parameters) {
+      std::cout << "    " << p.name << " = " << p.default_value << "  [" << p.min << ", " << p.max
+                << "]" << (p.unit.empty() ? "" : " " + p.unit) << "  " << p.doc << '\n';
+    }
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 // its in-neighbours this step and what its own sensor sees. It never reads global arrays, so the
 // simulator's batch loop, a DDS node and the Python binding all run this same function.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -30,6 +31,7 @@ struct ControlProfile {
 COHORT_API const ControlProfile& default_profile();
 
 struct AgentParams;
+struct LawBinding;  // control/law.hpp
 
 // One explorer's part of the rescue mission (report §4), fixed at t = 0 by the allocation: its
 // rescuers, the lanes it sweeps, the lost robots it may meet, where to bring them.
@@ -89,6 +91,7 @@ struct AgentParams {
   const FormationGroup* group = nullptr;               // the formation it belongs to, if any
   const MissionPlan* mission = nullptr;                // control mission: its plan
   std::int32_t member = -1;                            // its index in group->members
+  const LawBinding* law = nullptr;  // control kCustom: the registered law and its parameters
 };
 
 // What agent j sends each step (and what agent i receives from it).
@@ -173,6 +176,9 @@ struct AgentMemory {
   std::uint64_t rescued = 0;
   double hold = 0.0;  // s
   Vec3 target;        // m
+  // A registered law's own state (control/law.hpp), kept from step to step; zero at t = 0 unless
+  // the law's `initial` sets it.
+  std::array<double, 4> law{};
 };
 
 // What the safety filter did to a command.

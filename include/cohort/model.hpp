@@ -4,11 +4,13 @@
 // geometry, the report's assumption checks). Every step takes `const Model&`.
 
 #include <cstdint>
+#include <deque>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "cohort/agent.hpp"
+#include "cohort/control/law.hpp"
 #include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/graph/digraph.hpp"
@@ -46,6 +48,7 @@ struct COHORT_API Model {
   // Shared tables the per-agent records point into.
   std::vector<ControlProfile> profiles;  // [1] gains, field, dt
   std::vector<PathSpec> motions;         // prescribed motions of path agents
+  std::deque<LawBinding> laws;           // control kCustom: each such agent's law and parameters
   std::vector<DynamicsSpec> dynamics;    // one per listed agent + one for generated agents
 
   // Hot: everything agent i's decision needs about itself.

@@ -26,6 +26,7 @@ enum class ControlLaw : std::uint8_t {
   kGoal,         // attracted to a goal point, avoiding with APF (report Fig 11, rescue target)
   kNone,         // holds still
   kMission,      // a rescue explorer's projection: allocation, search, rescue, return (mission:)
+  kCustom,       // a registered law by name (control/law.hpp): `control: {law: NAME, params: {}}`
 };
 
 // The discontinuous term of (9)/(14): the report's sgn, or a boundary-layer replacement.
@@ -79,6 +80,14 @@ struct DynamicsSpec {
 };
 
 // Defaults shared by agents of one kind (UAV, UGV, lost robot, ...). YAML: `kinds: {name: {...}}`.
+// `control: {law: NAME, params: {KEY: VALUE, ...}}`: a law registered by name (control/law.hpp),
+// with its own parameters, checked against the law's table when the scenario is read.
+struct LawSpec {
+  std::string name;                 // the law; "" unless control is ControlLaw::kCustom
+  std::vector<std::string> params;  // `params:` keys in file order
+  std::vector<double> values;       // [params] their values, each within the table's [min, max]
+};
+
 struct KindSpec {
   std::string name;
   double radius = 0.2;           // `radius`, m, in (0, 1e3]: body radius r_i
@@ -90,6 +99,9 @@ struct KindSpec {
   double comm_range = 0.0;
   bool planar = true;     // `planar`: z stays at its start value (ground robots)
   DynamicsSpec dynamics;  // `dynamics`
+  // `control`: the law of its agents that give none (the role's default when unset)
+  std::optional<ControlLaw> control;
+  LawSpec law;
 };
 
 // One agent, with its kind's defaults already filled in where the agent does not override them.
@@ -99,6 +111,7 @@ struct AgentSpec {
   std::string kind;             // `kind`: a key of `kinds`; "" = built-in defaults
   // `control`; default by role: target -> path, leader -> formation, follower -> containment.
   ControlLaw control = ControlLaw::kContainment;
+  LawSpec law;  // with control kCustom: which registered law, and its parameters
   double radius = 0.2;
   double u_max = 1.0;
   double sensor_range = 2.0;

@@ -16,7 +16,6 @@ from ._cohort import (
     OutputError,
     Scenario,
     ScenarioError,
-    Simulation,
     agent_effective_distance,
     apf_force,
     apf_potential,
@@ -30,13 +29,33 @@ from ._cohort import (
     obstacle_effective_distance,
     switching_term,
 )
+from ._cohort import Simulation as _Simulation
+from ._control import ControlledSimulation, ParallelEnv
 from ._plot import PlotUnavailableError, plot
 from ._sweep import SweepResult, sweep
 
 __version__ = "0.1.0"
 
+
+class Simulation(_Simulation):
+    """A run of a scenario (docs/python.md). With controllers={"F*": fn, ...} the matched agents
+    are decided by Python functions instead and this returns a ControlledSimulation
+    (docs/controllers.md)."""
+
+    def __new__(cls, scenario, *args, controllers=None, **kwargs):
+        if controllers:
+            return ControlledSimulation(scenario, controllers, kwargs.get("threads", 0))
+        return super().__new__(cls)
+
+    def __init__(self, scenario, *args, controllers=None, **kwargs):
+        del controllers
+        super().__init__(scenario, *args, **kwargs)
+
+
 __all__ = [
+    "ControlledSimulation",
     "OutputError",
+    "ParallelEnv",
     "PlotUnavailableError",
     "Scenario",
     "ScenarioError",

@@ -23,6 +23,7 @@ void bind_scenario(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_controllers(py::module_& m);
 void bind_sweep(py::module_& m);
+void bind_controlled(py::module_& m);
 
 // A JSON value as the Python value json.loads would give (objects keep their key order).
 py::object to_python(const Json& value);

@@ -10,4 +10,5 @@ PYBIND11_MODULE(_cohort, m) {
   cohort::python::bind_simulation(m);
   cohort::python::bind_controllers(m);
   cohort::python::bind_sweep(m);
+  cohort::python::bind_controlled(m);
 }

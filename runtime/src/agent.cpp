@@ -171,7 +171,9 @@ int agent_loop(const AgentOptions& options) {
       own.control = memory.acting;
       own.position = view->position;
       own.velocity = view->velocity;
-      own.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
+      own.offset = memory.acting == ControlLaw::kFormation || memory.acting == ControlLaw::kCustom
+                       ? memory.offset
+                       : Vec3{};
       own.stamp = view->t;
       own.scale = memory.scale;
       own.scale_heading = memory.scale_heading;

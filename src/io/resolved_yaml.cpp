@@ -152,6 +152,20 @@ std::string id_list(const std::vector<std::string>& ids) {
   return out + "]";
 }
 
+// `control`: a built-in law's name, or a registered law with its parameters.
+std::string control_value(ControlLaw control, const LawSpec& law) {
+  if (control != ControlLaw::kCustom) return to_string(control);
+  std::string out = "{law: " + law.name;
+  if (!law.params.empty()) {
+    out += ", params: {";
+    for (std::size_t i = 0; i < law.params.size(); ++i) {
+      out += (i ? ", " : "") + law.params[i] + ": " + format_number(law.values[i]);
+    }
+    out += "}";
+  }
+  return out + "}";
+}
+
 void write_agent(Writer& w, const AgentSpec& a) {
   const int base = w.indent();
   w.item();
@@ -159,7 +173,7 @@ void write_agent(Writer& w, const AgentSpec& a) {
   w.element_line("id", quote(a.id));
   w.line("role", to_string(a.role));
   if (!a.kind.empty()) w.line("kind", quote(a.kind));
-  w.line("control", to_string(a.control));
+  w.line("control", control_value(a.control, a.law));
   write_body(w, a);
   if (a.start) w.line("start", *a.start);
   if (a.start_region) {
@@ -298,6 +312,7 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
     for (const KindSpec& kind : spec.kinds) {
       w.open(quote(kind.name));
       write_body(w, kind);
+      if (kind.control) w.line("control", control_value(*kind.control, kind.law));
       w.close();
     }
     w.close();

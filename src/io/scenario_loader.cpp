@@ -21,6 +21,7 @@
 #include "cohort/io/summary.hpp"
 #include "cohort/model.hpp"
 #include "cohort/simulation.hpp"
+#include "io/law_reader.hpp"
 #include "io/overrides.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -77,7 +78,7 @@ constexpr std::string_view kDynamicsKeys[] = {"type", "accel_max", "velocity_gai
                                               "omega_max"};
 constexpr std::string_view kKindKeys[] = {"radius",           "u_max",         "sensor_range",
                                           "senses_obstacles", "senses_agents", "comm_range",
-                                          "planar",           "dynamics"};
+                                          "planar",           "dynamics",      "control"};
 constexpr std::string_view kAgentKeys[] = {"id",
                                            "role",
                                            "kind",
@@ -259,6 +260,10 @@ std::vector<KindSpec> read_kinds(const Value& value) {
     const MapReader map(body, "a kind map");
     map.check_keys(kKindKeys);
     read_body(map, kind);
+    if (const auto control = map.get("control")) {
+      kind.control.emplace();
+      read_control(*control, *kind.control, kind.law);
+    }
     out.push_back(std::move(kind));
   }
   return out;
@@ -293,9 +298,11 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
   agent.id = read_name(refs.id, "an agent id");
   agent.role = io::read_enum<Role>(map.require("role", "role: " + io::enum_choices<Role>()));
 
+  const KindSpec* kind_of = nullptr;
   if (auto kind = map.get("kind")) {
     agent.kind = io::read_string(*kind);
     const KindSpec* found = &find_kind(*kind, agent.kind, kinds);
+    kind_of = found;
     agent.radius = found->radius;
     agent.u_max = found->u_max;
     agent.sensor_range = found->sensor_range;
@@ -317,8 +324,12 @@ AgentSpec read_agent(const Value& value, const std::vector<KindSpec>& kinds, Age
       agent.control = ControlLaw::kContainment;
       break;
   }
+  if (kind_of != nullptr && kind_of->control) {
+    agent.control = *kind_of->control;
+    agent.law = kind_of->law;
+  }
   const auto control = map.get("control");
-  if (control) agent.control = io::read_enum<ControlLaw>(*control);
+  if (control) read_control(*control, agent.control, agent.law);
   refs.control = control;
   read_body(map, agent);
 
