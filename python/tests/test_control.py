@@ -105,3 +105,16 @@ def test_bad_controllers_are_refused():
     sim = cohort.Simulation(scenario, controllers={"F*": lambda o: np.full((2, 3), np.nan)})
     with pytest.raises(ValueError, match="not finite"):
         sim.step()
+
+
+def test_the_benchmark_prints_one_json_object(capsys):
+    path = SOURCE_DIR / "examples" / "python" / "bench_controllers.py"
+    spec = importlib.util.spec_from_file_location("bench_controllers", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    bench.main(["--agents", "100", "--steps", "5", "--warmup", "1"])
+    import json
+
+    result = json.loads(capsys.readouterr().out)
+    assert result["agents"] == 100 and result["python_agents"] == 90 and result["steps"] == 5
+    assert result["agent_steps_per_s"] == pytest.approx(100 * 5 / result["wall_s"])
