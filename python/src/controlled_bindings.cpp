@@ -102,11 +102,10 @@ class ControlledSimulation {
     py::array_t<std::int64_t> bo_id({n, B});
     py::array_t<double> bo_position({n, B, py::ssize_t{3}}), bo_radius({n, B});
     // Zero-filled, then each agent's rows written.
-    for (py::array* a :
-         std::initializer_list<py::array*>{&in_mask, &in_sender, &in_role, &in_control,
-                                           &in_position, &in_velocity, &in_offset, &ob_mask,
-                                           &ob_id, &ob_distance, &ob_normal, &bo_mask, &bo_id,
-                                           &bo_position, &bo_radius}) {
+    for (py::array* a : std::initializer_list<py::array*>{
+             &in_mask, &in_sender, &in_role, &in_control, &in_position, &in_velocity, &in_offset,
+             &ob_mask, &ob_id, &ob_distance, &ob_normal, &bo_mask, &bo_id, &bo_position,
+             &bo_radius}) {
       if (a->nbytes() > 0) std::memset(a->mutable_data(), 0, static_cast<std::size_t>(a->nbytes()));
     }
     const auto put3 = [](double* at, const Vec3& v) {
@@ -227,7 +226,8 @@ class ControlledSimulation {
         AgentMemory next = memory[i];
         LawOutput out;
         out.u = u;
-        const Command cmd = after_law(m.agents[i], memory[i], seen_[i].obs, python_law(), out, next);
+        const Command cmd =
+            after_law(m.agents[i], memory[i], seen_[i].obs, python_law(), out, next);
         supply(i, cmd, next);
       }
     }
@@ -281,14 +281,12 @@ void bind_controlled(py::module_& m) {
                              [](const ControlledSimulation& s) { return s.sim().finished(); })
       .def_property_readonly("failed",
                              [](const ControlledSimulation& s) { return s.sim().failed(); })
-      .def_property_readonly("positions",
-                             [](const ControlledSimulation& s) {
-                               return from_vec3s(s.sim().state().position);
-                             })
-      .def_property_readonly("velocities",
-                             [](const ControlledSimulation& s) {
-                               return from_vec3s(s.sim().state().velocity);
-                             })
+      .def_property_readonly(
+          "positions",
+          [](const ControlledSimulation& s) { return from_vec3s(s.sim().state().position); })
+      .def_property_readonly(
+          "velocities",
+          [](const ControlledSimulation& s) { return from_vec3s(s.sim().state().velocity); })
       .def("summary", [](const ControlledSimulation& s) {
         Json j = summarize(s.sim(), 0.0);
         check_expectations(s.sim().model().spec, j);

@@ -59,7 +59,9 @@ void read_control(const io::Value& value, ControlLaw& control, LawSpec& law) {
   const io::MapReader map(*params, "a map of parameter name to number");
   std::vector<std::string> names;
   for (const LawParameter& p : found.parameters) names.push_back(p.name);
-  for (const auto& [key, node] : map.entries()) {
+  for (const auto& entry : map.entries()) {
+    const std::string& key = entry.first;
+    const io::Value& node = entry.second;
     const auto it = std::find_if(found.parameters.begin(), found.parameters.end(),
                                  [&](const LawParameter& p) { return p.name == key; });
     if (it == found.parameters.end()) {
