@@ -145,5 +145,17 @@ if(COHORT_INSTALL AND COHORT_BUILD_APPS AND NOT COHORT_SANITIZE)
                    ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-out/custom-controller
                    ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}"
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(package.custom_controller PROPERTIES TIMEOUT 600)
+  set_tests_properties(package.custom_controller PROPERTIES TIMEOUT 600
+                                                         FIXTURES_SETUP custom_controller)
+  # Its law over DDS: lockstep launch of the example's own CLI equals its run, byte for byte.
+  if(COHORT_HAVE_DDS)
+    add_test(NAME dds.lockstep_test.custom_controller
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/lockstep_test.sh
+                     ${CMAKE_BINARY_DIR}/test-out/custom-controller/build/my_cohort
+                     ${CMAKE_BINARY_DIR}/test-out/dds-lockstep-custom-controller 37
+                     ${PROJECT_SOURCE_DIR}/examples/custom_controller/distance_pentagon.yaml
+                     duration=5)
+    set_tests_properties(dds.lockstep_test.custom_controller PROPERTIES TIMEOUT 600
+                                                                   FIXTURES_REQUIRED custom_controller)
+  endif()
 endif()
