@@ -810,7 +810,12 @@ Model compile(ScenarioSpec spec) {
     p.goal = a.goal.value_or(Vec3{});
     p.profile = &m.profiles.front();
     p.dynamics = &m.dynamics[i];
-    if (a.control == ControlLaw::kCustom) p.law = &bind_registered_law(a, m.laws);
+    if (a.control == ControlLaw::kCustom) {
+      // Its own copy of the profile carries the binding (AgentParams keeps its 160 bytes).
+      m.law_profiles.push_back(m.profiles.front());
+      m.law_profiles.back().law = &bind_registered_law(a, m.laws);
+      p.profile = &m.law_profiles.back();
+    }
     if (a.control == ControlLaw::kPath) {
       // Paths must be within the agent's speed bound (1), or the agent cannot follow them.
       const double needed = path_max_speed(a.motion);

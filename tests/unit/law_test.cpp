@@ -111,14 +111,14 @@ TEST(LawScenario, PerKindAndPerAgentWithDefaults) {
   ASSERT_EQ(m.agents.size(), 3U);
   for (const AgentParams& a : m.agents) {
     ASSERT_EQ(a.control, ControlLaw::kCustom);
-    ASSERT_NE(a.law, nullptr);
-    EXPECT_EQ(a.law->law, &pull_law());
+    ASSERT_NE(a.profile->law, nullptr);
+    EXPECT_EQ(a.profile->law->law, &pull_law());
   }
-  EXPECT_EQ(m.agents[0].law->params[0], 2.0);  // the kind's k
-  EXPECT_EQ(m.agents[0].law->params[1], 0.0);  // cx default
-  EXPECT_EQ(m.agents[1].law->params[0], 1.0);  // its own map: k default
-  EXPECT_EQ(m.agents[1].law->params[1], 2.0);
-  EXPECT_EQ(m.agents[2].law->params[0], 1.0);
+  EXPECT_EQ(m.agents[0].profile->law->params[0], 2.0);  // the kind's k
+  EXPECT_EQ(m.agents[0].profile->law->params[1], 0.0);  // cx default
+  EXPECT_EQ(m.agents[1].profile->law->params[0], 1.0);  // its own map: k default
+  EXPECT_EQ(m.agents[1].profile->law->params[1], 2.0);
+  EXPECT_EQ(m.agents[2].profile->law->params[0], 1.0);
 }
 
 TEST(LawScenario, ARegisteredLawGoesThroughSaturationAndKeepsItsMemory) {

@@ -20,7 +20,8 @@
 #include <string_view>
 #include <vector>
 
-#include "cohort/agent.hpp"
+#include "cohort/agent/params.hpp"
+#include "cohort/agent/vocabulary.hpp"
 #include "cohort/export.hpp"
 #include "cohort/spec.hpp"
 #include "cohort/vec3.hpp"
@@ -135,7 +136,7 @@ COHORT_API LawParamCheck bind_law(const Law& law, std::span<const std::string> n
 // What comes after a law, the same for every law: the APF terms (26)-(27) when the scenario
 // enables them and `law.apf`, (28), the bound of (1), and the safety filter when the agent runs
 // one and `law.filter`. `next` is the memory the law wrote (the escape watch writes it too).
-// decide_into (agent.hpp) is the group's bookkeeping, the law, then this; a law decided
+// decide_into (agent/decision.hpp) is the group's bookkeeping, the law, then this; a law decided
 // elsewhere (Python) goes through this alone.
 COHORT_API Command after_law(const AgentParams& self, const AgentMemory& memory,
                              const Observation& obs, const Law& law, const LawOutput& out,

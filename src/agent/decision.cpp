@@ -1,4 +1,4 @@
-#include "cohort/agent.hpp"
+#include "cohort/agent/decision.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,6 +8,7 @@
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/avoidance/escape.hpp"
 #include "cohort/control/law.hpp"
+#include "cohort/mission/mission_plan.hpp"
 #include "cohort/resilience/formation_group.hpp"
 #include "cohort/safety/barrier.hpp"
 
@@ -21,11 +22,6 @@ Vec3 coincident_direction(int self, int other) {
 
 }  // namespace
 
-const ControlProfile& default_profile() {
-  static const ControlProfile kDefault{};
-  return kDefault;
-}
-
 AgentMemory initial_memory(const AgentParams& self) {
   AgentMemory m;
   m.k_f = self.profile->gains.k_f;
@@ -33,8 +29,9 @@ AgentMemory initial_memory(const AgentParams& self) {
   m.slot = self.offset;
   m.offset = self.offset;
   m.acting = self.control;
-  if (self.control == ControlLaw::kCustom && self.law != nullptr && self.law->law->initial) {
-    self.law->law->initial(self, self.law->values(), m);
+  const LawBinding* law = self.profile->law;
+  if (self.control == ControlLaw::kCustom && law != nullptr && law->law->initial) {
+    law->law->initial(self, law->values(), m);
   }
   if (self.group != nullptr) {
     const std::size_t n = self.group->members.size();
@@ -193,7 +190,7 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
   // Nominal command by the law in use, through the registry like any user's law
   // (control/law.hpp): the built-ins (7)(9), (13)(14), (15)-(17), path, goal, none, mission and
   // every registered law see the same inputs.
-  const LawBinding* binding = next.acting == ControlLaw::kCustom ? self.law : nullptr;
+  const LawBinding* binding = next.acting == ControlLaw::kCustom ? self.profile->law : nullptr;
   const Law& law = binding != nullptr
                        ? *binding->law
                        : law_registry().builtin(
