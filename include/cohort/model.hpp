@@ -4,12 +4,14 @@
 // geometry, the report's assumption checks). Every step takes `const Model&`.
 
 #include <cstdint>
+#include <deque>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "cohort/agent/params.hpp"
 #include "cohort/agent/vocabulary.hpp"
+#include "cohort/control/law.hpp"
 #include "cohort/export.hpp"
 #include "cohort/geometry/shapes.hpp"
 #include "cohort/graph/digraph.hpp"
@@ -47,9 +49,11 @@ struct COHORT_API Model {
   int listed_count = 0;  // agents [0, listed_count) come from spec.agents, the rest from generate
 
   // Shared tables the per-agent records point into.
-  std::vector<ControlProfile> profiles;  // [1] gains, field, dt
-  std::vector<PathSpec> motions;         // prescribed motions of path agents
-  std::vector<DynamicsSpec> dynamics;    // one per listed agent + one for generated agents
+  std::vector<ControlProfile> profiles;     // [1] gains, field, dt
+  std::vector<PathSpec> motions;            // prescribed motions of path agents
+  std::deque<LawBinding> laws;              // control kCustom: each such agent's law and parameters
+  std::deque<ControlProfile> law_profiles;  // [laws] profiles[0] with `law` set, one per binding
+  std::vector<DynamicsSpec> dynamics;       // one per listed agent + one for generated agents
 
   // Hot: everything agent i's decision needs about itself.
   std::vector<AgentParams> agents;  // [agent_count]

@@ -61,6 +61,7 @@ std::string to_resolved_yaml(const ScenarioSpec& spec) {
       for (const KindSpec& kind : spec.kinds) {
         w.open(quote(kind.name));
         write_fields(w, io::kBodyFields<KindSpec>, kind);
+        write_fields(w, io::kKindFields, kind);
         w.close();
       }
       w.close();

@@ -15,6 +15,7 @@
 #include "cohort/model.hpp"
 #include "cohort/spec.hpp"
 #include "io/fields.hpp"
+#include "io/law_reader.hpp"
 
 namespace cohort::io {
 
@@ -180,12 +181,24 @@ constexpr Field<Owner> motion_field(std::string_view doc) {
                       &write_motion_member<Owner>);
 }
 
+// A kind's key beyond its body's: the law of its agents that name none (read by hand).
+inline constexpr Field<KindSpec> kKindFields[] = {
+    other<KindSpec>("control", "", "the law of its agents that give none", nullptr,
+                    +[](const KindSpec& k, const Field<KindSpec>& /*f*/) {
+                      return k.control ? control_text(*k.control, k.law) : std::string();
+                    }),
+};
+
 // An agent's keys: these, then kBodyFields<AgentSpec>, then kAgentTailFields.
 inline constexpr Field<AgentSpec> kAgentHeadFields[] = {
     field<&AgentSpec::id>("id", "unique identifier").needed(),
     field<&AgentSpec::role>("role", "target, leader, follower").needed(),
     field<&AgentSpec::kind>("kind", "a key of kinds").by_hand().when_set(),
-    field<&AgentSpec::control>("control", "the law that decides its command").by_hand(),
+    // Read by hand (its default is the role's, then the kind's); written as control_text.
+    other<AgentSpec>("control", "", "the law that decides its command", nullptr,
+                     +[](const AgentSpec& a, const Field<AgentSpec>& /*f*/) {
+                       return control_text(a.control, a.law);
+                     }),
 };
 
 inline constexpr Field<AgentSpec> kAgentTailFields[] = {

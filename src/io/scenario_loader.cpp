@@ -19,6 +19,7 @@
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/model.hpp"
 #include "io/expect_reader.hpp"
+#include "io/law_reader.hpp"
 #include "io/overrides.hpp"
 #include "io/scenario_fields.hpp"
 #include "io/yaml_reader.hpp"
@@ -199,11 +200,15 @@ std::vector<Kind> read_kinds(const Value& value) {
   for (const auto& [name, body] : kinds.entries()) {
     if (!is_valid_name(name)) body.fail("expected a kind name: " + std::string(kNameRule));
     const MapReader map(body, "a kind map");
-    check_fields(map, io::kBodyFields<KindSpec>);
+    check_fields(map, io::kBodyFields<KindSpec>, io::kKindFields);
     Kind kind;
     kind.spec.name = name;
     read_fields(map, io::kBodyFields<KindSpec>, kind.spec);
     read_fields(map, io::kBodyFields<AgentSpec>, kind.agent);
+    if (const auto control = map.get("control")) {
+      kind.spec.control.emplace();
+      read_control(*control, *kind.spec.control, kind.spec.law);
+    }
     out.push_back(std::move(kind));
   }
   return out;
@@ -237,10 +242,13 @@ AgentSpec read_agent(const Value& value, const std::vector<Kind>& kinds, AgentRe
   const Role role = io::read_enum<Role>(map.require("role", "role: " + io::enum_choices<Role>()));
   // Resolution order: the agent's own key, its kind's, the built-in default.
   AgentSpec agent;
+  const KindSpec* kind_of = nullptr;
   if (auto kind = map.get("kind")) {
     const std::string name = io::read_string(*kind);
-    agent = find_kind(*kind, name, kinds).agent;
+    const Kind& found = find_kind(*kind, name, kinds);
+    agent = found.agent;
     agent.kind = name;
+    kind_of = &found.spec;
   }
   agent.id = std::move(id);
   agent.role = role;
@@ -255,8 +263,12 @@ AgentSpec read_agent(const Value& value, const std::vector<Kind>& kinds, AgentRe
       agent.control = ControlLaw::kContainment;
       break;
   }
+  if (kind_of != nullptr && kind_of->control) {
+    agent.control = *kind_of->control;
+    agent.law = kind_of->law;
+  }
   const auto control = map.get("control");
-  if (control) agent.control = io::read_enum<ControlLaw>(*control);
+  if (control) read_control(*control, agent.control, agent.law);
   refs.control = control;
   read_fields(map, io::kBodyFields<AgentSpec>, agent);
 

@@ -15,6 +15,8 @@ namespace cohort {
 struct FormationGroup;  // resilience/formation_group.hpp
 struct MissionPlan;     // mission/mission_plan.hpp
 
+struct LawBinding;  // control/law.hpp
+
 // Gains and field shared by a group of agents (today: the whole scenario). One table in the
 // Model; each agent points at its entry, so the per-agent record stays small.
 struct ControlProfile {
@@ -24,6 +26,9 @@ struct ControlProfile {
   SafetySpec safety;          // the safety filter after the controller
   ResilienceSpec resilience;  // heartbeats, reconfiguration, election (formations point here)
   ScalingSpec scaling;        // formation scaling (10)-(11)
+  // control kCustom: the registered law and its parameters (control/law.hpp). Here rather than
+  // in AgentParams so the hot record keeps its size: each such agent gets a profile of its own.
+  const LawBinding* law = nullptr;
 };
 
 // The profile a default-constructed AgentParams points at (the scenario defaults).

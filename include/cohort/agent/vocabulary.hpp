@@ -5,6 +5,7 @@
 // of the agent's layers: control/, avoidance/, safety/, resilience/, mission/ and metrics/ build
 // on it; the decision that joins them (agent/decision.hpp) sits on top.
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -109,9 +110,12 @@ struct AgentMemory {
   std::uint64_t rescued = 0;
   double hold = 0.0;  // s
   Vec3 target;        // m
+  // A registered law's own state (control/law.hpp), kept from step to step; zero at t = 0 unless
+  // the law's `initial` sets it.
+  std::array<double, 4> law{};
 };
 
-static_assert(sizeof(void*) != 8 || sizeof(AgentMemory) == 176,
+static_assert(sizeof(void*) != 8 || sizeof(AgentMemory) == 208,
               "AgentMemory changed size: update docs/ARCHITECTURE.md (Memory) and this check");
 
 // What the safety filter did to a command.
@@ -145,7 +149,10 @@ inline void make_message(const AgentParams& self, const AgentMemory& memory, con
   out.control = memory.acting;
   out.position = position;
   out.velocity = velocity;
-  out.offset = memory.acting == ControlLaw::kFormation ? memory.offset : Vec3{};
+  // h_j goes with (7)/(15) and with a registered law (a distance formation needs it).
+  out.offset = memory.acting == ControlLaw::kFormation || memory.acting == ControlLaw::kCustom
+                   ? memory.offset
+                   : Vec3{};
   out.stamp = t;
   out.scale = memory.scale;
   out.scale_heading = memory.scale_heading;
