@@ -66,7 +66,6 @@ if(COHORT_FUZZ)
 endif()
 
 include(cmake/test_labels.cmake)
-include(cmake/precompiled_headers.cmake)
 include(cmake/embed_scenarios.cmake)
 include(cmake/embed_replay.cmake)
 
@@ -97,7 +96,6 @@ target_link_libraries(cohort PUBLIC nlohmann_json::nlohmann_json
 set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                         POSITION_INDEPENDENT_CODE ON
                                         VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-cohort_precompile(cohort <nlohmann/json.hpp> <yaml-cpp/yaml.h> <algorithm> <string> <vector>)
 
 # run.h5 (`--format hdf5`, docs/performance.md "Writing results") through libhdf5's C API. ON by
 # default and then required: a missing libhdf5 fails here, not at run time. OFF builds without
@@ -149,7 +147,6 @@ if(COHORT_BUILD_APPS)
   # CLI11 is header-only and only in the library's sources: nothing of it reaches the users.
   target_link_libraries(cohort_cli_lib PUBLIC cohort::cohort
                                        PRIVATE $<BUILD_INTERFACE:CLI11::CLI11> $<BUILD_INTERFACE:cohort_options>)
-  cohort_precompile(cohort_cli_lib <CLI/CLI.hpp> <nlohmann/json.hpp> <iostream> <string> <vector>)
   add_executable(cohort_cli ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
   set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
   target_link_libraries(cohort_cli PRIVATE cohort::cli cohort_options)

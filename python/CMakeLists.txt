@@ -8,7 +8,6 @@ set(COHORT_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/cohort)
 file(GLOB COHORT_PYTHON_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(cohort_python MODULE NO_EXTRAS ${COHORT_PYTHON_BINDING_SOURCES})
 target_link_libraries(cohort_python PRIVATE cohort::cohort cohort_options)
-cohort_precompile(cohort_python <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h> <nlohmann/json.hpp>)
 set_target_properties(cohort_python PROPERTIES OUTPUT_NAME _cohort
                                                LIBRARY_OUTPUT_DIRECTORY ${COHORT_PYTHON_PACKAGE_DIR})
 

@@ -30,7 +30,6 @@ target_link_libraries(cohort_dds PUBLIC cohort::cohort
 # their headers stay private.
 set_target_properties(cohort_dds PROPERTIES EXPORT_NAME dds)
 set_target_properties(cohort_msgs PROPERTIES EXPORT_NAME dds_msgs)
-cohort_precompile(cohort_dds <nlohmann/json.hpp> <string> <vector>)
 
 # DDS Security (docs/security.md): Cyclone's authentication, access control and cryptography
 # plugins. Debian's libddsc0debian keeps them in a private folder, so the runtime names them by

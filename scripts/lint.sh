@@ -8,15 +8,10 @@ clang-format --dry-run -Werror "${files[@]}"
 echo "lint: clang-format clean (${#files[@]} files)"
 [[ "${1:-}" == --format-only ]] && exit 0
 mapfile -t sources < <(git ls-files 'src/*.cpp' 'apps/*.cpp' 'python/src/*.cpp' 'runtime/*.cpp')
-# clang-tidy reads each file as written: without the forced include of the precompiled headers
-# (cmake/precompiled_headers.cmake), which would hide a missing include and parse them everywhere.
-mkdir -p build/lint
-sed -E 's# -Winvalid-pch##g; s# -include [^ ]*cmake_pch\.hxx##g' build/compile_commands.json \
-  >build/lint/compile_commands.json
 # GCC-only warning flags in the compile commands are unknown to clang: not a finding.
 set +e
 printf '%s\n' "${sources[@]}" |
-  xargs -P "$(nproc)" -n 4 clang-tidy -p build/lint --quiet --extra-arg=-Wno-unknown-warning-option \
+  xargs -P "$(nproc)" -n 4 clang-tidy -p build --quiet --extra-arg=-Wno-unknown-warning-option \
   >build/clang-tidy.log 2>&1
 status=$?
 set -e

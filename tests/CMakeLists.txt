@@ -9,7 +9,6 @@ target_link_libraries(cohort_tests PRIVATE cohort::cohort Eigen3::Eigen GTest::g
                                            cohort_options)
 target_include_directories(cohort_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(cohort_tests PRIVATE COHORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-cohort_precompile(cohort_tests <gtest/gtest.h> <nlohmann/json.hpp> <string> <vector>)
 gtest_discover_tests(cohort_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(COHORT_BUILD_APPS)

@@ -312,7 +312,9 @@ TEST(Replay, HandWrittenPageEqualsTheDumpedOne) {
       record();
     }
     const Json summary = summarize(sim, 0.0);
-    const std::string page = "<html>" + std::string(kReplayPlaceholder) + "</html>";
+    // Appended, not concatenated: GCC 12 at -O3 warns falsely (-Warray-bounds) on the latter.
+    std::string page = "<html>";
+    page.append(kReplayPlaceholder).append("</html>");
     EXPECT_EQ(recorder.html(page, summary), replay_html(page, recorder.data(summary)))
         << "budget " << budget;
   }
