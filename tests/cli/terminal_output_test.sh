@@ -78,7 +78,7 @@ if [[ $columns -eq 1 ]]; then passes=$((passes + 1)); else
 expect_exit 2 "a mistyped command" -- "$COHORT" runn formation_hexagon
 expect_text "^error: unknown command 'runn'; did you mean run\?$" "$WORK/stderr" "runn -> run"
 expect_exit 2 "an unknown command" -- "$COHORT" frobnicate
-expect_text "the commands are list, validate, run" "$WORK/stderr" "the commands listed"
+expect_text "the commands are list, laws, validate, run" "$WORK/stderr" "the commands listed"
 expect_exit 0 "--version" -- "$COHORT" --version
 expect_text '^cohort [0-9]+\.[0-9]+\.[0-9]+$' "$WORK/stdout" "the version"
 expect_exit 2 "run --seed 3" -- "$COHORT" run formation_hexagon --seed 3
