@@ -2,7 +2,8 @@ cmake_language(DEFER CALL cohort_label_tests)  # the test tiers (cmake/test_labe
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary for the unit and conformance suites (tests mirror src/).
+# One test binary for the unit and conformance suites: tests/unit/<module>_test.cpp, one file per
+# module of src/ (flat, as the modules' names do not collide).
 file(GLOB_RECURSE COHORT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(cohort_tests ${COHORT_TEST_SOURCES})
 target_link_libraries(cohort_tests PRIVATE cohort::cohort Eigen3::Eigen GTest::gtest GTest::gtest_main

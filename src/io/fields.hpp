@@ -358,7 +358,9 @@ void read_section_member(const Value& value, StructOf<M>& out, const Field<Struc
   const MapReader map(value, f.what);
   check_fields(map, Table);
   read_fields(map, Table, out.*M);
-  if constexpr (Check != nullptr) Check(map, out.*M);
+  // By type, not by value: GCC with the sanitizers does not take `&f != nullptr` of a function
+  // defined elsewhere as a constant expression.
+  if constexpr (!std::is_same_v<decltype(Check), std::nullptr_t>) Check(map, out.*M);
 }
 template <auto M, const auto& Table>
 void write_section_member(Writer& w, const StructOf<M>& in, const Field<StructOf<M>>& f) {
