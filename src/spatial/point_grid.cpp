@@ -8,6 +8,13 @@ namespace {
 
 constexpr std::size_t kParallelPoints = 65536;
 
+void extend_bounds(const Vec3& p, double& x_min, double& x_max, double& y_min, double& y_max) {
+  x_min = std::min(x_min, p.x);
+  x_max = std::max(x_max, p.x);
+  y_min = std::min(y_min, p.y);
+  y_max = std::max(y_max, p.y);
+}
+
 }  // namespace
 
 void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads) {
@@ -21,22 +28,21 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads
   if (n > 0) {
     x_min = y_min = std::numeric_limits<double>::infinity();
     x_max = y_max = -std::numeric_limits<double>::infinity();
-    const auto extend = [&](std::int64_t i) {
-      const Vec3& p = points[static_cast<std::size_t>(i)];
-      x_min = std::min(x_min, p.x);
-      x_max = std::max(x_max, p.x);
-      y_min = std::min(y_min, p.y);
-      y_max = std::max(y_max, p.y);
-    };
     // No parallel region at all for a small set: opening one costs more than the pass (libgomp
-    // builds and allocates a team even under `if (false)`).
+    // builds and allocates a team even under `if (false)`). The bounds are named in the loop
+    // body itself: inside the region those names are each thread's reduction copies, whereas a
+    // lambda made outside would write the shared originals from every thread at once.
     if (parallel) {
 #pragma omp parallel for num_threads(threads) reduction(min                           \
                                                         : x_min, y_min) reduction(max \
                                                                                   : x_max, y_max)
-      for (std::int64_t i = 0; i < count; ++i) extend(i);
+      for (std::int64_t i = 0; i < count; ++i) {
+        extend_bounds(points[static_cast<std::size_t>(i)], x_min, x_max, y_min, y_max);
+      }
     } else {
-      for (std::int64_t i = 0; i < count; ++i) extend(i);
+      for (std::int64_t i = 0; i < count; ++i) {
+        extend_bounds(points[static_cast<std::size_t>(i)], x_min, x_max, y_min, y_max);
+      }
     }
   }
   // Cells at least min_cell wide; wider when the points are sparse, so memory stays O(n).

@@ -51,6 +51,30 @@ TEST(PointGrid, RadiusQueriesEqualBruteForce) {
   }
 }
 
+// Above the size where the passes run on several threads, the grid is the one a single thread
+// builds: the same cells, and every query the same answer. (The bounds' reduction once wrote the
+// shared variables from every thread, which could leave them infinite and the grid unbuildable.)
+TEST(PointGrid, SeveralThreadsBuildTheSameGridAsOne) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x(-300.0, 500.0), y(-200.0, 100.0);
+  std::vector<Vec3> points(150000);
+  for (Vec3& p : points) p = Vec3{x(rng), y(rng), 0.0};
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    PointGrid one, two;
+    one.build(points, 1.5, 1);
+    two.build(points, 1.5, 2);
+    ASSERT_EQ(one.cell_size(), two.cell_size());
+    ASSERT_EQ(one.columns(), two.columns());
+    ASSERT_EQ(one.rows(), two.rows());
+    for (std::size_t q = 0; q < points.size(); q += 997) {
+      std::vector<int> a, b;
+      one.for_each_within(points[q], 3.0, [&](int j) { a.push_back(j); });
+      two.for_each_within(points[q], 3.0, [&](int j) { b.push_back(j); });
+      ASSERT_EQ(a, b) << "query " << q;
+    }
+  }
+}
+
 TEST(PointGrid, RingsCoverEveryPointOnce) {
   std::mt19937_64 rng(2);
   const auto points = random_points(rng, 500, 30.0, false);
