@@ -183,10 +183,11 @@ constexpr Field<Owner> motion_field(std::string_view doc) {
 
 // A kind's key beyond its body's: the law of its agents that name none (read by hand).
 inline constexpr Field<KindSpec> kKindFields[] = {
-    other<KindSpec>("control", "", "the law of its agents that give none", nullptr,
-                    +[](const KindSpec& k, const Field<KindSpec>& /*f*/) {
-                      return k.control ? control_text(*k.control, k.law) : std::string();
-                    }),
+    other<KindSpec>(
+        "control", "", "the law of its agents that give none", nullptr,
+        +[](const KindSpec& k, const Field<KindSpec>& /*f*/) {
+          return k.control ? control_text(*k.control, k.law) : std::string();
+        }),
 };
 
 // An agent's keys: these, then kBodyFields<AgentSpec>, then kAgentTailFields.
@@ -195,10 +196,11 @@ inline constexpr Field<AgentSpec> kAgentHeadFields[] = {
     field<&AgentSpec::role>("role", "target, leader, follower").needed(),
     field<&AgentSpec::kind>("kind", "a key of kinds").by_hand().when_set(),
     // Read by hand (its default is the role's, then the kind's); written as control_text.
-    other<AgentSpec>("control", "", "the law that decides its command", nullptr,
-                     +[](const AgentSpec& a, const Field<AgentSpec>& /*f*/) {
-                       return control_text(a.control, a.law);
-                     }),
+    other<AgentSpec>(
+        "control", "", "the law that decides its command", nullptr,
+        +[](const AgentSpec& a, const Field<AgentSpec>& /*f*/) {
+          return control_text(a.control, a.law);
+        }),
 };
 
 inline constexpr Field<AgentSpec> kAgentTailFields[] = {

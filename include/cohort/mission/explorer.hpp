@@ -5,8 +5,8 @@
 // formation (15)+(9).
 
 #include "cohort/agent/vocabulary.hpp"
-#include "cohort/mission/mission_plan.hpp"
 #include "cohort/export.hpp"
+#include "cohort/mission/mission_plan.hpp"
 
 namespace cohort {
 
