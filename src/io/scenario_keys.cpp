@@ -85,6 +85,7 @@ std::vector<ScenarioKey> scenario_keys() {
   describe("apf", io::kApfFields, out);
   describe("safety", io::kSafetyFields, out);
   describe("kinds", io::kBodyFields<KindSpec>, out);
+  describe("kinds", io::kKindFields, out);
   describe("dynamics", io::kDynamicsFields, out);
   describe("agents", io::kAgentHeadFields, out);
   describe("agents", io::kAgentTailFields, out);
