@@ -47,31 +47,54 @@ endforeach()
 list(REMOVE_DUPLICATES packages)
 set(pkg_cohort_msgs_idl ${cohort_idl_files})
 list(APPEND packages cohort_msgs)
+# One fastddsgen run per IDL file, in a scratch folder of its own, keeping only that file's own
+# outputs. A run also writes the types of every file its IDL includes, and a run over several
+# files writes an included file's header more than once: which copy ends up on disk varies, and
+# once was a stub without the type. Same-package includes are relative ("Vector3.h") and
+# cross-package ones qualified ("std_msgs/msg/Header.h"), so every header is found in gen/ all
+# the same.
 set(generated_sources "")
+set(generated_headers "")
 foreach(pkg IN LISTS packages)
-  set(outputs "")
   foreach(idl IN LISTS pkg_${pkg}_idl)
     get_filename_component(name ${idl} NAME_WE)
-    list(APPEND outputs ${gen_root}/${pkg}/msg/${name}.cxx
-         ${gen_root}/${pkg}/msg/${name}PubSubTypes.cxx)
+    set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${pkg}/${name})
+    set(kept ${name}.h ${name}.cxx ${name}PubSubTypes.h ${name}PubSubTypes.cxx)
     if(COHORT_FASTDDS_TYPEOBJECT)
-      list(APPEND outputs ${gen_root}/${pkg}/msg/${name}TypeObject.cxx)
+      list(APPEND kept ${name}TypeObject.h ${name}TypeObject.cxx)
     endif()
+    set(outputs "")
+    set(copies "")
+    foreach(file IN LISTS kept)
+      list(APPEND outputs ${gen_root}/${pkg}/msg/${file})
+      list(APPEND copies ${scratch}/${file})
+    endforeach()
+    add_custom_command(
+      OUTPUT ${outputs}
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${gen_root}/${pkg}/msg
+      COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs ${typeobject_flag} -replace -I ${idl_root} -I ${msg_idl_root} -d
+              ${scratch} ${idl} > ${scratch}.log
+      COMMAND ${CMAKE_COMMAND} -E copy ${copies} ${gen_root}/${pkg}/msg/
+      DEPENDS ${idl}
+      COMMENT "fastddsgen: ${pkg}/msg/${name}")
+    foreach(file IN LISTS outputs)
+      if(file MATCHES "\\.cxx$")
+        list(APPEND generated_sources ${file})
+      else()
+        list(APPEND generated_headers ${file})
+      endif()
+    endforeach()
   endforeach()
-  add_custom_command(
-    OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/${pkg}/msg
-    COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs ${typeobject_flag} -replace -I ${idl_root} -I ${msg_idl_root} -d
-            ${gen_root}/${pkg}/msg ${pkg_${pkg}_idl} > ${gen_root}/${pkg}.log
-    DEPENDS ${pkg_${pkg}_idl}
-    COMMENT "fastddsgen: ${pkg}")
-  list(APPEND generated_sources ${outputs})
 endforeach()
+# Every type generated before any is compiled: a header includes those of other files.
+add_custom_target(cohort_fastdds_generate DEPENDS ${generated_sources} ${generated_headers})
 
 # Generated code: built without the project's warnings-as-errors.
 add_library(cohort_fastdds_types STATIC ${generated_sources})
 target_include_directories(cohort_fastdds_types PUBLIC ${gen_root})
 target_link_libraries(cohort_fastdds_types PUBLIC fastrtps fastcdr)
+add_dependencies(cohort_fastdds_types cohort_fastdds_generate)
 
 add_executable(cohort_fastdds_peer ${CMAKE_CURRENT_SOURCE_DIR}/peer.cpp)
 target_link_libraries(cohort_fastdds_peer PRIVATE cohort_fastdds_types cohort_options)
