@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <utility>
 
 #include "commands.hpp"
 #include "load.hpp"
@@ -185,4 +186,11 @@ int run(int argc, char** argv) {
 // Every failure is an exit code and one line, never an abort: 2 bad input, 1 anything else.
 int cohort::cli::main(int argc, char** argv) noexcept {
   return guarded([&] { return run(argc, argv); });
+}
+
+int cohort::cli::main(int argc, char** argv, std::vector<Law> laws) noexcept {
+  return guarded([&] {
+    for (Law& law : laws) register_law(std::move(law));
+    return run(argc, argv);
+  });
 }

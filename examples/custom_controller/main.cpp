@@ -5,6 +5,6 @@
 #include "distance_formation.hpp"
 
 int main(int argc, char** argv) {
-  cohort::register_law(custom_controller::distance_formation_law());
-  return cohort::cli::main(argc, argv);
+  // Registered inside the command line's guard: a law it refuses is an error line, not an abort.
+  return cohort::cli::main(argc, argv, {custom_controller::distance_formation_law()});
 }

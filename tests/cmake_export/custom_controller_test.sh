@@ -68,6 +68,35 @@ sed 's/law: distance_formation/law: distance_fromation/' "$example/distance_pent
 expect_exit 2 "unknown law" -- "$COHORT" run bad_law.yaml --out bad
 expect_text "unknown control law 'distance_fromation'; did you mean 'distance_formation'\?" \
   "$WORK/stderr" "unknown law suggests the registered one"
+# A law the registry refuses (here: a built-in's name), handed to cohort::cli::main: one error
+# line and exit 1, not an exception escaping main (which would abort with 134).
+mkdir -p "$work/taken"
+cat >"$work/taken/main.cpp" <<'CPP'
+#include <cohort/cli.hpp>
+int main(int argc, char** argv) {
+  cohort::Law law;
+  law.name = "formation";
+  law.decide = [](const cohort::LawInput&, cohort::AgentMemory&) { return cohort::LawOutput{}; };
+  return cohort::cli::main(argc, argv, {law});
+}
+CPP
+cat >"$work/taken/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.22)
+project(taken LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(cohort 0.1 CONFIG REQUIRED)
+add_executable(taken main.cpp)
+target_link_libraries(taken PRIVATE cohort::cli)
+CMAKE
+if cmake -S "$work/taken" -B "$work/taken/build" -G "$generator" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" ${launcher:+-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher"} \
+  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$work/taken.log" 2>&1 &&
+  cmake --build "$work/taken/build" >>"$work/taken.log" 2>&1; then
+  expect_exit 1 "refused law" -- "$work/taken/build/taken" list
+  expect_text "^error: .*control law 'formation'" "$WORK/stderr" "the refused law is named"
+else
+  echo "FAIL: the refused-law program did not build (see $work/taken.log)"; failures=$((failures + 1))
+fi
 # The plain cohort command line does not know the example's law.
 expect_exit 2 "cohort without the law" -- "$prefix/bin/cohort" validate "$example/distance_pentagon.yaml"
 expect_text "unknown control law 'distance_formation'" "$WORK/stderr" "cohort does not know it"
