@@ -27,7 +27,8 @@ if [[ "${COHORT_SKIP_SANITIZERS:-0}" != 1 ]]; then
   # Under the sanitizers: everything whose C++ is ours, except what only repeats it at length
   # (the browser and figure checks run no C++ of ours beyond a plain run; the rescue mission's
   # lockstep run is 17 processes for 12,000 steps, the same code paths as the shorter lockstep
-  # runs). The Release suite above runs them all.
+  # runs). The Release suite above runs them all, and the Fast DDS test, which the sanitizer build
+  # leaves out (tests/CMakeLists.txt).
   phase asan-ctest env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)" \
     --label-exclude 'browser|figures' --exclude-regex '^dds\.lockstep_test\.rescue_mission$'

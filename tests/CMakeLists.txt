@@ -87,8 +87,9 @@ endif()
 
 # ROS 2 without ROS 2: a Fast DDS program (ROS 2's default middleware, Debian's libfastrtps-dev
 # and fastddsgen) reads poses, states, rt/clock and rt/tf of a lockstep launch with ROS 2's QoS and
-# drives an external agent (docs/distributed.md, "ROS 2").
-if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
+# drives an external agent (docs/distributed.md, "ROS 2"). Not in the sanitizer build: the peer is
+# Fast DDS's code, not ours, and the external agent's path is also the security test's.
+if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS AND NOT COHORT_SANITIZE)
   find_package(fastrtps QUIET)
   if(fastrtps_FOUND)
     add_subdirectory(dds/fastdds)
