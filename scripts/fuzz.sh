@@ -3,12 +3,24 @@
 # UndefinedBehaviorSanitizer on) into build-fuzz/ and runs it for COHORT_FUZZ_SECONDS (default 60)
 # from the built-in scenarios as seeds: each input is loaded, compiled and stepped a few steps
 # (fuzz/scenario_loader_fuzz.cpp). Fails on a crash, a leak, a sanitizer report or a timeout.
+# --build-only and --run-only do one half (test.sh runs the fuzzing beside the lint).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+mode=${1:-all}
+case "$mode" in
+  all | --build-only | --run-only) ;;
+  *) echo "usage: scripts/fuzz.sh [--build-only | --run-only]" >&2; exit 2 ;;
+esac
 seconds=${COHORT_FUZZ_SECONDS:-60}
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCOHORT_FUZZ=ON -DCOHORT_BUILD_TESTS=OFF -DCOHORT_BUILD_APPS=OFF -DCOHORT_BUILD_PYTHON=OFF >/dev/null
-cmake --build build-fuzz --parallel "$(nproc)" --target cohort_scenario_fuzz
+if [[ "$mode" != --run-only ]]; then
+  # -O1 -g: libFuzzer's advice, and a quicker build than -O2.
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -DNDEBUG" \
+    -DCOHORT_FUZZ=ON -DCOHORT_BUILD_TESTS=OFF -DCOHORT_BUILD_APPS=OFF -DCOHORT_BUILD_PYTHON=OFF >/dev/null
+  cmake --build build-fuzz --parallel "$(nproc)" --target cohort_scenario_fuzz
+fi
+[[ "$mode" == --build-only ]] && exit 0
+[[ -x build-fuzz/bin/cohort_scenario_fuzz ]] || { echo "fuzz: build it first (scripts/fuzz.sh --build-only)" >&2; exit 1; }
 corpus=build-fuzz/corpus
 mkdir -p "$corpus"
 cp scenarios/*.yaml "$corpus"/
