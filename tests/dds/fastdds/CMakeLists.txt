@@ -52,7 +52,9 @@ list(APPEND packages cohort_msgs)
 # files writes an included file's header more than once: which copy ends up on disk varies, and
 # once was a stub without the type. Same-package includes are relative ("Vector3.h") and
 # cross-package ones qualified ("std_msgs/msg/Header.h"), so every header is found in gen/ all
-# the same.
+# the same. Each run also preprocesses into a temporary folder of its own (-t): by default every
+# run writes /tmp/<name>.idl.cc for its file and each file it includes, so two runs at once (of
+# one build, or of two builds on one machine) overwrote each other's input.
 set(generated_sources "")
 set(generated_headers "")
 foreach(pkg IN LISTS packages)
@@ -72,9 +74,9 @@ foreach(pkg IN LISTS packages)
     add_custom_command(
       OUTPUT ${outputs}
       COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${gen_root}/${pkg}/msg
-      COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs ${typeobject_flag} -replace -I ${idl_root} -I ${msg_idl_root} -d
-              ${scratch} ${idl} > ${scratch}.log
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch}/tmp ${gen_root}/${pkg}/msg
+      COMMAND ${COHORT_FASTDDSGEN} -typeros2 -cs ${typeobject_flag} -replace -t ${scratch}/tmp
+              -I ${idl_root} -I ${msg_idl_root} -d ${scratch} ${idl} > ${scratch}.log
       COMMAND ${CMAKE_COMMAND} -E copy ${copies} ${gen_root}/${pkg}/msg/
       DEPENDS ${idl}
       COMMENT "fastddsgen: ${pkg}/msg/${name}")
