@@ -47,26 +47,6 @@ const DynamicsSpec& single_integrator() {
   return kSingle;
 }
 
-// Agent j's message from the State, in place (make_message, the one a DDS agent publishes
-// through too).
-void publish(const Model& model, const State& state, int j, Message& m) {
-  const auto uj = static_cast<std::size_t>(j);
-  const AgentParams& a = model.agents[uj];
-  make_message(a, state.memory[uj], state.position[uj], state.velocity[uj], state.t,
-               heartbeat_table(model, std::span<const double>(state.heartbeat), j), m);
-}
-
-// Insertion sort: a sensor sees a handful of bodies, already nearly in order cell by cell, where
-// std::sort's set-up costs more than the sort.
-void sort_by_index(std::vector<SensedAgent>& v) {
-  for (std::size_t k = 1; k < v.size(); ++k) {
-    const SensedAgent x = v[k];
-    std::size_t j = k;
-    for (; j > 0 && v[j - 1].index > x.index; --j) v[j] = v[j - 1];
-    v[j] = x;
-  }
-}
-
 }  // namespace
 
 // Aligned to a cache line: threads write their own entries, never a neighbour's line.
@@ -76,8 +56,10 @@ struct alignas(64) Simulation::Scratch {
   std::vector<SensedObstacle> obstacles;
   std::vector<SensedAgent> agents;
   std::vector<int> candidates;
+  std::vector<std::uint64_t> hits;  // sense_agents' slots within reach (grown, never shrunk)
   std::vector<int> queue;
   std::vector<Vec3> hull;
+  AgentMemory memory;  // the deciding agent's memory at t
 };
 
 struct alignas(64) Simulation::ChunkTotals {
@@ -99,7 +81,8 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   decisions_.resize(n);
   bad_state_.assign(n, 0);
   heartbeat_next_ = state_.heartbeat;
-  memory_next_ = state_.memory;
+  published_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) publish_memory(i);
   network_ = SimulatedNetwork(model);
   if (network_.enabled()) network_.record(state_);
   scratch_.resize(static_cast<std::size_t>(threads_));
@@ -117,6 +100,7 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
     s.agents.reserve(bodies);
     s.obstacles.reserve(obstacles);
     s.candidates.reserve(std::max(obstacles, bodies));
+    s.hits.resize(std::min(n, cap));
     s.queue.reserve(std::min(n, cap));
     s.hull.reserve(std::min(n, cap));
     s.tally.agent_violations.reserve(kSafetyPairs);
@@ -143,7 +127,8 @@ Observation Simulation::observe_agent(int i, std::vector<Message>& inbox,
                                       std::vector<SensedObstacle>& obstacles,
                                       std::vector<SensedAgent>& agents) const {
   std::vector<int> candidates;
-  return observe_into(i, inbox, obstacles, agents, candidates, nullptr);
+  std::vector<std::uint64_t> hits;
+  return observe_into(i, inbox, obstacles, agents, candidates, hits, nullptr);
 }
 
 void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
@@ -196,7 +181,8 @@ void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
   }
 }
 
-void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents, SafetyTally* safety) const {
+void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
+                              std::vector<std::uint64_t>& hits, SafetyTally* safety) const {
   // Other agents with a body within range, in ascending index; with a tally, the (6) margins of
   // each pair (i, j > i) near enough to matter.
   const Model& m = model_;
@@ -208,12 +194,10 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents, SafetyTal
   const double d_safe = m.spec.apf.d_safe;
   agents.clear();
   if (!a.senses_agents && safety == nullptr) return;
-  const auto visit = [&](int j) {
+  const auto visit = [&](int j, const Vec3& q, double d2) {
     const auto uj = static_cast<std::size_t>(j);
     const double r_j = m.body_radius[uj];
     if (j == i || r_j < 0.0) return;
-    const Vec3& q = state_.position[uj];
-    const double d2 = norm_squared(q - p);
     if (a.senses_agents && d2 <= r2)
       agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
     if (safety != nullptr && j > i) {  // each pair once, (6)
@@ -229,10 +213,43 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents, SafetyTal
     }
   };
   if (brute_) {
-    for (int j : m.physical) visit(j);
-  } else {
-    agent_grid_.for_each_within(p, safety != nullptr ? std::max(range, cell_) : range, visit);
-    sort_by_index(agents);
+    for (int j : m.physical) {
+      const Vec3& q = state_.position[static_cast<std::size_t>(j)];
+      visit(j, q, norm_squared(q - p));
+    }
+    return;
+  }
+  // First the distance test over each run of the grid's slots (three coordinate streams, no
+  // branch: every slot is written and only those within reach are kept), then the hits in
+  // ascending agent index (each packed as index << 32 | slot, so sorting the integers sorts
+  // them), which is the order decide sees its neighbours in.
+  const double reach = safety != nullptr ? std::max(range, cell_) : range;
+  const double reach2 = reach * reach;
+  const double* xs = agent_grid_.xs();
+  const double* ys = agent_grid_.ys();
+  const double* zs = agent_grid_.zs();
+  const std::uint32_t* items = agent_grid_.items();
+  std::size_t found = 0;
+  agent_grid_.for_each_run(p, reach, [&](std::uint32_t begin, std::uint32_t end) {
+    if (hits.size() < found + (end - begin)) hits.resize(2 * (found + (end - begin)));
+    std::uint64_t* out = hits.data();
+    for (std::uint32_t s = begin; s < end; ++s) {
+      const double dx = xs[s] - p.x, dy = ys[s] - p.y, dz = zs[s] - p.z;
+      out[found] = (std::uint64_t{items[s]} << 32) | s;
+      found += dx * dx + dy * dy + dz * dz <= reach2 ? 1 : 0;
+    }
+  });
+  std::uint64_t* sorted = hits.data();
+  for (std::size_t k = 1; k < found; ++k) {  // insertion sort: a handful, nearly in order
+    const std::uint64_t x = sorted[k];
+    std::size_t j = k;
+    for (; j > 0 && sorted[j - 1] > x; --j) sorted[j] = sorted[j - 1];
+    sorted[j] = x;
+  }
+  for (std::size_t k = 0; k < found; ++k) {
+    const auto s = static_cast<std::uint32_t>(sorted[k]);
+    const Vec3 q{xs[s], ys[s], zs[s]};
+    visit(static_cast<int>(sorted[k] >> 32), q, norm_squared(q - p));
   }
 }
 
@@ -245,7 +262,12 @@ std::size_t Simulation::communicate(int i, std::vector<Message>& inbox) const {
   std::size_t received = 0;
   for (int j : senders) {
     if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
-    publish(model_, state_, j, inbox[received++]);
+    // Agent j's message from the State and its published memory, in place (make_message, the
+    // one a DDS agent publishes through too).
+    const auto uj = static_cast<std::size_t>(j);
+    make_message(model_.agents[uj], published_[uj], state_.position[uj], state_.velocity[uj],
+                 state_.t, heartbeat_table(model_, std::span<const double>(state_.heartbeat), j),
+                 inbox[received++]);
   }
   return received;
 }
@@ -282,13 +304,13 @@ CorridorReading Simulation::sense_corridor(int i, std::span<const SensedObstacle
 Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
                                      std::vector<SensedObstacle>& obstacles,
                                      std::vector<SensedAgent>& agents, std::vector<int>& candidates,
-                                     SafetyTally* tally) const {
+                                     std::vector<std::uint64_t>& hits, SafetyTally* tally) const {
   const auto ui = static_cast<std::size_t>(i);
   // The same neighbour query also tallies (5)-(6) for the metrics, when asked to: one pass over
   // the neighbourhood serves the agent's sensor and the safety measurement.
   SafetyTally* const safety = model_.agents[ui].role != Role::kTarget ? tally : nullptr;
   sense_obstacles(i, obstacles, candidates, safety);
-  sense_agents(i, agents, safety);
+  sense_agents(i, agents, hits, safety);
   const std::size_t received = communicate(i, inbox);
 
   Observation obs;
@@ -339,14 +361,17 @@ void Simulation::decide_all() {
     if (state_.failed[ui] != 0) {
       // A failed agent decides nothing; what it does is its fault's (act).
       decisions_[ui] = {Vec3{}, 0.0, 0.0, 0, FilterOutcome::kUnchanged};
-      memory_next_[ui] = state_.memory[ui];
-      return;
+      return;  // its memory stays as it was
     }
     // What the simulated network lets through to i this step (only i's entries change).
     if (network_.enabled()) network_.deliver(i, links().in_neighbours(i), state_);
-    const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
+    const Observation obs =
+        observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, s.hits, &s.tally);
     if (options_.external_decisions) return;  // supply() brings the decision
-    const Command d = decide_into(m.agents[ui], state_.memory[ui], obs, memory_next_[ui],
+    // The next memory is written in place over the one at t, which decide reads from a copy
+    // (the others hear the published snapshot, not this).
+    s.memory = state_.memory[ui];
+    const Command d = decide_into(m.agents[ui], s.memory, obs, state_.memory[ui],
                                   heartbeat_table(m, std::span<double>(heartbeat_next_), i));
     decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
   };
@@ -577,6 +602,7 @@ void Simulation::step() {
   const auto act_agent = [&](int i) {  // true when agent i's state turned non-finite
     const auto ui = static_cast<std::size_t>(i);
     const AgentParams& a = m.agents[ui];
+    publish_memory(ui);  // the memory decided at t is the one at t + dt
     if (state_.failed[ui] == 0 && state_.t >= m.fault_at[ui]) state_.failed[ui] = 1;
     if (state_.failed[ui] != 0) {
       // The scheduled fault: silent from now on, and stopped or drifting.
@@ -615,9 +641,8 @@ void Simulation::step() {
     state_.obstacle_center[q] =
         path_position(m.obstacle_motion[q], m.obstacle_start[q], state_.t + dt);
   }
-  // The memories and heartbeat tables decided at t become the state (a failed agent's memory was
-  // carried over; its table is never read again).
-  state_.memory.swap(memory_next_);
+  // The heartbeat tables decided at t become the state (a failed agent's table is never read
+  // again); the memories were decided in place.
   state_.heartbeat.swap(heartbeat_next_);
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
@@ -629,6 +654,16 @@ void Simulation::step() {
   // could not make safe stops the run here, before anything applies it.
   decide_and_measure();
   stop_if_infeasible();
+}
+
+void Simulation::publish_memory(std::size_t i) {
+  const AgentMemory& memory = state_.memory[i];
+  Published& p = published_[i];
+  p.offset = memory.offset;
+  p.scale = memory.scale;
+  p.scale_heading = memory.scale_heading;
+  p.scale_stamp = memory.scale_stamp;
+  p.acting = memory.acting;
 }
 
 void Simulation::supply(int i, const Commitment& decision, const AgentMemory& next) {
@@ -649,7 +684,6 @@ void Simulation::fail(int i) {
   if (state_.failed[ui] != 0) return;
   state_.failed[ui] = 1;
   decisions_[ui] = {Vec3{}, 0.0, 0.0, 0};
-  memory_next_[ui] = state_.memory[ui];
 }
 
 bool Simulation::goals_reached() const {

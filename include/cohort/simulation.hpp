@@ -84,7 +84,9 @@ class COHORT_API Simulation {
   static_assert(sizeof(Commitment) == 48,
                 "Commitment changed size: update docs/ARCHITECTURE.md (Memory) and this check");
   const std::vector<Commitment>& commitments() const { return decisions_; }
-  // Each agent's memory as decided at state().t (what it carries into the next step).
+  // Each agent's memory as decided at state().t (what it carries into the next step). The
+  // memory is decided in place: this is state().memory, which after a step holds the decided
+  // memories (with external decisions: the supplied ones, and until then the memory at t).
   const std::vector<AgentMemory>& next_memory() const { return memory_next_; }
   const StepMetrics& metrics() const { return metrics_; }  // measured at state().t
   const RunRecord& record() const { return record_; }
@@ -114,6 +116,18 @@ class COHORT_API Simulation {
   struct Scratch;  // per-thread observation and measurement buffers
   struct ChunkTotals;
 
+  // What agent j's messages carry of its memory (make_message reads these fields), as it was at
+  // state_.t: a snapshot taken in act, so an agent that decides earlier in the step (or on
+  // another thread) and writes its next memory in place cannot change what the others hear.
+  // 56 bytes per agent instead of a second 208-byte memory buffer.
+  struct Published {
+    Vec3 offset;                            // m
+    double scale = 1.0;                     // (10)-(11)
+    double scale_heading = 0.0;             // rad
+    double scale_stamp = -1.0;              // s
+    ControlLaw acting = ControlLaw::kNone;  // the law in use
+  };
+
   // Safety events found while sensing (the metrics' share of the neighbour query).
   struct SafetyTally {
     double min_agent = 1e300;     // min (6) margin over the pairs (i, j > i) seen
@@ -136,10 +150,12 @@ class COHORT_API Simulation {
   // Agent i's observation at t in the caller's buffers; with a tally, its share of (5)-(6).
   Observation observe_into(int i, std::vector<Message>& inbox,
                            std::vector<SensedObstacle>& obstacles, std::vector<SensedAgent>& agents,
-                           std::vector<int>& candidates, SafetyTally* tally) const;
+                           std::vector<int>& candidates, std::vector<std::uint64_t>& hits,
+                           SafetyTally* tally) const;
   void sense_obstacles(int i, std::vector<SensedObstacle>& obstacles, std::vector<int>& candidates,
                        SafetyTally* safety) const;
-  void sense_agents(int i, std::vector<SensedAgent>& agents, SafetyTally* safety) const;
+  void sense_agents(int i, std::vector<SensedAgent>& agents, std::vector<std::uint64_t>& hits,
+                    SafetyTally* safety) const;
   std::size_t communicate(int i, std::vector<Message>& inbox) const;  // messages received
   CorridorReading sense_corridor(int i, std::span<const SensedObstacle> obstacles) const;
   // The objectives at t: per block, the blocks' sums, the margins, then the run's record.
@@ -149,6 +165,7 @@ class COHORT_API Simulation {
   void measure_margins(StepMetrics& row);
   double exact_min_agent_margin(double at_most) const;
   double exact_min_obstacle_margin(double at_most) const;
+  void publish_memory(std::size_t i);  // published_[i] from state_.memory[i]
   // The run stops where the safety filter found no command that keeps (5)-(6).
   void stop_if_infeasible();
 
@@ -169,12 +186,14 @@ class COHORT_API Simulation {
   ObstacleGrid obstacle_grid_;  // rebuilt each step only when obstacles move
   double cell_ = 1.0;           // m, the agent grid's minimum cell size
 
-  std::vector<Scratch> scratch_;          // [threads]
-  std::vector<ChunkTotals> chunks_;       // [ceil(agents / kChunk)] partial sums of measure()
-  std::vector<std::uint8_t> bad_state_;   // [agents] act(): 1 where the state turned non-finite
-  std::vector<double> heartbeat_next_;    // [agents * heartbeat_width] tables decided at t
-  std::vector<AgentMemory> memory_next_;  // [agents] memories decided at t
-  SimulatedNetwork network_;              // the scenario's `network:`, if any
+  std::vector<Scratch> scratch_;         // [threads]
+  std::vector<ChunkTotals> chunks_;      // [ceil(agents / kChunk)] partial sums of measure()
+  std::vector<std::uint8_t> bad_state_;  // [agents] act(): 1 where the state turned non-finite
+  std::vector<double> heartbeat_next_;   // [agents * heartbeat_width] tables decided at t
+  std::vector<Published> published_;     // [agents] the message fields of the memory at t
+  // The memories decided at t: decide writes them in place, so this is state_.memory itself.
+  std::vector<AgentMemory>& memory_next_ = state_.memory;
+  SimulatedNetwork network_;  // the scenario's `network:`, if any
 };
 
 }  // namespace cohort

@@ -1,5 +1,7 @@
 #include "cohort/spatial/point_grid.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -65,25 +67,79 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads
   start_.assign(cells + 1, 0);
   cell_of_.resize(n);
   items_.resize(n);
-  const auto locate = [&](std::int64_t k) {
-    const auto i = static_cast<std::size_t>(k);
-    cell_of_[i] =
-        static_cast<std::uint32_t>(row_of(points[i].y)) * static_cast<std::uint32_t>(nx_) +
-        static_cast<std::uint32_t>(column_of(points[i].x));
+  xs_.resize(n);
+  ys_.resize(n);
+  zs_.resize(n);
+  const auto cell_of = [&](std::size_t i) {
+    return static_cast<std::uint32_t>(row_of(points[i].y)) * static_cast<std::uint32_t>(nx_) +
+           static_cast<std::uint32_t>(column_of(points[i].x));
   };
-  if (parallel) {
-#pragma omp parallel for num_threads(threads)
-    for (std::int64_t k = 0; k < count; ++k) locate(k);
-  } else {
-    for (std::int64_t k = 0; k < count; ++k) locate(k);
-  }
-  for (std::size_t i = 0; i < n; ++i) ++start_[cell_of_[i] + 1];
-  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-  sorted_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t slot = start_[cell_of_[i]]++;
+  const auto place = [&](std::size_t i, std::uint32_t slot) {
     items_[slot] = static_cast<std::uint32_t>(i);
-    sorted_[slot] = points[i];
+    xs_[slot] = points[i].x;
+    ys_[slot] = points[i].y;
+    zs_[slot] = points[i].z;
+  };
+  if (!parallel) {
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of_[i] = cell_of(i);
+      ++start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    for (std::size_t i = 0; i < n; ++i) place(i, start_[cell_of_[i]]++);
+  } else {
+    // Two threads, each with one half of the points in index order: in every cell the first
+    // half's points take the first places and the second half's follow them, which is the order
+    // the one-thread sort gives. split_ counts the first half per cell and becomes its write
+    // position; start_ counts the second half (shifted by one) and becomes its write position.
+    split_.reserve(static_cast<std::size_t>(max_cells));
+    split_.assign(cells, 0);
+    const std::size_t half = n / 2;
+    const auto count_first = [&] {
+      for (std::size_t i = 0; i < half; ++i) {
+        cell_of_[i] = cell_of(i);
+        ++split_[cell_of_[i]];
+      }
+    };
+    const auto count_second = [&] {
+      for (std::size_t i = half; i < n; ++i) {
+        cell_of_[i] = cell_of(i);
+        ++start_[cell_of_[i] + 1];
+      }
+    };
+    // A team smaller than asked for (OMP_THREAD_LIMIT, nesting) leaves both halves to thread 0.
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_thread_num() == 0) {
+        count_first();
+        if (omp_get_num_threads() < 2) count_second();
+      } else if (omp_get_thread_num() == 1) {
+        count_second();
+      }
+    }
+    std::uint32_t placed = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      const std::uint32_t in_first = split_[c];
+      const std::uint32_t in_second = start_[c + 1];
+      split_[c] = placed;
+      start_[c] = placed + in_first;
+      placed += in_first + in_second;
+    }
+    const auto scatter_first = [&] {
+      for (std::size_t i = 0; i < half; ++i) place(i, split_[cell_of_[i]]++);
+    };
+    const auto scatter_second = [&] {
+      for (std::size_t i = half; i < n; ++i) place(i, start_[cell_of_[i]]++);
+    };
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_thread_num() == 0) {
+        scatter_first();
+        if (omp_get_num_threads() < 2) scatter_second();
+      } else if (omp_get_thread_num() == 1) {
+        scatter_second();
+      }
+    }
   }
   // start_[c] now holds the end of cell c; shift back to starts.
   for (std::size_t c = cells; c > 0; --c) start_[c] = start_[c - 1];

@@ -51,8 +51,40 @@ TEST(PointGrid, RadiusQueriesEqualBruteForce) {
   }
 }
 
+// Points exactly r away along an axis, on cell boundaries, are found: the query's box of cells
+// is padded, so rounding in (x - x0) / cell cannot drop the column or row that holds them. The
+// runs cover every point within r (the brute-force answer) and lie inside the grid's slots.
+TEST(PointGrid, QueriesOnCellBoundariesFindPointsExactlyAtTheRadius) {
+  std::vector<Vec3> points;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 40; ++x) points.push_back({0.1 * x - 1.3, 0.1 * y + 7.7, 0.0});
+  }
+  PointGrid grid;
+  grid.build(points, 0.1);
+  for (std::size_t q = 0; q < points.size(); q += 7) {
+    for (const double r : {0.1, 0.2, 0.3, 0.25}) {
+      std::vector<int> got;
+      grid.for_each_within(points[q], r, [&](int j) { got.push_back(j); });
+      std::sort(got.begin(), got.end());
+      std::vector<int> want;
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        if (norm_squared(points[j] - points[q]) <= r * r) want.push_back(static_cast<int>(j));
+      }
+      ASSERT_EQ(got, want) << "query " << q << " r " << r;
+      std::size_t covered = 0;
+      grid.for_each_run(points[q], r, [&](std::uint32_t begin, std::uint32_t end) {
+        ASSERT_LE(begin, end);
+        ASSERT_LE(end, points.size());
+        covered += end - begin;
+      });
+      EXPECT_GE(covered, want.size());
+    }
+  }
+}
+
 // Above the size where the passes run on several threads, the grid is the one a single thread
-// builds: the same cells, and every query the same answer. (The bounds' reduction once wrote the
+// builds: the same cells, and every query the same answer in the same order (the two-thread
+// counting sort keeps each cell ascending). (The bounds' reduction once wrote the
 // shared variables from every thread, which could leave them infinite and the grid unbuildable.)
 TEST(PointGrid, SeveralThreadsBuildTheSameGridAsOne) {
   std::mt19937_64 rng(11);
@@ -60,9 +92,10 @@ TEST(PointGrid, SeveralThreadsBuildTheSameGridAsOne) {
   std::vector<Vec3> points(150000);
   for (Vec3& p : points) p = Vec3{x(rng), y(rng), 0.0};
   for (int repeat = 0; repeat < 20; ++repeat) {
-    PointGrid one, two;
+    PointGrid one, two, three;
     one.build(points, 1.5, 1);
     two.build(points, 1.5, 2);
+    three.build(points, 1.5, 3);  // the sort still uses two; the bounds three
     ASSERT_EQ(one.cell_size(), two.cell_size());
     ASSERT_EQ(one.columns(), two.columns());
     ASSERT_EQ(one.rows(), two.rows());
@@ -70,6 +103,9 @@ TEST(PointGrid, SeveralThreadsBuildTheSameGridAsOne) {
       std::vector<int> a, b;
       one.for_each_within(points[q], 3.0, [&](int j) { a.push_back(j); });
       two.for_each_within(points[q], 3.0, [&](int j) { b.push_back(j); });
+      ASSERT_EQ(a, b) << "query " << q;
+      b.clear();
+      three.for_each_within(points[q], 3.0, [&](int j) { b.push_back(j); });
       ASSERT_EQ(a, b) << "query " << q;
     }
   }

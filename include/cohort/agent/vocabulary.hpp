@@ -140,8 +140,11 @@ struct Command {
 // itself), the scaling command it relays and its heartbeat table (`heartbeats`, empty when its
 // formation does not gossip). The simulator and a DDS agent both publish through this one
 // function. Written in place: building a Message on the stack and copying it into the inbox
-// stalled on store forwarding in the step (measured, docs/performance.md).
-inline void make_message(const AgentParams& self, const AgentMemory& memory, const Vec3& position,
+// stalled on store forwarding in the step (measured, docs/performance.md). `memory` is an
+// AgentMemory or anything with its message fields (acting, offset, scale, scale_heading,
+// scale_stamp): the simulator keeps a snapshot of just those.
+template <class Memory>
+inline void make_message(const AgentParams& self, const Memory& memory, const Vec3& position,
                          const Vec3& velocity, double t, std::span<const double> heartbeats,
                          Message& out) {
   out.sender = self.index;
