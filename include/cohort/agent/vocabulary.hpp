@@ -78,8 +78,8 @@ struct Observation {
 enum class MissionPhase : std::uint8_t { kFormation, kSearch, kRescue, kReturn, kDone };
 COHORT_API const char* to_string(MissionPhase phase);
 
-// What an agent carries from one step to the next (its controller's own state). 176 bytes
-// (asserted below): the step keeps two of them per agent.
+// What an agent carries from one step to the next (its controller's own state). 208 bytes
+// (asserted below): the step keeps one per agent, decided in place.
 struct AgentMemory {
   // What its messages carry first (one cache line for the publisher to read).
   Vec3 offset;  // h_i in use (after reconfiguration and scaling), m
