@@ -78,8 +78,8 @@ struct Observation {
 enum class MissionPhase : std::uint8_t { kFormation, kSearch, kRescue, kReturn, kDone };
 COHORT_API const char* to_string(MissionPhase phase);
 
-// What an agent carries from one step to the next (its controller's own state). 176 bytes
-// (asserted below): the step keeps two of them per agent.
+// What an agent carries from one step to the next (its controller's own state). 208 bytes
+// (asserted below): the step keeps one per agent, decided in place.
 struct AgentMemory {
   // What its messages carry first (one cache line for the publisher to read).
   Vec3 offset;  // h_i in use (after reconfiguration and scaling), m
@@ -140,8 +140,11 @@ struct Command {
 // itself), the scaling command it relays and its heartbeat table (`heartbeats`, empty when its
 // formation does not gossip). The simulator and a DDS agent both publish through this one
 // function. Written in place: building a Message on the stack and copying it into the inbox
-// stalled on store forwarding in the step (measured, docs/performance.md).
-inline void make_message(const AgentParams& self, const AgentMemory& memory, const Vec3& position,
+// stalled on store forwarding in the step (measured, docs/performance.md). `memory` is an
+// AgentMemory or anything with its message fields (acting, offset, scale, scale_heading,
+// scale_stamp): the simulator keeps a snapshot of just those.
+template <class Memory>
+inline void make_message(const AgentParams& self, const Memory& memory, const Vec3& position,
                          const Vec3& velocity, double t, std::span<const double> heartbeats,
                          Message& out) {
   out.sender = self.index;
