@@ -6,6 +6,10 @@
 # only when they come near and is drawn into their hull by containment; L3's radio pairs with its
 # three nearest rescuers only, so it settles at their centroid. After its last lane each explorer
 # brings its swarm and the robots it found back to the safe zone. Obstacles throughout, one moving.
+# The lost robots have no obstacle sensor: those who carry them keep them clear (docs/scenarios.md,
+# "The rescue mission"): the explorer steers its swarm by the obstacle margin of each robot it
+# carries, takes a second robot in on the side away from the first, and the homes are far enough
+# apart that a lost robot hears only its own swarm there.
 name: rescue_mission
 description: "§4: two UAV explorers and ten rescuers find three lost robots and bring them home"
 seed: 1
@@ -45,9 +49,11 @@ mission:
   settle_error: 0.5
   rescued_hold: 2.0
 kinds:
-  # The explorer's projection: no body, it keeps the group 2 m clear of obstacles; its sensor is
-  # the UAV's camera footprint.
-  projection: {radius: 2.0, u_max: 0.4, sensor_range: 6.0}
+  # The explorer's projection: no body; its radius is the swarm's: the pentagon's inradius
+  # (2.5 cos 36 = 2.02 m) plus a rescuer's radius and d_safe, rounded up, so the APF that steers it
+  # keeps every slot, the hull and the lost robots carried inside it clear of obstacles, with
+  # room for a few steps of stale commands. Its sensor is the UAV's camera footprint.
+  projection: {radius: 2.6, u_max: 0.4, sensor_range: 6.0}
   uav: {radius: 0.3, u_max: 3.0, planar: false, senses_obstacles: false}
   ugv: {radius: 0.25, u_max: 1.2, sensor_range: 3.0}
   lost: {radius: 0.2, u_max: 0.8, sensor_range: 2.0, senses_obstacles: false, comm_range: 4.5}

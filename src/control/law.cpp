@@ -65,12 +65,14 @@ LawOutput goal(const LawInput& in, AgentMemory& /*next*/) {
 
 LawOutput none(const LawInput& /*in*/, AgentMemory& /*next*/) { return {}; }
 
-// The rescue explorer: its plan picks the point; the goal law takes it there (APF after it).
+// The rescue explorer: its plan picks the point; the goal law takes it there (APF after it),
+// keeping the lost robots it carries clear of the obstacles it sees.
 LawOutput mission(const LawInput& in, AgentMemory& next) {
   const Vec3& p = in.obs.position;
   const Vec3 to = in.self.mission != nullptr ? explorer_goal(in.self, in.memory, in.obs, next) : p;
   LawOutput out;
-  out.u = Vec3{to.x - p.x, to.y - p.y, 0.0} * in.self.profile->gains.k_att;
+  out.u = Vec3{to.x - p.x, to.y - p.y, 0.0} * in.self.profile->gains.k_att +
+          carried_clearance(in.self, in.memory, in.obs);
   return out;
 }
 

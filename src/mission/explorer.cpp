@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
+#include "cohort/avoidance/apf.hpp"
 #include "cohort/geometry/hull.hpp"
 
 namespace cohort {
@@ -39,7 +41,69 @@ void go_on(const MissionPlan& plan, const Vec3& p, std::uint64_t rescued, AgentM
   if (next.chasing >= 0) next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
 }
 
+// Whether the lost robot k (index into plan.lost) is one this explorer carries: brought in, or
+// the one it goes for once that is inside the hull.
+bool carries(const AgentMemory& memory, int k) {
+  return (memory.rescued >> k & 1u) != 0 || (k == memory.chasing && memory.hold > 0.0);
+}
+
+// The carried robots' mean offset from p in the ground plane, and how many it sees.
+int carried_offset(const MissionPlan& plan, const AgentMemory& memory, const Observation& obs,
+                   Vec3& mean) {
+  int count = 0;
+  mean = Vec3{};
+  for (const SensedAgent& a : obs.agents) {
+    const auto it = std::find(plan.lost.begin(), plan.lost.end(), a.index);
+    if (it == plan.lost.end()) continue;
+    const auto k = static_cast<int>(it - plan.lost.begin());
+    if (k == memory.chasing || !carries(memory, k)) continue;
+    mean += Vec3{a.position.x - obs.position.x, a.position.y - obs.position.y, 0.0};
+    ++count;
+  }
+  if (count > 0) mean = mean / static_cast<double>(count);
+  return count;
+}
+
+// Where to put the swarm's centre to take in the robot at q: q itself when it carries nobody;
+// otherwise standoff short of q, so that q enters the hull on the side away from the carried
+// robots (opposite their mean offset; along the approach when they sit at the centre). Their
+// resting points are then never on the line the new robot is drawn in along.
+Vec3 intake_point(const MissionPlan& plan, const AgentMemory& memory, const Observation& obs,
+                  const Vec3& q) {
+  Vec3 mean;
+  if (carried_offset(plan, memory, obs, mean) == 0) return q;
+  const Vec3& p = obs.position;
+  Vec3 away = mean * -1.0;
+  if (norm(away) < 0.25 * plan.standoff) away = Vec3{q.x - p.x, q.y - p.y, 0.0};
+  const double length = norm(away);
+  if (length < 1e-9) return q;
+  const Vec3 at = q - away * (plan.standoff / length);
+  return {at.x, at.y, q.z};
+}
+
 }  // namespace
+
+Vec3 carried_clearance(const AgentParams& self, const AgentMemory& memory, const Observation& obs) {
+  Vec3 total;
+  const ApfSpec& apf = self.profile->apf;
+  if (self.mission == nullptr || !apf.enabled) return total;
+  const MissionPlan& plan = *self.mission;
+  for (const SensedAgent& a : obs.agents) {
+    const auto it = std::find(plan.lost.begin(), plan.lost.end(), a.index);
+    if (it == plan.lost.end() || !carries(memory, static_cast<int>(it - plan.lost.begin())))
+      continue;
+    const Vec3 offset{a.position.x - obs.position.x, a.position.y - obs.position.y, 0.0};
+    for (const SensedObstacle& o : obs.obstacles) {
+      // Convexity: the robot's surface distance is at least the explorer's plus n . offset;
+      // then (19) with the robot's radius.
+      const double bound = o.distance + dot(o.normal, offset);
+      const double d = obstacle_effective_distance(bound, a.radius, apf.d_safe);
+      if (d > apf.d_max) continue;
+      total += apf_force(d, Vec3{o.normal.x, o.normal.y, 0.0}, apf).force;
+    }
+  }
+  return total;
+}
 
 const char* to_string(MissionPhase phase) {
   switch (phase) {
@@ -88,7 +152,7 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         next.chasing = k;
         next.target = a.position;
         next.hold = 0.0;
-        return a.position;
+        return intake_point(plan, next, obs, a.position);
       }
       if (memory.lane >= static_cast<int>(plan.lanes.size())) {
         next.phase = MissionPhase::kReturn;
@@ -121,8 +185,10 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         next.chasing = -1;
         next.hold = 0.0;
         go_on(plan, p, next.rescued, next);
+        return next.phase == MissionPhase::kRescue ? intake_point(plan, next, obs, next.target)
+                                                   : next.target;
       }
-      return next.target;
+      return intake_point(plan, next, obs, next.target);
     }
     case MissionPhase::kReturn:
       if (norm(Vec3{plan.safe_zone.x - p.x, plan.safe_zone.y - p.y, 0.0}) <

@@ -122,6 +122,9 @@ void plan_mission(Model& m, const std::map<std::string, int>& index,
     assigned[owner] |= std::uint64_t{1} << k;
   }
 
+  double lost_reach = 0.0;  // the longest radio among the lost robots, m
+  for (int l : lost) lost_reach = std::max(lost_reach, m.comm_range[static_cast<std::size_t>(l)]);
+
   m.missions.assign(e_count, MissionPlan{});  // agents point into it: sized once, here
   for (std::size_t e = 0; e < e_count; ++e) {
     MissionPlan& plan = m.missions[e];
@@ -135,14 +138,18 @@ void plan_mission(Model& m, const std::map<std::string, int>& index,
       plan.lanes = lanes_of(x0, x0 + width, ms.area.min.y, ms.area.max.y, ms.lane_spacing,
                             start(explorers[e]).z);
     }
-    // Home for each swarm: side by side across the safe zone, so the swarms do not meet there.
-    const double spread = 2.0 * ms.formation_radius + 2.0;
+    // Home for each swarm: side by side across the safe zone, so the swarms do not meet there,
+    // and far enough apart that no lost robot at one centre hears a rescuer of the other (a
+    // rescuer is at most formation_radius from its centre): its own swarm alone holds it.
+    const double spread =
+        std::max(2.0 * ms.formation_radius + 2.0, ms.formation_radius + lost_reach + 1.0);
     plan.safe_zone =
         ms.safe_zone +
         Vec3{0.0, (static_cast<double>(e) - 0.5 * static_cast<double>(e_count - 1)) * spread, 0.0};
     plan.safe_radius = ms.safe_radius;
     plan.settle_error = ms.settle_error;
     plan.rescued_hold = ms.rescued_hold;
+    plan.standoff = 0.5 * ms.formation_radius;
     m.agents[static_cast<std::size_t>(explorers[e])].mission = &plan;
   }
 }

@@ -16,7 +16,18 @@ namespace cohort {
 // Rescue: the lost robot; once it has been inside the hull of the rescuers the sensor sees for
 // rescued_hold, it is brought in and the sweep resumes (with search known: the nearest lost robot
 // left). Return: the safe zone; within half its radius the mission is done.
+// While it carries lost robots (takes one in, or brings them in), it goes for the next one so
+// that it enters the hull on the side away from those it carries, `standoff` from its centre.
 COHORT_API Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory,
                               const Observation& obs, AgentMemory& next);
+
+// The lost robots an explorer carries have no obstacle sensor: the explorer keeps them clear
+// for them. For each obstacle its own sensor reports (distance d, normal n at the explorer's
+// position p) and each carried robot it sees at q, the signed distance of a convex obstacle is
+// convex, so d(q) >= d + n . (q - p); the (19)-(22) repulsion of that bound, with the robot's
+// radius and d_safe, pushes the explorer, and with it the hull the robot is contained in, away
+// along n. Returns the sum (m/s), zero for anyone without a mission plan.
+COHORT_API Vec3 carried_clearance(const AgentParams& self, const AgentMemory& memory,
+                                  const Observation& obs);
 
 }  // namespace cohort

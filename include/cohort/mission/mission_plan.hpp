@@ -21,6 +21,9 @@ struct MissionPlan {
   double safe_radius = 4.0;
   double settle_error = 0.5;  // m
   double rescued_hold = 2.0;  // s
+  // How far from its centre the swarm takes in a lost robot while it carries others: the robot
+  // it goes for enters on the side away from them (half the formation radius, m).
+  double standoff = 1.25;
 };
 
 }  // namespace cohort

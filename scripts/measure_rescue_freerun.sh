@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Measures the rescue mission free-running over DDS (docs/distributed.md, "The rescue mission
+# running free"): RUNS runs of `cohort launch rescue_mission --rate RATE`, JOBS at a time, each in
+# a network namespace of its own (`unshare -n`, loopback only), so runs never hear each other and
+# nothing leaves the machine. Prints one line per run and, last, one JSON line with the totals
+# (runs, successes, runs with 0 collisions, collisions per run, the collision pairs, and the
+# command staleness of every run: mean / p99 / max steps).
+#
+# Usage: scripts/measure_rescue_freerun.sh [--runs N] [--rate R] [--jobs J] [--out DIR]
+#                                          [--scenario S] [--set KEY=VALUE]...
+# Needs root (for unshare -n) and a build (scripts/build.sh); COHORT= picks another binary. A run
+# lasts the mission's simulated time / RATE of wall time (about 330 s at 1x), so run batches in
+# parallel: each run is the world and 17 agent processes at 20 Hz, light on CPU.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+COHORT=${COHORT:-build/bin/cohort}
+RUNS=20
+RATE=1
+JOBS=10
+OUT=
+SCENARIO=rescue_mission
+sets=()
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --runs) RUNS=$2; shift 2 ;;
+    --rate) RATE=$2; shift 2 ;;
+    --jobs) JOBS=$2; shift 2 ;;
+    --out) OUT=$2; shift 2 ;;
+    --scenario) SCENARIO=$2; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h | --help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) echo "measure_rescue_freerun.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ $RUNS =~ ^[1-9][0-9]*$ && $JOBS =~ ^[1-9][0-9]*$ ]] ||
+  { echo "measure_rescue_freerun.sh: --runs and --jobs take a positive whole number" >&2; exit 2; }
+[[ -x $COHORT ]] || { echo "measure_rescue_freerun.sh: no $COHORT (build first: scripts/build.sh)" >&2; exit 2; }
+command -v unshare >/dev/null && command -v ip >/dev/null ||
+  { echo "measure_rescue_freerun.sh: needs unshare (util-linux) and ip (iproute2)" >&2; exit 2; }
+OUT=${OUT:-out/measure-rescue-freerun/rate-$RATE}
+mkdir -p "$OUT"
+COHORT=$(realpath "$COHORT")
+OUT=$(realpath "$OUT")
+
+# one K: run K in a namespace of its own; its exit code goes to run-K.code.
+one() {
+  local dir="$OUT/run-$1"
+  rm -rf "$dir"
+  local code=0
+  unshare -n bash -c 'ip link set lo up && exec "$@"' run "$COHORT" launch "$SCENARIO" \
+    --rate "$RATE" --out "$dir" --quiet "${sets[@]}" >"$OUT/run-$1.log" 2>&1 || code=$?
+  echo "$code" >"$OUT/run-$1.code"
+}
+
+running=0
+for k in $(seq 1 "$RUNS"); do
+  one "$k" &
+  running=$((running + 1))
+  if ((running >= JOBS)); then wait -n || true; running=$((running - 1)); fi
+done
+wait
+
+/usr/bin/python3 - "$OUT" "$RUNS" "$RATE" <<'PY'
+import json, os, sys
+out, runs, rate = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+rows = []
+for k in range(1, runs + 1):
+    path = os.path.join(out, f"run-{k}", "summary.json")
+    code = open(os.path.join(out, f"run-{k}.code")).read().strip()
+    if not os.path.exists(path):
+        rows.append({"run": k, "exit": int(code), "status": "no summary"}); continue
+    s = json.load(open(path))
+    st = s.get("dds", {}).get("command_staleness_steps") or {}
+    row = {"run": k, "exit": int(code), "status": s.get("status"),
+           "success": bool(s.get("mission", {}).get("success")),
+           "rescued": s.get("mission", {}).get("rescued"),
+           "collisions": s.get("safety", {}).get("collisions"),
+           "pairs": ["-".join(p) if isinstance(p, list) else p
+                     for p in s.get("safety", {}).get("collision_pairs", [])],
+           "min_agent_margin": s.get("safety", {}).get("min_agent_margin"),
+           "min_obstacle_margin": s.get("safety", {}).get("min_obstacle_margin"),
+           "staleness_steps": {x: st.get(x) for x in ("mean", "p99", "max")},
+           "t_end": s.get("t_end", s.get("duration"))}
+    rows.append(row)
+    print(f"run {k}: exit {code}, {row['status']}, success {row['success']}, rescued {row['rescued']}, "
+          f"collisions {row['collisions']} {row['pairs']}, min margin agents "
+          f"{row['min_agent_margin']:.3f} / obstacles {row['min_obstacle_margin']:.3f} m, staleness "
+          f"mean / p99 / max {st.get('mean', float('nan')):.3g} / {st.get('p99')} / {st.get('max')} steps")
+ok = [r for r in rows if "success" in r]
+total = {"scenario": os.path.basename(out), "rate": rate, "runs": runs,
+         "successes": sum(1 for r in ok if r["success"] and r["status"] == "completed"),
+         "zero_collision_runs": sum(1 for r in ok if r["collisions"] == 0),
+         "collisions_per_run": [r.get("collisions") for r in rows],
+         "collision_pairs": sorted({p for r in ok for p in r["pairs"]}),
+         "min_agent_margin": min((r["min_agent_margin"] for r in ok), default=None),
+         "min_obstacle_margin": min((r["min_obstacle_margin"] for r in ok), default=None),
+         "staleness_mean_steps": [r["staleness_steps"]["mean"] for r in ok],
+         "staleness_p99_steps": [r["staleness_steps"]["p99"] for r in ok],
+         "staleness_max_steps": [r["staleness_steps"]["max"] for r in ok]}
+print(json.dumps(total))
+PY
