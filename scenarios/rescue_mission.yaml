@@ -53,7 +53,7 @@ kinds:
   # (2.5 cos 36 = 2.02 m) plus a rescuer's radius and d_safe, rounded up, so the APF that steers it
   # keeps every slot, the hull and the lost robots carried inside it clear of obstacles, with
   # room for a few steps of stale commands. Its sensor is the UAV's camera footprint.
-  projection: {radius: 2.6, u_max: 0.4, sensor_range: 6.0}
+  projection: {radius: 2.5, u_max: 0.4, sensor_range: 6.0}
   uav: {radius: 0.3, u_max: 3.0, planar: false, senses_obstacles: false}
   ugv: {radius: 0.25, u_max: 1.2, sensor_range: 3.0}
   lost: {radius: 0.2, u_max: 0.8, sensor_range: 2.0, senses_obstacles: false, comm_range: 4.5}
