@@ -47,16 +47,17 @@ bool carries(const AgentMemory& memory, int k) {
   return (memory.rescued >> k & 1u) != 0 || (k == memory.chasing && memory.hold > 0.0);
 }
 
-// The carried robots' mean offset from p in the ground plane, and how many it sees.
-int carried_offset(const MissionPlan& plan, const AgentMemory& memory, const Observation& obs,
-                   Vec3& mean) {
+// The mean offset from p, in the ground plane, of the carried robots it sees (brought in: the
+// `rescued` bits; not the one it goes for), and how many.
+int carried_offset(const MissionPlan& plan, std::uint64_t rescued, int chasing,
+                   const Observation& obs, Vec3& mean) {
   int count = 0;
   mean = Vec3{};
   for (const SensedAgent& a : obs.agents) {
     const auto it = std::find(plan.lost.begin(), plan.lost.end(), a.index);
     if (it == plan.lost.end()) continue;
     const auto k = static_cast<int>(it - plan.lost.begin());
-    if (k == memory.chasing || !carries(memory, k)) continue;
+    if (k == chasing || (rescued >> k & 1u) == 0) continue;
     mean += Vec3{a.position.x - obs.position.x, a.position.y - obs.position.y, 0.0};
     ++count;
   }
@@ -68,10 +69,10 @@ int carried_offset(const MissionPlan& plan, const AgentMemory& memory, const Obs
 // otherwise standoff short of q, so that q enters the hull on the side away from the carried
 // robots (opposite their mean offset; along the approach when they sit at the centre). Their
 // resting points are then never on the line the new robot is drawn in along.
-Vec3 intake_point(const MissionPlan& plan, const AgentMemory& memory, const Observation& obs,
-                  const Vec3& q) {
+Vec3 intake_point(const MissionPlan& plan, std::uint64_t rescued, int chasing,
+                  const Observation& obs, const Vec3& q) {
   Vec3 mean;
-  if (carried_offset(plan, memory, obs, mean) == 0) return q;
+  if (carried_offset(plan, rescued, chasing, obs, mean) == 0) return q;
   const Vec3& p = obs.position;
   Vec3 away = mean * -1.0;
   if (norm(away) < 0.25 * plan.standoff) away = Vec3{q.x - p.x, q.y - p.y, 0.0};
@@ -152,7 +153,7 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         next.chasing = k;
         next.target = a.position;
         next.hold = 0.0;
-        return intake_point(plan, next, obs, a.position);
+        return intake_point(plan, memory.rescued, k, obs, a.position);
       }
       if (memory.lane >= static_cast<int>(plan.lanes.size())) {
         next.phase = MissionPhase::kReturn;
@@ -185,10 +186,11 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         next.chasing = -1;
         next.hold = 0.0;
         go_on(plan, p, next.rescued, next);
-        return next.phase == MissionPhase::kRescue ? intake_point(plan, next, obs, next.target)
-                                                   : next.target;
+        return next.phase == MissionPhase::kRescue
+                   ? intake_point(plan, next.rescued, next.chasing, obs, next.target)
+                   : next.target;
       }
-      return intake_point(plan, next, obs, next.target);
+      return intake_point(plan, next.rescued, next.chasing, obs, next.target);
     }
     case MissionPhase::kReturn:
       if (norm(Vec3{plan.safe_zone.x - p.x, plan.safe_zone.y - p.y, 0.0}) <

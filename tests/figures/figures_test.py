@@ -351,12 +351,13 @@ check_files(cf, rescue, figures, {"trajectories", "snapshots", "trajectories_3d"
                                   "errors", "safety"})
 check_series(cf, rescue, figures)
 events = lines_by_gid(figures["errors"])
-check("event:phase:4.65" in events and "event:phase:82.7" in events,
+check("event:phase:4.65" in events and "event:phase:83.35" in events,
       f"rescue: the search and rescue phases are marked ({[g for g in events if 'event' in g]})")
 times = cf.snapshot_times(run)
 check_times(run, times, "rescue")
 # Each phase has a snapshot, or one within 2 % of the run (4.65 s is that close to 0 s).
-check(all(any(abs(t - p) <= 2.0 for t in times) for p in (4.65, 82.7)) and 82.7 in times,
+check(all(any(abs(t - p) <= 2.0 for t in times) for p in (4.65, 83.35)) and
+      any(abs(t - 83.35) < 1e-9 for t in times),
       f"rescue: snapshots at the phases ({times})")
 check_labels_clear(run, figures["trajectories"], "rescue")
 check_legends_and_axes(cf, figures["errors"], "rescue errors")

@@ -1,5 +1,6 @@
-// The rescue mission's pieces: allocation, lanes, the radio that pairs with k leaders, and the
-// explorer's phases driven by hand-made observations.
+// The rescue mission's pieces: allocation, lanes, the radio that pairs with k leaders, the
+// explorer's phases driven by hand-made observations, and how the explorer keeps the lost robots
+// it carries clear (of obstacles, of each other, of the other swarm at home).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -156,6 +157,108 @@ TEST(Mission, ExplorerGoesThroughItsPhases) {
   obs.position = {-5, 1, 0};
   explorer_goal(self, mem, obs, next);
   EXPECT_EQ(next.phase, MissionPhase::kDone);
+}
+
+TEST(Mission, HomesFarEnoughApartThatALostRobotHearsOnlyItsSwarm) {
+  // formation_radius 2, the lost robot's radio 3 m: max(2 * 2 + 2, 2 + 3 + 1) = 6 m apart; with
+  // a 5 m radio max(6, 2 + 5 + 1) = 8 m. Homes side by side across safe_zone [-10, 0].
+  const Model short_radio = compile(load_scenario_text(mission_text("auto"), "t.yaml"));
+  EXPECT_EQ(short_radio.missions[0].safe_zone, (Vec3{-10, -3, 0}));
+  EXPECT_EQ(short_radio.missions[1].safe_zone, (Vec3{-10, 3, 0}));
+  std::string text = mission_text("auto");
+  text.replace(text.find("comm_range: 3"), 13, "comm_range: 5");
+  const Model long_radio = compile(load_scenario_text(text, "t.yaml"));
+  EXPECT_EQ(long_radio.missions[0].safe_zone, (Vec3{-10, -4, 0}));
+  EXPECT_EQ(long_radio.missions[1].safe_zone, (Vec3{-10, 4, 0}));
+  EXPECT_DOUBLE_EQ(long_radio.missions[0].standoff, 1.0);  // half the formation radius
+}
+
+// An explorer at the origin that has brought in lost robot 0 (agent 9) and sees lost robot 1
+// (agent 10) in search.
+struct Carrier {
+  MissionPlan plan;
+  ControlProfile profile;
+  AgentParams self;
+  Carrier() {
+    plan.rescuers = {2, 3, 4};
+    plan.lost = {9, 10};
+    plan.lanes = {{10, 0, 0}};
+    plan.standoff = 1.25;
+    profile.dt = 0.05;
+    profile.apf.enabled = true;
+    profile.apf.k_rep = 0.05;
+    profile.apf.d_safe = 0.1;
+    profile.apf.d_max = 0.8;
+    self.role = Role::kTarget;
+    self.control = ControlLaw::kMission;
+    self.mission = &plan;
+    self.profile = &profile;
+  }
+};
+
+TEST(Mission, SecondRobotIsTakenInOnTheSideAwayFromTheCarriedOne) {
+  Carrier c;
+  AgentMemory mem = initial_memory(c.self);
+  mem.phase = MissionPhase::kSearch;
+  mem.rescued = 1;  // robot 0 is carried
+  AgentMemory next;
+  Observation obs;
+  // The carried robot 1 m ahead (+x), the new one at (5, 0): the centre goes 1.25 m beyond it,
+  // so the new robot enters at -1.25 m, opposite the carried one.
+  const SensedAgent ahead[] = {{9, {1, 0, 0}, 0.2}, {10, {5, 0, 0}, 0.2}};
+  obs.agents = ahead;
+  next = mem;
+  EXPECT_EQ(explorer_goal(c.self, mem, obs, next), (Vec3{6.25, 0, 0}));
+  EXPECT_EQ(next.phase, MissionPhase::kRescue);
+  EXPECT_EQ(next.chasing, 1);
+  // Still in rescue, the robot moved to (5, 2): the point follows it, away from the carried one.
+  mem = next;
+  const SensedAgent moved[] = {{9, {1, 0, 0}, 0.2}, {10, {5, 2, 0}, 0.2}};
+  obs.agents = moved;
+  next = mem;
+  EXPECT_EQ(explorer_goal(c.self, mem, obs, next), (Vec3{6.25, 2, 0}));
+  // A carried robot at the centre: the new one enters 1.25 m in along the approach.
+  mem.phase = MissionPhase::kSearch;
+  mem.chasing = -1;
+  const SensedAgent centre[] = {{9, {0.1, 0, 0}, 0.2}, {10, {0, 5, 0}, 0.2}};
+  obs.agents = centre;
+  next = mem;
+  EXPECT_EQ(explorer_goal(c.self, mem, obs, next), (Vec3{0, 3.75, 0}));
+  // Carrying nobody: straight for the robot, as before.
+  mem.rescued = 0;
+  next = mem;
+  EXPECT_EQ(explorer_goal(c.self, mem, obs, next), (Vec3{0, 5, 0}));
+}
+
+TEST(Mission, CarriedRobotIsKeptClearOfTheObstaclesTheExplorerSees) {
+  Carrier c;
+  AgentMemory mem = initial_memory(c.self);
+  mem.rescued = 1;
+  Observation obs;
+  // An obstacle 3 m from the explorer on its -x side (normal +x); the carried robot 2.1 m towards
+  // it: its distance is at least 3 - 2.1 = 0.9 m, (19) d = 0.9 - 0.2 - 0.1 = 0.6 <= d_max, and
+  // the push along +x is k_rep (1/d - 1/d_max) / d^2 = 0.05 (1/0.6 - 1/0.8) / 0.36.
+  const SensedObstacle wall[] = {{0, 3.0, {1, 0, 0}, 0.0}};
+  obs.obstacles = wall;
+  const SensedAgent near[] = {{9, {-2.1, 0, 0}, 0.2}, {10, {-2.1, 0.5, 0}, 0.2}};
+  obs.agents = near;
+  const Vec3 push = carried_clearance(c.self, mem, obs);
+  EXPECT_NEAR(push.x, 0.05 * (1 / 0.6 - 1 / 0.8) / 0.36, 1e-12);  // robot 10 is not carried
+  EXPECT_EQ(push.y, 0.0);
+  // On the far side the bound is 5.1 m: nothing; not carried: nothing; APF off: nothing.
+  const SensedAgent far[] = {{9, {2.1, 0, 0}, 0.2}};
+  obs.agents = far;
+  EXPECT_EQ(carried_clearance(c.self, mem, obs), Vec3{});
+  obs.agents = near;
+  mem.rescued = 0;
+  EXPECT_EQ(carried_clearance(c.self, mem, obs), Vec3{});
+  // The robot it goes for counts once it is inside the hull (hold > 0).
+  mem.chasing = 1;
+  mem.hold = 0.05;
+  EXPECT_GT(carried_clearance(c.self, mem, obs).x, 0.0);
+  mem.rescued = 1;
+  c.profile.apf.enabled = false;
+  EXPECT_EQ(carried_clearance(c.self, mem, obs), Vec3{});
 }
 
 }  // namespace
