@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/geometry/hull.hpp"

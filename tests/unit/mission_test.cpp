@@ -226,6 +226,8 @@ TEST(Mission, SecondRobotIsTakenInOnTheSideAwayFromTheCarriedOne) {
   EXPECT_EQ(explorer_goal(c.self, mem, obs, next), (Vec3{0, 3.75, 0}));
   // Carrying nobody: straight for the robot, as before.
   mem.rescued = 0;
+  const SensedAgent alone[] = {{10, {0, 5, 0}, 0.2}};
+  obs.agents = alone;
   next = mem;
   EXPECT_EQ(explorer_goal(c.self, mem, obs, next), (Vec3{0, 5, 0}));
 }
