@@ -4,19 +4,21 @@
 # a network namespace of its own (`unshare -n`, loopback only), so runs never hear each other and
 # nothing leaves the machine. Prints one line per run and, last, one JSON line with the totals
 # (runs, successes, runs with 0 collisions, collisions per run, the collision pairs, and the
-# command staleness of every run: mean / p99 / max steps).
+# command staleness of every run: mean / p99 / max steps). A run exits 1 when an expectation of
+# the scenario failed (`--check`).
 #
 # Usage: scripts/measure_rescue_freerun.sh [--runs N] [--rate R] [--jobs J] [--out DIR]
 #                                          [--scenario S] [--set KEY=VALUE]...
 # Needs root (for unshare -n) and a build (scripts/build.sh); COHORT= picks another binary. A run
-# lasts the mission's simulated time / RATE of wall time (about 330 s at 1x), so run batches in
-# parallel: each run is the world and 17 agent processes at 20 Hz, light on CPU.
+# lasts the mission's simulated time / RATE of wall time (about 330 s at 1x); runs go in parallel,
+# but each (the world and 17 agent processes at 20 Hz) takes about a third of a core at 1x, and
+# more at once than the machine has room for makes every command staler (docs/distributed.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 COHORT=${COHORT:-build/bin/cohort}
 RUNS=20
 RATE=1
-JOBS=10
+JOBS=3
 OUT=
 SCENARIO=rescue_mission
 sets=()
@@ -28,7 +30,7 @@ while [[ $# -gt 0 ]]; do
     --out) OUT=$2; shift 2 ;;
     --scenario) SCENARIO=$2; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
-    -h | --help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "measure_rescue_freerun.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -48,7 +50,7 @@ one() {
   rm -rf "$dir"
   local code=0
   unshare -n bash -c 'ip link set lo up && exec "$@"' run "$COHORT" launch "$SCENARIO" \
-    --rate "$RATE" --out "$dir" --quiet "${sets[@]}" >"$OUT/run-$1.log" 2>&1 || code=$?
+    --rate "$RATE" --out "$dir" --quiet --check "${sets[@]}" >"$OUT/run-$1.log" 2>&1 || code=$?
   echo "$code" >"$OUT/run-$1.code"
 }
 
@@ -60,9 +62,9 @@ for k in $(seq 1 "$RUNS"); do
 done
 wait
 
-/usr/bin/python3 - "$OUT" "$RUNS" "$RATE" <<'PY'
+/usr/bin/python3 - "$OUT" "$RUNS" "$RATE" "$SCENARIO" <<'PY'
 import json, os, sys
-out, runs, rate = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+out, runs, rate, scenario = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 rows = []
 for k in range(1, runs + 1):
     path = os.path.join(out, f"run-{k}", "summary.json")
@@ -87,7 +89,7 @@ for k in range(1, runs + 1):
           f"{row['min_agent_margin']:.3f} / obstacles {row['min_obstacle_margin']:.3f} m, staleness "
           f"mean / p99 / max {st.get('mean', float('nan')):.3g} / {st.get('p99')} / {st.get('max')} steps")
 ok = [r for r in rows if "success" in r]
-total = {"scenario": os.path.basename(out), "rate": rate, "runs": runs,
+total = {"scenario": scenario, "rate": rate, "runs": runs,
          "successes": sum(1 for r in ok if r["success"] and r["status"] == "completed"),
          "zero_collision_runs": sum(1 for r in ok if r["collisions"] == 0),
          "collisions_per_run": [r.get("collisions") for r in rows],
