@@ -469,8 +469,12 @@ void prepare_safety_filter(Model& m) {
     if (a.role != Role::kTarget) fastest = std::max(fastest, m.max_speed[i]);
   }
   if (!on) return;
+  // With a declared delay tau the margins are taken (v_i + v_j) tau short (barrier.hpp), so a
+  // condition binds that much farther out.
+  const double tau = m.profiles.front().delay;
   const double needed = 2.0 * m.max_radius + 2.0 * m.spec.apf.d_safe +
-                        2.0 * fastest * m.spec.dt / safety.gamma + 2.0 * kBarrierMargin;
+                        2.0 * fastest * m.spec.dt / safety.gamma + 2.0 * fastest * tau +
+                        2.0 * kBarrierMargin;
   for (std::size_t i = 0; i < n; ++i) {
     const AgentParams& a = m.agents[i];
     if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range >= needed)
@@ -479,7 +483,7 @@ void prepare_safety_filter(Model& m) {
     where.key += ".sensor_range";
     throw ScenarioError(where, "the safety filter needs a sensor range of at least " +
                                    std::to_string(needed) + " m (2 max radius + 2 d_safe + " +
-                                   "2 fastest speed dt / gamma), got " +
+                                   "2 fastest speed (dt / gamma + asynchrony.max_delay)), got " +
                                    std::to_string(a.sensor_range));
   }
 }
@@ -772,7 +776,8 @@ Model compile(ScenarioSpec spec) {
   m.listed_count = static_cast<int>(listed);
 
   // Shared tables first, sized once: the agents point into them.
-  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, s.resilience, s.scaling});
+  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, 0.0, s.resilience, s.scaling});
+  if (s.safety.delay_margin) m.profiles.back().delay = s.asynchrony.max_delay;
   m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
   m.dynamics.reserve(listed + 1);
   for (const AgentSpec& a : s.agents) m.dynamics.push_back(a.dynamics);

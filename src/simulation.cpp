@@ -102,6 +102,9 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   memory_next_ = state_.memory;
   network_ = SimulatedNetwork(model);
   if (network_.enabled()) network_.record(state_);
+  async_ = Asynchrony(model);
+  if (async_.enabled())
+    held_ = CommandHold<Commitment>(model.agent_count, async_.max_delay_steps());
   scratch_.resize(static_cast<std::size_t>(threads_));
   // Capacities up front, so the step does not grow them later on: what a sensor or an inbox can
   // hold, capped for large scenarios (a crowd denser than the cap grows its buffer once).
@@ -346,9 +349,27 @@ void Simulation::decide_all() {
     if (network_.enabled()) network_.deliver(i, links().in_neighbours(i), state_);
     const Observation obs = observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, &s.tally);
     if (options_.external_decisions) return;  // supply() brings the decision
-    const Command d = decide_into(m.agents[ui], state_.memory[ui], obs, memory_next_[ui],
-                                  heartbeat_table(m, std::span<double>(heartbeat_next_), i));
-    decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
+    const auto decide = [&]() -> Commitment {
+      const Command d = decide_into(m.agents[ui], state_.memory[ui], obs, memory_next_[ui],
+                                    heartbeat_table(m, std::span<double>(heartbeat_next_), i));
+      return {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
+    };
+    if (!async_.enabled()) {
+      decisions_[ui] = decide();
+      return;
+    }
+    // Free-running (network/asynchrony.hpp): i decides only at its own ticks, and what acts now
+    // is the newest command whose delay has passed; between ticks its memory and table hold.
+    std::int64_t tick = 0;
+    if (async_.ticks(i, state_.step, &tick)) {
+      held_.push(i, state_.step, state_.step + async_.latency(i, tick), decide());
+    } else {
+      memory_next_[ui] = state_.memory[ui];
+      const auto table = heartbeat_table(m, std::span<const double>(state_.heartbeat), i);
+      std::copy(table.begin(), table.end(),
+                heartbeat_table(m, std::span<double>(heartbeat_next_), i).begin());
+    }
+    decisions_[ui] = held_.acting(i, state_.step);
   };
   // A parallel region costs microseconds to open even with `if (false)` (libgomp builds a team
   // and allocates it): a small step runs the plain loop instead.

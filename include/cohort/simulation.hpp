@@ -15,6 +15,7 @@
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/metrics/run_record.hpp"
 #include "cohort/model.hpp"
+#include "cohort/network/asynchrony.hpp"
 #include "cohort/network/simulated_network.hpp"
 #include "cohort/spatial/obstacle_grid.hpp"
 #include "cohort/spatial/point_grid.hpp"
@@ -175,6 +176,8 @@ class COHORT_API Simulation {
   std::vector<double> heartbeat_next_;    // [agents * heartbeat_width] tables decided at t
   std::vector<AgentMemory> memory_next_;  // [agents] memories decided at t
   SimulatedNetwork network_;              // the scenario's `network:`, if any
+  Asynchrony async_;                      // the scenario's `asynchrony:`, if any
+  CommandHold<Commitment> held_;          // with it: the commands decided, not yet acting
 };
 
 }  // namespace cohort

@@ -187,6 +187,9 @@ enum class SafetyFilter : std::uint8_t { kNone, kCbf };
 struct SafetySpec {
   SafetyFilter filter = SafetyFilter::kNone;  // `filter`: none | cbf
   double gamma = 0.5;  // `gamma`, in (0, 1]: each margin h keeps h(t + dt) >= (1 - gamma) h(t)
+  // `delay_margin`: every margin is taken short by how far the two bodies can move in
+  // asynchrony.max_delay (docs/safety.md, "Delay"); false only to show what it prevents.
+  bool delay_margin = true;
 };
 
 struct ObstacleSpec {
@@ -342,6 +345,20 @@ struct NetworkSpec {
   std::vector<OutageSpec> outages;  // `outages`
 };
 
+// What free-running does to when agents decide and how old their view is (docs/network.md,
+// "Asynchrony"). Agent i decides at its own control ticks, every `period` steps from a clock
+// offset, each tick up to `jitter` steps late; the command a tick decides acts from a few steps
+// later and until the next one acts, so the command applied at a step was decided from a view
+// at most max_delay old. Without the section (all defaults) every agent decides every step from
+// the current view. YAML `asynchrony:`.
+struct AsynchronySpec {
+  int period = 1;      // `period`, steps, in [1, 1e4]: the control period (or the range's low end)
+  int period_max = 1;  // `period: [lo, hi]`: each agent's period drawn in [period, period_max]
+  int offset = 0;  // `offset`, steps, in [0, 1e4]: each agent's clock offset drawn in [0, offset]
+  int jitter = 0;  // `jitter`, steps, in [0, period): each tick up to this many steps late
+  double max_delay = 0.0;  // `max_delay`, s, whole steps >= period_max + jitter - 1, <= 1e4 steps
+};
+
 struct ScenarioSpec {
   std::string name;         // `name`: [A-Za-z0-9_-]+, names the output folder
   std::string description;  // `description`: one line for `cohort list`
@@ -364,6 +381,7 @@ struct ScenarioSpec {
   ResilienceSpec resilience;
   std::optional<MissionSpec> mission;
   NetworkSpec network;
+  AsynchronySpec asynchrony;
   GraphSpec graph;
   MetricsSpec metrics;
   OutputSpec output;

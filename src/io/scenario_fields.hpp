@@ -38,6 +38,12 @@ void read_allow(const Value& value, GraphSpec& out, const Field<GraphSpec>& f);
 void read_formations(const Value& value, ResilienceSpec& out, const Field<ResilienceSpec>& f);
 void check_controller(const MapReader& map, const ControllerSpec& c);
 void check_apf(const MapReader& map, const ApfSpec& apf);
+void read_period(const Value& value, AsynchronySpec& out, const Field<AsynchronySpec>& f);
+std::string write_period(const AsynchronySpec& a, const Field<AsynchronySpec>& f);
+void check_asynchrony(const MapReader& map, const AsynchronySpec& a);
+
+// asynchrony: periods, offsets and jitters in steps; max_delay in whole steps of dt.
+inline constexpr int kMaxAsyncSteps = 10'000;
 
 inline std::string point_list(const std::vector<Vec3>& points) {
   std::string out = "[";
@@ -91,6 +97,8 @@ inline constexpr Field<ApfSpec> kApfFields[] = {
 inline constexpr Field<SafetySpec> kSafetyFields[] = {
     field<&SafetySpec::filter>("filter", "none or the barrier-condition filter"),
     field<&SafetySpec::gamma>("gamma", kUnitInterval, "", "h(t + dt) >= (1 - gamma) h(t)"),
+    field<&SafetySpec::delay_margin>("delay_margin", "margins allow for asynchrony.max_delay")
+        .when_set(),
 };
 
 inline constexpr Field<MetricsSpec> kMetricsFields[] = {
@@ -333,6 +341,17 @@ inline constexpr Field<NetworkSpec> kNetworkFields[] = {
         }),
 };
 
+inline constexpr Field<AsynchronySpec> kAsynchronyFields[] = {
+    other<AsynchronySpec>("period", "steps", "control period, or [lo, hi] drawn per agent",
+                          &read_period, &write_period),
+    field<&AsynchronySpec::offset>("offset", integers(0, kMaxAsyncSteps), "steps",
+                                   "clock offset drawn per agent in [0, offset]"),
+    field<&AsynchronySpec::jitter>("jitter", integers(0, kMaxAsyncSteps), "steps",
+                                   "each tick up to this late"),
+    field<&AsynchronySpec::max_delay>("max_delay", kTimeOrZero, "s",
+                                      "largest age of the view a command was decided from"),
+};
+
 inline constexpr Field<GraphSpec> kGraphFields[] = {
     other<GraphSpec>(
         "allow", "", "assumptions allowed to fail", &read_allow,
@@ -344,6 +363,27 @@ inline constexpr Field<ExpectCheck> kExpectFields[] = {
     other<ExpectCheck>("max", "", "the value must be <= this"),
     other<ExpectCheck>("equals", "", "the value's text must be this"),
 };
+
+// `asynchrony:` is written only when it differs from the defaults (every agent deciding every
+// step), so the resolved file of a scenario without it stays as it was.
+inline bool is_default(const AsynchronySpec& a) {
+  const AsynchronySpec d;
+  return a.period == d.period && a.period_max == d.period_max && a.offset == d.offset &&
+         a.jitter == d.jitter && a.max_delay == d.max_delay;
+}
+inline void write_asynchrony(Writer& w, const ScenarioSpec& s, const Field<ScenarioSpec>& f) {
+  if (is_default(s.asynchrony)) return;
+  w.open(f.key);
+  write_fields(w, kAsynchronyFields, s.asynchrony);
+  w.close();
+}
+constexpr Field<ScenarioSpec> asynchrony_section() {
+  Field<ScenarioSpec> f = section<&ScenarioSpec::asynchrony, kAsynchronyFields, &check_asynchrony>(
+      "asynchrony", "an asynchrony map {period, offset, jitter, max_delay}",
+      "free-running control ticks and staleness");
+  f.write_block = &write_asynchrony;
+  return f;
+}
 
 // ---- the top level, in the order of scenario.resolved.yaml ----
 
@@ -371,6 +411,7 @@ inline constexpr Field<ScenarioSpec> kTopFields[] = {
     section<&ScenarioSpec::network, kNetworkFields>(
         "network", "a network map {delay, drop, outages}", "delay, loss and outages")
         .by_hand(),
+    asynchrony_section(),
     section<&ScenarioSpec::scaling, kScalingFields>("scaling", "a scaling map",
                                                     "formation scaling"),
     other<ScenarioSpec>("faults", "", "scheduled agent failures"),

@@ -98,6 +98,7 @@ std::vector<ScenarioKey> scenario_keys() {
   describe("mission", io::kMissionFields, out);
   describe("network", io::kNetworkFields, out);
   describe("outages", io::kOutageFields, out);
+  describe("asynchrony", io::kAsynchronyFields, out);
   describe("graph", io::kGraphFields, out);
   describe("metrics", io::kMetricsFields, out);
   describe("output", io::kOutputFields, out);

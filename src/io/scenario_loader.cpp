@@ -115,10 +115,70 @@ void check_apf(const MapReader& map, const ApfSpec& apf) {
   }
 }
 
+// `period: N` or `period: [lo, hi]` (each agent's drawn in [lo, hi]).
+void read_period(const Value& value, AsynchronySpec& out, const Field<AsynchronySpec>& /*f*/) {
+  if (!value.node.IsSequence()) {
+    out.period = out.period_max = read_int(value, 1, kMaxAsyncSteps);
+    return;
+  }
+  const std::vector<Value> ends = read_list(value, "a period [lo, hi], steps");
+  if (ends.size() != 2) {
+    value.fail("expected a period in steps or a range [lo, hi] of two integers, got a list of " +
+               std::to_string(ends.size()));
+  }
+  out.period = read_int(ends[0], 1, kMaxAsyncSteps);
+  out.period_max = read_int(ends[1], 1, kMaxAsyncSteps);
+  if (out.period_max < out.period) {
+    ends[1].fail("expected hi >= lo (" + std::to_string(out.period) + "), got " +
+                 std::to_string(out.period_max));
+  }
+}
+
+std::string write_period(const AsynchronySpec& a, const Field<AsynchronySpec>& /*f*/) {
+  if (a.period == a.period_max) return std::to_string(a.period);
+  return "[" + std::to_string(a.period) + ", " + std::to_string(a.period_max) + "]";
+}
+
+void check_asynchrony(const MapReader& map, const AsynchronySpec& a) {
+  // A tick may be late by less than a period, so ticks keep their order (docs/network.md).
+  if (a.jitter >= a.period) {
+    map.get("jitter")->fail("expected jitter < the shortest period (" + std::to_string(a.period) +
+                            " steps), got " + std::to_string(a.jitter));
+  }
+}
+
 }  // namespace cohort::io
 
 namespace cohort {
 namespace {
+
+// asynchrony.max_delay against dt: a whole number of steps, at least the longest hold (a period
+// plus a late tick, less the step the command acts in), at most kMaxAsyncSteps.
+void check_max_delay(const io::MapReader& top, const ScenarioSpec& spec) {
+  const auto section = top.get("asynchrony");
+  if (!section || !section->node.IsMap()) return;
+  const AsynchronySpec& a = spec.asynchrony;
+  const double steps = a.max_delay / spec.dt;
+  const double whole = std::round(steps);
+  const int hold = a.period_max + a.jitter - 1;
+  const auto at = io::MapReader(*section).get("max_delay");
+  const io::Value where = at ? *at : *section;
+  const std::string dt = "dt = " + io::format_number(spec.dt) + " s";
+  if (std::fabs(steps - whole) > 1e-9 * std::max(1.0, whole)) {
+    where.fail("expected a whole number of steps of " + dt + ", got " +
+               io::format_number(a.max_delay) + " s = " + io::format_number(steps) + " steps");
+  }
+  if (whole > io::kMaxAsyncSteps) {
+    where.fail("expected at most " + std::to_string(io::kMaxAsyncSteps) + " steps of " + dt +
+               ", got " + io::format_number(whole));
+  }
+  if (whole < hold) {
+    where.fail("expected at least period + jitter - 1 = " + std::to_string(hold) + " steps (" +
+               io::format_number(hold * spec.dt) + " s at " + dt +
+               "): a command is held until the next tick's acts, got " + io::format_number(whole) +
+               " steps");
+  }
+}
 
 using io::check_fields;
 using io::MapReader;
@@ -673,6 +733,7 @@ ScenarioSpec interpret(const Value& root) {
   if (auto mission = top.get("mission")) spec.mission = read_mission(*mission, spec.agents);
   if (auto network = top.get("network")) spec.network = read_network(*network, spec.agents);
   check_mission_control(spec, refs);
+  check_max_delay(top, spec);
   if (auto expect = top.get("expect")) spec.expect = io::read_expect(*expect);
 
   // What the run will need, refused at the key that asks for too much (compile checks again).

@@ -1,5 +1,7 @@
 #include "cohort/safety/barrier.hpp"
 
+#include <algorithm>
+
 #include "cohort/avoidance/apf.hpp"
 
 namespace cohort {
@@ -10,6 +12,11 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
   const ControlProfile& profile = *self.profile;
   const double rate = profile.safety.gamma / profile.dt;  // gamma / dt, 1/s
   const double d_safe = profile.apf.d_safe;
+  const double tau = profile.delay;  // s: the view's largest age when the command acts
+  // Under a delay h is the worst case when the command acts; below zero the agent may only not
+  // close in (barrier.hpp): the margin is then possibly, not surely, short, and pushing away at
+  // gamma |h| / dt would ask for more than u_max.
+  const auto held = [tau](double h) { return tau > 0.0 ? std::max(h, 0.0) : h; };
   const auto add = [&](Vec3 n, double b) {
     if (self.planar) n.z = 0.0;              // the step cannot move a ground robot vertically
     if (b <= -self.u_max * norm(n)) return;  // holds for every |u| <= u_max
@@ -22,9 +29,9 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
   if (self.senses_obstacles) {
     for (const SensedObstacle& o : obs.obstacles) {
       // (5): h = signed surface distance - (r_i + d_safe).
-      const double h =
-          obstacle_effective_distance(o.distance, self.radius, d_safe) - kBarrierMargin;
-      add(o.normal, -rate * h + o.speed);
+      const double h = obstacle_effective_distance(o.distance, self.radius, d_safe) -
+                       kBarrierMargin - delay_margin(self.u_max, o.speed, tau);
+      add(o.normal, -rate * held(h) + o.speed);
     }
   }
   if (self.senses_agents && self.role != Role::kTarget) {
@@ -33,9 +40,9 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
       const Vec3 diff = obs.position - a.position;
       const double dist = norm(diff);
       const Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};
-      const double h =
-          agent_effective_distance(dist, self.radius, a.radius, d_safe) - kBarrierMargin;
-      add(n, a.shares_barrier ? -0.5 * rate * h : -rate * h + a.speed);
+      const double h = agent_effective_distance(dist, self.radius, a.radius, d_safe) -
+                       kBarrierMargin - delay_margin(self.u_max, a.speed, tau);
+      add(n, a.shares_barrier ? -0.5 * rate * held(h) : -rate * held(h) + a.speed);
     }
   }
   return result;

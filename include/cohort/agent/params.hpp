@@ -24,6 +24,7 @@ struct ControlProfile {
   ApfSpec apf;                // (19)-(27)
   double dt = 0.01;           // control period, s
   SafetySpec safety;          // the safety filter after the controller
+  double delay = 0.0;         // s: the staleness its margins allow for (safety/barrier.hpp)
   ResilienceSpec resilience;  // heartbeats, reconfiguration, election (formations point here)
   ScalingSpec scaling;        // formation scaling (10)-(11)
   // control kCustom: the registered law and its parameters (control/law.hpp). Here rather than

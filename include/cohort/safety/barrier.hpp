@@ -11,6 +11,17 @@
 //   agent j that does not (at most s_j):         n . u >= -gamma h / dt + s_j
 // where n is the unit gradient of h. Each h is taken kBarrierMargin short, so rounding cannot
 // carry a margin that converges to the boundary below zero.
+//
+// Delay (profile.delay = tau > 0, the scenario's asynchrony.max_delay): the command acts up to tau
+// after the view it was decided from, and meanwhile agent i may have moved up to u_max_i tau and
+// the other body up to s tau (s_o, s_j; 0 for a static obstacle). The margins are 1-Lipschitz in
+// each position, so every condition is written for the worst-case margin when the command acts,
+//     h_tau = h - (u_max_i + s) tau      (delay_margin() below),
+// and with h_tau < 0 (possibly, not surely, short) for  n . u >= s  only: do not close in.
+// Then h_tau >= 0 gives h(step after) >= (1 - gamma) h_tau >= 0 whatever acted in between, and a
+// command from h_tau < 0 never closes in, so a margin falls only under commands that keep it
+// >= 0 (docs/safety.md, "Delay"). The idea of Singletary, Chen and Ames's barrier functions for
+// sampled-data systems with input delay (CDC 2020), the displacement bounded by the speeds (1).
 
 #include <span>
 
@@ -21,6 +32,12 @@
 namespace cohort {
 
 inline constexpr double kBarrierMargin = 1e-6;  // m
+
+// How far two bodies can close in `tau` seconds at speeds at most v_i and v_other: what every
+// margin is taken short by under a declared delay, m.
+constexpr double delay_margin(double v_i, double v_other, double tau) {
+  return (v_i + v_other) * tau;
+}
 
 struct BarrierConditions {
   std::size_t count = 0;  // conditions written to the output
