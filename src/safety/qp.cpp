@@ -74,6 +74,21 @@ Candidate candidate(const Vec3& u_nom, std::span<const HalfSpace> h, double u_ma
     return v;
   };
   std::array<double, 3> r{}, x{};
+  // One step of iterative refinement of A v = b: with two nearly opposite normals (a body on each
+  // side, both conditions at b = 0 as the delay margin writes them) the Gram matrix is
+  // ill-conditioned and the first solve misses by more than the feasibility test's slack.
+  const auto refine = [&](Vec3& v, std::array<double, 3>& coefficients) {
+    std::array<double, 3> residual{}, correction{};
+    for (int k = 0; k < set.size; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      residual[uk] = b[uk] - dot(a[uk], v);
+    }
+    if (!solve_gram(a, set.size, residual, correction)) return;
+    v += back(correction);
+    for (int k = 0; k < set.size; ++k) {
+      coefficients[static_cast<std::size_t>(k)] += correction[static_cast<std::size_t>(k)];
+    }
+  };
   if (!set.ball) {
     // u = u_nom + A^T lambda with A u = b.
     for (int k = 0; k < set.size; ++k) {
@@ -82,6 +97,7 @@ Candidate candidate(const Vec3& u_nom, std::span<const HalfSpace> h, double u_ma
     }
     if (!solve_gram(a, set.size, r, x)) return c;
     c.u = u_nom + back(x);
+    refine(c.u, x);
     c.valid = true;
     for (int k = 0; k < set.size; ++k) {
       c.multipliers = c.multipliers && x[static_cast<std::size_t>(k)] >= -kTolerance;
@@ -91,7 +107,8 @@ Candidate candidate(const Vec3& u_nom, std::span<const HalfSpace> h, double u_ma
   // On the sphere: the affine set's point nearest the origin, plus the part of u_nom in the
   // set's directions scaled onto the sphere; (1 + nu) u = u_nom + A^T lambda with nu >= 0.
   if (!solve_gram(a, set.size, b, x)) return c;
-  const Vec3 centre = back(x);
+  Vec3 centre = back(x);
+  refine(centre, x);
   for (int k = 0; k < set.size; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     r[uk] = dot(a[uk], u_nom);

@@ -12,6 +12,7 @@
 
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/safety/barrier.hpp"
+#include "cohort/safety/qp.hpp"
 #include "cohort/simulation.hpp"
 
 namespace cohort {
@@ -255,6 +256,28 @@ TEST(Asynchrony, SameBitsAtOneAndTwoThreads) {
   EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(Vec3)));
   const std::vector<Vec3> plain = positions(lockstep, 1);
   EXPECT_NE(0, std::memcmp(one.data(), plain.data(), one.size() * sizeof(Vec3)));
+}
+
+}  // namespace
+}  // namespace cohort
+
+namespace cohort {
+namespace {
+
+// A body on each side, both conditions at b = 0 (the delay margin's "do not close in"), normals
+// 1.7e-4 rad from opposite (scaling_corridor under asynchrony): only a sliver is feasible and
+// u = 0 is in it. The Gram matrix of the pair has determinant 3e-8; without a refinement step the
+// apex missed A u = 0 by 3e-9 and the solver called the problem infeasible.
+TEST(SafetyQp, NearlyOppositeConditionsStillFindTheApex) {
+  const std::vector<HalfSpace> h{{{-0.99865231192066584, 0.051899517295528483, 0}, 0.0},
+                                 {{0.99864322661610905, -0.052074042802213144, 0}, 0.0}};
+  const Vec3 u_nom{1.4992230235438753, 0.048273446903664759, 0};
+  for (const Projection& p :
+       {project_command(u_nom, h, 1.5), project_command_exhaustive(u_nom, h, 1.5)}) {
+    ASSERT_TRUE(p.feasible);
+    EXPECT_LT(norm(p.u), 1e-12);
+    for (const HalfSpace& c : h) EXPECT_GE(dot(c.a, p.u), -1e-15);
+  }
 }
 
 }  // namespace
