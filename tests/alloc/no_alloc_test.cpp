@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
@@ -81,6 +82,20 @@ TEST(NoAllocation, FaultScenariosStepWithoutTheHeapAcrossTheFault) {
       EXPECT_EQ(sim.state().step, warmup + steps) << name;
       EXPECT_FALSE(sim.record().reconfigurations.empty()) << name;  // the fault did happen
     }
+  }
+}
+
+// The asynchrony model (network/asynchrony.hpp) with the filter's delay margin, on the built-in
+// scenarios with obstacles and on a fault scenario (its heartbeat tables held between ticks):
+// the commands in flight live in a ring filled at construction.
+TEST(NoAllocation, AsynchronyStepsWithoutTheHeap) {
+  const std::vector<Override> set{{"asynchrony.period", "[2, 4]"}, {"asynchrony.offset", "10"},
+                                  {"asynchrony.jitter", "1"},      {"asynchrony.max_delay", "0.2"},
+                                  {"safety.filter", "cbf"},        {"apf.enabled", "false"}};
+  for (const char* name : {"apf_single_agent", "heart_formation", "reconfiguration"}) {
+    const Model m = compile(load_scenario(name, set));
+    Simulation sim(m, {1});
+    EXPECT_EQ(allocations_over(sim, 20, 300), 0) << name;
   }
 }
 
