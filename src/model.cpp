@@ -577,8 +577,13 @@ RunSize estimate_run_size(const ScenarioSpec& s) {
   const double replay = s.output.replay ? 2.0 * sizeof(Vec3) * s.output.replay_samples : 0.0;
   const double obstacles = 256.0 * (static_cast<double>(s.obstacles.size()) +
                                     (g.obstacle_radius > 0.0 ? std::max(0, g.swarms) : 0));
+  // The asynchrony model's commands in flight: max_delay / dt + 1 a agent, 64 bytes each.
+  const double held = s.asynchrony.max_delay > 0.0
+                          ? (std::round(s.asynchrony.max_delay / s.dt) + 1.0) * size.agents * 64.0
+                          : 0.0;
   size.ring_bytes = ring;
-  size.bytes = size.agents * kBytesPerAgent + ring + replay + obstacles;
+  size.held_bytes = held;
+  size.bytes = size.agents * kBytesPerAgent + ring + held + replay + obstacles;
   return size;
 }
 
@@ -605,6 +610,12 @@ SizeProblem check_run_size(const ScenarioSpec& s) {
                                  number_text(s.dt) + " = " + number_text(size.delay_steps) +
                                  " steps of messages in flight, more than the limit of " +
                                  std::to_string(kMaxDelaySteps) + "; give a shorter delay"};
+  }
+  if (size.bytes > kMaxRunBytes && size.held_bytes > 0.5 * size.bytes) {
+    return {"asynchrony.max_delay", "the run would need about " + gib(size.bytes) +
+                                        " GiB of memory, more than the limit of " +
+                                        gib(kMaxRunBytes) +
+                                        " GiB; give a shorter max_delay or use fewer agents"};
   }
   if (size.bytes > kMaxRunBytes) {
     const bool ring = size.ring_bytes > 0.5 * size.bytes;
