@@ -556,6 +556,12 @@ void check_initial_overlap(const Model& m) {
   }
 }
 
+// The asynchrony model's commands in flight: max_delay / dt + 1 an agent, 64 bytes each.
+double held_bytes(const ScenarioSpec& s, double agents) {
+  if (!(s.asynchrony.max_delay > 0.0)) return 0.0;
+  return (std::round(s.asynchrony.max_delay / s.dt) + 1.0) * agents * 64.0;
+}
+
 }  // namespace
 
 RunSize estimate_run_size(const ScenarioSpec& s) {
@@ -577,13 +583,9 @@ RunSize estimate_run_size(const ScenarioSpec& s) {
   const double replay = s.output.replay ? 2.0 * sizeof(Vec3) * s.output.replay_samples : 0.0;
   const double obstacles = 256.0 * (static_cast<double>(s.obstacles.size()) +
                                     (g.obstacle_radius > 0.0 ? std::max(0, g.swarms) : 0));
-  // The asynchrony model's commands in flight: max_delay / dt + 1 a agent, 64 bytes each.
-  const double held = s.asynchrony.max_delay > 0.0
-                          ? (std::round(s.asynchrony.max_delay / s.dt) + 1.0) * size.agents * 64.0
-                          : 0.0;
   size.ring_bytes = ring;
-  size.held_bytes = held;
-  size.bytes = size.agents * kBytesPerAgent + ring + held + replay + obstacles;
+  size.bytes =
+      size.agents * kBytesPerAgent + ring + held_bytes(s, size.agents) + replay + obstacles;
   return size;
 }
 
@@ -611,7 +613,7 @@ SizeProblem check_run_size(const ScenarioSpec& s) {
                                  " steps of messages in flight, more than the limit of " +
                                  std::to_string(kMaxDelaySteps) + "; give a shorter delay"};
   }
-  if (size.bytes > kMaxRunBytes && size.held_bytes > 0.5 * size.bytes) {
+  if (size.bytes > kMaxRunBytes && held_bytes(s, size.agents) > 0.5 * size.bytes) {
     return {"asynchrony.max_delay", "the run would need about " + gib(size.bytes) +
                                         " GiB of memory, more than the limit of " +
                                         gib(kMaxRunBytes) +

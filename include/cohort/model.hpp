@@ -141,7 +141,6 @@ struct RunSize {
   double delay_steps = 0;  // network.delay / dt (before rounding)
   double bytes = 0;        // estimated memory: agents, the delay ring, the replay's samples
   double ring_bytes = 0;   // of which the delay ring
-  double held_bytes = 0;   // of which the asynchrony model's commands in flight
 };
 COHORT_API RunSize estimate_run_size(const ScenarioSpec& spec);
 

@@ -168,6 +168,13 @@ TEST(Asynchrony, LoaderRefusesWhatTheModelCannotPromise) {
   EXPECT_NE(error(scenario("asynchrony: {period: [4, 2], max_delay: 1}\n")).find("hi >= lo"),
             std::string::npos);
   EXPECT_EQ(error(scenario("asynchrony: {period: [2, 4], jitter: 1, max_delay: 0.4}\n")), "");
+  // A million generated agents with 10,001 commands in flight each: 640 GB, refused at load.
+  const std::string crowd =
+      "name: t\ndt: 0.1\nduration: 2\ngenerate: {swarms: 100000}\n"
+      "asynchrony: {max_delay: 1000}\n";
+  const std::string why = error(crowd);
+  EXPECT_NE(why.find("asynchrony.max_delay"), std::string::npos) << why;
+  EXPECT_NE(why.find("shorter max_delay"), std::string::npos) << why;
 }
 
 TEST(SafetyBarrier, DelayMarginByHand) {
