@@ -469,8 +469,12 @@ void prepare_safety_filter(Model& m) {
     if (a.role != Role::kTarget) fastest = std::max(fastest, m.max_speed[i]);
   }
   if (!on) return;
+  // With a declared delay tau the margins are taken (v_i + v_j) tau short (barrier.hpp), so a
+  // condition binds that much farther out.
+  const double tau = m.profiles.front().delay;
   const double needed = 2.0 * m.max_radius + 2.0 * m.spec.apf.d_safe +
-                        2.0 * fastest * m.spec.dt / safety.gamma + 2.0 * kBarrierMargin;
+                        2.0 * fastest * m.spec.dt / safety.gamma + 2.0 * fastest * tau +
+                        2.0 * kBarrierMargin;
   for (std::size_t i = 0; i < n; ++i) {
     const AgentParams& a = m.agents[i];
     if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range >= needed)
@@ -479,7 +483,7 @@ void prepare_safety_filter(Model& m) {
     where.key += ".sensor_range";
     throw ScenarioError(where, "the safety filter needs a sensor range of at least " +
                                    std::to_string(needed) + " m (2 max radius + 2 d_safe + " +
-                                   "2 fastest speed dt / gamma), got " +
+                                   "2 fastest speed (dt / gamma + asynchrony.max_delay)), got " +
                                    std::to_string(a.sensor_range));
   }
 }
@@ -552,6 +556,12 @@ void check_initial_overlap(const Model& m) {
   }
 }
 
+// The asynchrony model's commands in flight: max_delay / dt + 1 an agent, 64 bytes each.
+double held_bytes(const ScenarioSpec& s, double agents) {
+  if (!(s.asynchrony.max_delay > 0.0)) return 0.0;
+  return (std::round(s.asynchrony.max_delay / s.dt) + 1.0) * agents * 64.0;
+}
+
 }  // namespace
 
 RunSize estimate_run_size(const ScenarioSpec& s) {
@@ -574,7 +584,8 @@ RunSize estimate_run_size(const ScenarioSpec& s) {
   const double obstacles = 256.0 * (static_cast<double>(s.obstacles.size()) +
                                     (g.obstacle_radius > 0.0 ? std::max(0, g.swarms) : 0));
   size.ring_bytes = ring;
-  size.bytes = size.agents * kBytesPerAgent + ring + replay + obstacles;
+  size.bytes =
+      size.agents * kBytesPerAgent + ring + held_bytes(s, size.agents) + replay + obstacles;
   return size;
 }
 
@@ -601,6 +612,12 @@ SizeProblem check_run_size(const ScenarioSpec& s) {
                                  number_text(s.dt) + " = " + number_text(size.delay_steps) +
                                  " steps of messages in flight, more than the limit of " +
                                  std::to_string(kMaxDelaySteps) + "; give a shorter delay"};
+  }
+  if (size.bytes > kMaxRunBytes && held_bytes(s, size.agents) > 0.5 * size.bytes) {
+    return {"asynchrony.max_delay", "the run would need about " + gib(size.bytes) +
+                                        " GiB of memory, more than the limit of " +
+                                        gib(kMaxRunBytes) +
+                                        " GiB; give a shorter max_delay or use fewer agents"};
   }
   if (size.bytes > kMaxRunBytes) {
     const bool ring = size.ring_bytes > 0.5 * size.bytes;
@@ -772,7 +789,8 @@ Model compile(ScenarioSpec spec) {
   m.listed_count = static_cast<int>(listed);
 
   // Shared tables first, sized once: the agents point into them.
-  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, s.resilience, s.scaling});
+  m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, 0.0, s.resilience, s.scaling});
+  if (s.safety.delay_margin) m.profiles.back().delay = s.asynchrony.max_delay;
   m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
   m.dynamics.reserve(listed + 1);
   for (const AgentSpec& a : s.agents) m.dynamics.push_back(a.dynamics);

@@ -85,6 +85,9 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   for (std::size_t i = 0; i < n; ++i) publish_memory(i);
   network_ = SimulatedNetwork(model);
   if (network_.enabled()) network_.record(state_);
+  async_ = Asynchrony(model);
+  if (async_.enabled())
+    held_ = CommandHold<Commitment>(model.agent_count, async_.max_delay_steps());
   scratch_.resize(static_cast<std::size_t>(threads_));
   // Capacities up front, so the step does not grow them later on: what a sensor or an inbox can
   // hold, capped for large scenarios (a crowd denser than the cap grows its buffer once).
@@ -368,12 +371,30 @@ void Simulation::decide_all() {
     const Observation obs =
         observe_into(i, s.inbox, s.obstacles, s.agents, s.candidates, s.hits, &s.tally);
     if (options_.external_decisions) return;  // supply() brings the decision
-    // The next memory is written in place over the one at t, which decide reads from a copy
-    // (the others hear the published snapshot, not this).
-    s.memory = state_.memory[ui];
-    const Command d = decide_into(m.agents[ui], s.memory, obs, state_.memory[ui],
-                                  heartbeat_table(m, std::span<double>(heartbeat_next_), i));
-    decisions_[ui] = {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
+    const auto decide = [&]() -> Commitment {
+      // The next memory is written in place over the one at t, which decide reads from a copy
+      // (the others hear the published snapshot, not this).
+      s.memory = state_.memory[ui];
+      const Command d = decide_into(m.agents[ui], s.memory, obs, state_.memory[ui],
+                                    heartbeat_table(m, std::span<double>(heartbeat_next_), i));
+      return {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
+    };
+    if (!async_.enabled()) {
+      decisions_[ui] = decide();
+      return;
+    }
+    // Free-running (network/asynchrony.hpp): i decides only at its own ticks, and what acts now
+    // is the newest command whose delay has passed; between ticks its memory (in place) and its
+    // heartbeat table hold.
+    std::int64_t tick = 0;
+    if (async_.ticks(i, state_.step, &tick)) {
+      held_.push(i, state_.step, state_.step + async_.latency(i, tick), decide());
+    } else {
+      const auto table = heartbeat_table(m, std::span<const double>(state_.heartbeat), i);
+      std::copy(table.begin(), table.end(),
+                heartbeat_table(m, std::span<double>(heartbeat_next_), i).begin());
+    }
+    decisions_[ui] = held_.acting(i, state_.step);
   };
   // A parallel region costs microseconds to open even with `if (false)` (libgomp builds a team
   // and allocates it): a small step runs the plain loop instead.

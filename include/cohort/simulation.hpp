@@ -15,6 +15,7 @@
 #include "cohort/metrics/metrics.hpp"
 #include "cohort/metrics/run_record.hpp"
 #include "cohort/model.hpp"
+#include "cohort/network/asynchrony.hpp"
 #include "cohort/network/simulated_network.hpp"
 #include "cohort/spatial/obstacle_grid.hpp"
 #include "cohort/spatial/point_grid.hpp"
@@ -193,7 +194,9 @@ class COHORT_API Simulation {
   std::vector<Published> published_;     // [agents] the message fields of the memory at t
   // The memories decided at t: decide writes them in place, so this is state_.memory itself.
   std::vector<AgentMemory>& memory_next_ = state_.memory;
-  SimulatedNetwork network_;  // the scenario's `network:`, if any
+  SimulatedNetwork network_;      // the scenario's `network:`, if any
+  Asynchrony async_;              // the scenario's `asynchrony:`, if any
+  CommandHold<Commitment> held_;  // with it: the commands decided, not yet acting
 };
 
 }  // namespace cohort
