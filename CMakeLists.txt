@@ -50,6 +50,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+# fmt's Dragonbox gives the digits of the CSV numbers (src/io/shortest_number.cpp), header-only
+# and private, so nothing of it reaches the library's users.
+find_package(fmt 9 REQUIRED)
 
 # Warnings as errors on our own targets only; no fused multiply-add so results do not depend on
 # what the compiler chose to contract (determinism across builds and machines).
@@ -89,9 +92,10 @@ target_include_directories(cohort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # nlohmann::json is in the public headers (the summary and replay data); yaml-cpp and Eigen are
-# not. Eigen is header-only, so nothing of it reaches a static library's users either.
+# not. Eigen and fmt are header-only, so nothing of it reaches a static library's users either.
 target_link_libraries(cohort PUBLIC nlohmann_json::nlohmann_json
                              PRIVATE yaml-cpp $<BUILD_INTERFACE:Eigen3::Eigen> OpenMP::OpenMP_CXX
+                                     $<BUILD_INTERFACE:fmt::fmt-header-only>
                                      $<BUILD_INTERFACE:cohort_options>)
 set_target_properties(cohort PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                         POSITION_INDEPENDENT_CODE ON

@@ -10,6 +10,7 @@ cd "$(dirname "$0")/.."
 packages=(
   g++ cmake ninja-build pkg-config
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev
+  libfmt-dev  # the shortest digits of the CSV numbers (header-only use)
   libgtest-dev libgmock-dev
   pybind11-dev
   libhdf5-dev  # run.h5 (--format hdf5)

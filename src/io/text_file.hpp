@@ -99,6 +99,10 @@ class TextFile {
 // The longest text append_number writes ("-2.2250738585072014e-308").
 inline constexpr std::size_t kMaxNumberText = 24;
 
+// The bytes std::to_chars(out, out + kMaxNumberText, value) writes, computed faster
+// (shortest_number.cpp).
+char* shortest_number(char* out, double value);
+
 // The shortest text that reads back as `value` (std::to_chars), "0" for -0, into `out`, which
 // has room for kMaxNumberText bytes; returns the end. Integers below 1e5 in magnitude, whose
 // shortest form is their digits, skip the shortest-round-trip search.
@@ -111,7 +115,7 @@ inline char* format_number(char* out, double value) {
     const auto i = static_cast<std::int32_t>(value);
     if (static_cast<double>(i) == value) return std::to_chars(out, out + kMaxNumberText, i).ptr;
   }
-  return std::to_chars(out, out + kMaxNumberText, value).ptr;
+  return shortest_number(out, value);
 }
 
 // A column's last value and its text: a value that did not change since the last row (a
