@@ -113,7 +113,31 @@ if(COHORT_WITH_HDF5)
                         "(scripts/bootstrap.sh does) or configure with -DCOHORT_WITH_HDF5=OFF "
                         "to build without --format hdf5")
   endif()
-  target_link_libraries(cohort PRIVATE HDF5::HDF5)
+  # Executables (the CLI, the tests) link libhdf5's static archive where there is one (Debian's
+  # libhdf5-dev ships it): the shared libhdf5 brings some 35 libraries (curl, TLS, Kerberos, LDAP,
+  # for drivers cohort never uses) whose loading and relocation cost ~25 ms at every start of
+  # `cohort`, a sixth of a small run (docs/performance.md "The small end"). The archive is not
+  # position-independent, so shared objects (a shared libcohort, the Python module) and an
+  # installed package's users link the shared libhdf5 as before.
+  string(REGEX REPLACE "\\.so$" ".a" COHORT_HDF5_ARCHIVE "${HDF5_C_LIBRARY_hdf5}")
+  find_library(COHORT_SZIP_LIBRARY sz)
+  find_package(ZLIB)
+  if(HDF5_C_LIBRARY_hdf5 MATCHES "\\.so$" AND EXISTS "${COHORT_HDF5_ARCHIVE}" AND COHORT_SZIP_LIBRARY
+     AND ZLIB_FOUND)
+    set(exe "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+    target_include_directories(cohort SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+    target_compile_definitions(cohort PRIVATE ${HDF5_DEFINITIONS})
+    target_link_libraries(cohort PRIVATE
+                          "$<BUILD_INTERFACE:$<$<NOT:${exe}>:HDF5::HDF5>>"
+                          "$<BUILD_INTERFACE:$<${exe}:${COHORT_HDF5_ARCHIVE}>>"
+                          "$<BUILD_INTERFACE:$<${exe}:${COHORT_SZIP_LIBRARY}>>"
+                          "$<BUILD_INTERFACE:$<${exe}:ZLIB::ZLIB>>"
+                          "$<BUILD_INTERFACE:$<${exe}:${CMAKE_DL_LIBS}>>"
+                          "$<BUILD_INTERFACE:$<${exe}:m>>"
+                          "$<INSTALL_INTERFACE:HDF5::HDF5>")
+  else()
+    target_link_libraries(cohort PRIVATE HDF5::HDF5)
+  endif()
   target_compile_definitions(cohort PRIVATE COHORT_HAVE_HDF5=1)
 endif()
 
