@@ -52,9 +52,26 @@ Json value_at(const Json& summary, std::initializer_list<const char*> path) {
 
 }  // namespace
 
+namespace {
+
+constexpr char kBase64Digits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+// The two digits of every 12-bit value: a group of 3 bytes is two lookups instead of four.
+struct Base64Pairs {
+  char text[4096][2];
+  constexpr Base64Pairs() : text{} {
+    for (int v = 0; v < 4096; ++v) {
+      text[v][0] = kBase64Digits[v >> 6];
+      text[v][1] = kBase64Digits[v & 63];
+    }
+  }
+};
+constexpr Base64Pairs kBase64Pairs;
+
+}  // namespace
+
 std::string base64(std::string_view bytes) {
-  static constexpr char kDigits[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const char* const kDigits = kBase64Digits;
   std::string out;
   // Whole groups written in place (no append per character), then the padded tail.
   out.resize(bytes.size() / 3 * 4);
@@ -64,10 +81,8 @@ std::string base64(std::string_view bytes) {
         (static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16) |
         (static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8) |
         static_cast<unsigned char>(bytes[i + 2]);
-    o[0] = kDigits[(v >> 18) & 63];
-    o[1] = kDigits[(v >> 12) & 63];
-    o[2] = kDigits[(v >> 6) & 63];
-    o[3] = kDigits[v & 63];
+    std::memcpy(o, kBase64Pairs.text[v >> 12], 2);
+    std::memcpy(o + 2, kBase64Pairs.text[v & 4095], 2);
   }
   if (i < bytes.size()) {
     std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16;
@@ -280,12 +295,21 @@ std::string ReplayRecorder::html(std::string_view page_template, const Json& sum
         if (c > 0) out += ',';
         append_dump(out, Json(kMetricsColumns[c]));
         out += ':';
-        append_json_array(out, metrics_[c], [](std::string& o, const std::optional<double>& v) {
-          if (v) {
-            append_json_number(o, *v);
-          } else {
+        // A value that repeats the one before it (a zero, a scale of 1, a margin that held)
+        // copies its text instead of formatting it again.
+        double last = 0.0;
+        std::string last_text;
+        append_json_array(out, metrics_[c], [&](std::string& o, const std::optional<double>& v) {
+          if (!v) {
             o += "null";
+            return;
           }
+          if (last_text.empty() || std::memcmp(&*v, &last, sizeof last) != 0) {
+            last = *v;
+            last_text.clear();
+            append_json_number(last_text, *v);
+          }
+          o += last_text;
         });
       }
       out += "}}";
