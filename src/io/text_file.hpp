@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -22,7 +23,8 @@ class TextFile {
   explicit TextFile(const std::filesystem::path& path) : path_(path) {
     file_ = std::fopen(path.c_str(), "wb");
     if (file_ == nullptr) throw std::runtime_error("cannot write " + path.string());
-    buffer_.resize(kCapacity);
+    // Not zero-filled: a small file (obstacles.csv, links.csv) touches only the pages it uses.
+    buffer_ = std::make_unique_for_overwrite<char[]>(kCapacity);
   }
   TextFile(TextFile&& o) noexcept { *this = std::move(o); }
   TextFile& operator=(TextFile&& o) noexcept {
@@ -43,26 +45,26 @@ class TextFile {
   ~TextFile() { discard(); }
 
   void put(char c) {
-    if (used_ == buffer_.size()) flush();
+    if (used_ == kCapacity) flush();
     buffer_[used_++] = c;
   }
   void put(std::string_view s) {
-    if (s.size() > buffer_.size() - used_) {
+    if (s.size() > kCapacity - used_) {
       flush();
-      if (s.size() > buffer_.size()) {
+      if (s.size() > kCapacity) {
         write(s.data(), s.size());
         return;
       }
     }
-    std::memcpy(buffer_.data() + used_, s.data(), s.size());
+    std::memcpy(buffer_.get() + used_, s.data(), s.size());
     used_ += s.size();
   }
   // Room for at least `n` bytes at the returned pointer; advance() says how many were used.
   char* room(std::size_t n) {
-    if (n > buffer_.size() - used_) flush();
-    return buffer_.data() + used_;
+    if (n > kCapacity - used_) flush();
+    return buffer_.get() + used_;
   }
-  void advance(const char* end) { used_ = static_cast<std::size_t>(end - buffer_.data()); }
+  void advance(const char* end) { used_ = static_cast<std::size_t>(end - buffer_.get()); }
 
   // Writes what is buffered and closes; throws std::runtime_error when a write failed.
   void close() {
@@ -77,7 +79,7 @@ class TextFile {
   static constexpr std::size_t kCapacity = std::size_t{1} << 20;
 
   void flush() {
-    write(buffer_.data(), used_);
+    write(buffer_.get(), used_);
     used_ = 0;
   }
   void write(const char* data, std::size_t n) {
@@ -91,7 +93,7 @@ class TextFile {
 
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> buffer_;
   std::size_t used_ = 0;
   bool failed_ = false;
 };
@@ -123,15 +125,17 @@ inline char* format_number(char* out, double value) {
 struct NumberCache {
   double value = 0.0;
   std::uint8_t size = 1;
-  char text[kMaxNumberText + 7] = {'0'};
+  char text[kMaxNumberText + 8] = {'0'};
 
   void put(TextFile& f, double v) {
     if (std::memcmp(&v, &value, sizeof v) != 0) {
       value = v;
       size = static_cast<std::uint8_t>(format_number(text, v) - text);
     }
-    char* at = f.room(size);
-    std::memcpy(at, text, size);
+    // The whole of `text` (a copy of fixed length is a few moves); the bytes past `size` are
+    // overwritten by what follows.
+    char* at = f.room(sizeof text);
+    std::memcpy(at, text, sizeof text);
     f.advance(at + size);
   }
 };
