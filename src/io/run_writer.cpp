@@ -1,5 +1,6 @@
 #include "cohort/io/run_writer.hpp"
 
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
@@ -110,29 +111,37 @@ void RunWriter::record(const Simulation& sim) {
       TextFile& f = *trajectory_;
       char t[kMaxNumberText];
       const std::string_view time(t, static_cast<std::size_t>(format_number(t, s.t) - t));
+      // A row is assembled in the buffer directly, after one check that it has room for the
+      // longest row: the time, the agent's prefix, 7 numbers and their separators.
+      const std::size_t numbers = kTrajectoryNumbers * sizeof(NumberCache::text) + 8;
       for (int i = 0; i < model_.agent_count; ++i) {
         const auto ui = static_cast<std::size_t>(i);
-        f.put(time);
-        f.put(agent_prefix_[ui]);
+        const std::string& prefix = agent_prefix_[ui];
+        char* at = f.room(time.size() + prefix.size() + numbers);
+        std::memcpy(at, time.data(), time.size());
+        at += time.size();
+        std::memcpy(at, prefix.data(), prefix.size());
+        at += prefix.size();
         NumberCache* cell = cache_->trajectory.data() + ui * kTrajectoryNumbers;
         const Vec3& p = s.position[ui];
         const Vec3& v = s.velocity[ui];
-        cell[0].put(f, p.x);
-        f.put(',');
-        cell[1].put(f, p.y);
-        f.put(',');
-        cell[2].put(f, p.z);
-        f.put(',');
-        cell[3].put(f, v.x);
-        f.put(',');
-        cell[4].put(f, v.y);
-        f.put(',');
-        cell[5].put(f, v.z);
-        f.put(',');
+        at = put_cached(at, cell[0], p.x);
+        *at++ = ',';
+        at = put_cached(at, cell[1], p.y);
+        *at++ = ',';
+        at = put_cached(at, cell[2], p.z);
+        *at++ = ',';
+        at = put_cached(at, cell[3], v.x);
+        *at++ = ',';
+        at = put_cached(at, cell[4], v.y);
+        *at++ = ',';
+        at = put_cached(at, cell[5], v.z);
+        *at++ = ',';
         // yaw: the heading of a unicycle (its state, rad); empty for the other dynamics, whose
         // heading is not a state (the velocity's direction is atan2(vy, vx)).
-        if (unicycle_[ui] != 0) cell[6].put(f, s.heading[ui]);
-        f.put('\n');
+        if (unicycle_[ui] != 0) at = put_cached(at, cell[6], s.heading[ui]);
+        *at++ = '\n';
+        f.advance(at);
       }
     }
     if (hdf5_) {
@@ -146,12 +155,14 @@ void RunWriter::record(const Simulation& sim) {
   const auto row = metrics_row(sim.metrics());
   if (metrics_) {
     TextFile& f = *metrics_;
+    char* at = f.room(row.size() * (sizeof(NumberCache::text) + 1));
     for (std::size_t c = 0; c < row.size(); ++c) {
-      if (c > 0) f.put(',');
+      if (c > 0) *at++ = ',';
       // empty cell: not applicable (no obstacle, one agent)
-      if (row[c]) cache_->metrics[c].put(f, *row[c]);
+      if (row[c]) at = put_cached(at, cache_->metrics[c], *row[c]);
     }
-    f.put('\n');
+    *at++ = '\n';
+    f.advance(at);
   }
   if (hdf5_) hdf5_->append_metrics(row);
   if (replay_) replay_->record_metrics(sim, row);

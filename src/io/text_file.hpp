@@ -140,6 +140,16 @@ struct NumberCache {
   }
 };
 
+// The same into a row being assembled at `at` (room for sizeof text bytes); returns the end.
+inline char* put_cached(char* at, NumberCache& cell, double v) {
+  if (std::memcmp(&v, &cell.value, sizeof v) != 0) {
+    cell.value = v;
+    cell.size = static_cast<std::uint8_t>(format_number(cell.text, v) - cell.text);
+  }
+  std::memcpy(at, cell.text, sizeof cell.text);
+  return at + cell.size;
+}
+
 inline void put_number(TextFile& f, double v) {
   char* at = f.room(kMaxNumberText);
   f.advance(format_number(at, v));
