@@ -1,5 +1,6 @@
 #include "cohort/io/scene_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -119,16 +120,23 @@ void SceneWriter::record_links(const Simulation& sim) {
   const Digraph& g = sim.links();
   const std::vector<std::uint8_t>& failed = sim.state().failed;
   const auto live = [&](int i) { return failed[static_cast<std::size_t>(i)] == 0; };
-  now_offsets_.assign(1, 0);
-  now_sources_.clear();
-  for (int i = 0; i < g.nodes; ++i) {
-    if (live(i)) {
-      for (const int j : g.in_neighbours(i))
-        if (live(j)) now_sources_.push_back(j);
+  if (std::none_of(failed.begin(), failed.end(), [](std::uint8_t f) { return f != 0; })) {
+    // Nobody failed (most steps): the links in use are the graph's, compared as they are.
+    if (!first_ && g.offsets == offsets_ && g.sources == sources_) return;
+    now_offsets_ = g.offsets;
+    now_sources_ = g.sources;
+  } else {
+    now_offsets_.assign(1, 0);
+    now_sources_.clear();
+    for (int i = 0; i < g.nodes; ++i) {
+      if (live(i)) {
+        for (const int j : g.in_neighbours(i))
+          if (live(j)) now_sources_.push_back(j);
+      }
+      now_offsets_.push_back(static_cast<int>(now_sources_.size()));
     }
-    now_offsets_.push_back(static_cast<int>(now_sources_.size()));
+    if (!first_ && now_offsets_ == offsets_ && now_sources_ == sources_) return;
   }
-  if (!first_ && now_offsets_ == offsets_ && now_sources_ == sources_) return;
   char t[kMaxNumberText];
   const std::string_view time(t, static_cast<std::size_t>(format_number(t, sim.state().t) - t));
   const auto row = [&](int receiver, int sender, bool up) {
