@@ -19,19 +19,30 @@
 namespace cohort::cli {
 namespace {
 
-// One run: the scenario with --set, the grid point's values and the seed.
+// One run: a grid point (the scenario with --set and the point's values) and the seed.
 struct Task {
-  std::vector<std::string> sets;
+  std::size_t point = 0;
   std::vector<std::string> grid_values;
   std::uint64_t seed = 0;
 };
 
-SweepRun run_task(const SweepOptions& o, const Task& task) {
+// The scenario with the --set overrides and a grid point's values, read once per point: each
+// seed then only compiles it (`--set seed=K` would read the YAML again for every run).
+ScenarioSpec load_point(const std::string& scenario, const std::vector<std::string>& sets) {
+  std::vector<Override> overrides;
+  overrides.reserve(sets.size());
+  for (const std::string& s : sets) overrides.push_back(parse_override(s));
+  return load_scenario(scenario, overrides);
+}
+
+SweepRun run_task(const ScenarioSpec& point, const Task& task) {
   SweepRun out;
   out.grid_values = task.grid_values;
   out.seed = task.seed;
   try {
-    const Model model = load_model(o.scenario, task.sets);
+    ScenarioSpec spec = point;
+    spec.seed = task.seed;
+    const Model model = compile(std::move(spec));
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(model, {1});
     while (!sim.finished() && interrupt_signal() == 0) sim.step();
@@ -72,16 +83,22 @@ int sweep(const SweepOptions& o) {
     const Model probe = load_model(o.scenario, o.overrides);
     std::vector<Task> tasks;
     tasks.reserve(points.size() * static_cast<std::size_t>(o.seeds));
+    std::vector<ScenarioSpec> point_specs;
+    point_specs.reserve(points.size());
     for (const std::vector<Override>& point : points) {
       Task task;
-      task.sets = o.overrides;
+      task.point = point_specs.size();
+      std::vector<std::string> sets = o.overrides;
       for (const Override& v : point) {
-        task.sets.push_back(v.path + "=" + v.value);
+        sets.push_back(v.path + "=" + v.value);
         task.grid_values.push_back(v.value);
       }
-      if (!point.empty()) {
+      if (point.empty()) {
+        point_specs.push_back(load_point(o.scenario, sets));
+      } else {
         try {
-          (void)load_model(o.scenario, task.sets);
+          point_specs.push_back(load_point(o.scenario, sets));
+          (void)compile(point_specs.back());
         } catch (const ScenarioError& e) {
           rethrow_as_grid_error(e, axes);
         }
@@ -89,7 +106,6 @@ int sweep(const SweepOptions& o) {
       for (int k = 0; k < o.seeds; ++k) {
         task.seed = o.first_seed + static_cast<std::uint64_t>(k);
         tasks.push_back(task);
-        tasks.back().sets.push_back("seed=" + std::to_string(task.seed));
       }
     }
     const std::filesystem::path dir =
@@ -108,7 +124,7 @@ int sweep(const SweepOptions& o) {
     for (int w = 0; w < jobs; ++w) {
       pool.emplace_back([&] {
         for (std::size_t k = next++; k < tasks.size() && interrupt_signal() == 0; k = next++) {
-          runs[k] = run_task(o, tasks[k]);
+          runs[k] = run_task(point_specs[tasks[k].point], tasks[k]);
         }
       });
     }
