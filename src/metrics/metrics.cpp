@@ -1,6 +1,7 @@
 #include "cohort/metrics/metrics.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 #include "cohort/geometry/hull.hpp"
 #include "cohort/model.hpp"
@@ -12,8 +13,17 @@ void leaders_reaching(const Model& model, const Digraph& graph, int follower, st
   out.clear();
   queue.clear();
   queue.push_back(follower);
-  // `queue` doubles as the visited list: range-link scenarios are small.
+  // Visited agents: a bit each when there are at most 64 (every small scene, where this runs
+  // for each follower at every step), else `queue` and `out` double as the visited list.
+  const bool small = graph.nodes <= 64;
+  std::uint64_t visited = small ? std::uint64_t{1} << follower : 0;
   const auto seen = [&](int j) {
+    if (small) {
+      const std::uint64_t bit = std::uint64_t{1} << j;
+      const bool was = (visited & bit) != 0;
+      visited |= bit;
+      return was;
+    }
     return std::find(queue.begin(), queue.end(), j) != queue.end() ||
            std::find(out.begin(), out.end(), j) != out.end();
   };
