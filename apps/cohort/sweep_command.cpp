@@ -80,7 +80,8 @@ int sweep(const SweepOptions& o) {
     }
     // Fail early, with the usual message, if the scenario or a grid value is bad: every grid
     // point is loaded once (cheap next to running it).
-    const Model probe = load_model(o.scenario, o.overrides);
+    const ScenarioSpec base = load_point(o.scenario, o.overrides);
+    const Model probe = compile(base);
     std::vector<Task> tasks;
     tasks.reserve(points.size() * static_cast<std::size_t>(o.seeds));
     std::vector<ScenarioSpec> point_specs;
@@ -94,7 +95,7 @@ int sweep(const SweepOptions& o) {
         task.grid_values.push_back(v.value);
       }
       if (point.empty()) {
-        point_specs.push_back(load_point(o.scenario, sets));
+        point_specs.push_back(base);
       } else {
         try {
           point_specs.push_back(load_point(o.scenario, sets));

@@ -297,15 +297,15 @@ std::string ReplayRecorder::html(std::string_view page_template, const Json& sum
         out += ':';
         // A value that repeats the one before it (a zero, a scale of 1, a margin that held)
         // copies its text instead of formatting it again.
-        double last = 0.0;
+        std::uint64_t last = 0;  // the bits of the last value
         std::string last_text;
         append_json_array(out, metrics_[c], [&](std::string& o, const std::optional<double>& v) {
           if (!v) {
             o += "null";
             return;
           }
-          if (last_text.empty() || std::memcmp(&*v, &last, sizeof last) != 0) {
-            last = *v;
+          if (last_text.empty() || std::bit_cast<std::uint64_t>(*v) != last) {
+            last = std::bit_cast<std::uint64_t>(*v);
             last_text.clear();
             append_json_number(last_text, *v);
           }

@@ -1,5 +1,6 @@
 #include "cohort/io/run_writer.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -118,10 +119,8 @@ void RunWriter::record(const Simulation& sim) {
         const auto ui = static_cast<std::size_t>(i);
         const std::string& prefix = agent_prefix_[ui];
         char* at = f.room(time.size() + prefix.size() + numbers);
-        std::memcpy(at, time.data(), time.size());
-        at += time.size();
-        std::memcpy(at, prefix.data(), prefix.size());
-        at += prefix.size();
+        at = std::copy(time.begin(), time.end(), at);
+        at = std::copy(prefix.begin(), prefix.end(), at);
         NumberCache* cell = cache_->trajectory.data() + ui * kTrajectoryNumbers;
         const Vec3& p = s.position[ui];
         const Vec3& v = s.velocity[ui];

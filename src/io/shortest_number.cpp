@@ -54,8 +54,8 @@ int digit_count(std::uint64_t v) {
 
 // Eight digits of v < 10^8, zero-padded, at out: 32-bit arithmetic, two digits at a time.
 void put_eight(char* out, std::uint32_t v) {
-  const std::uint32_t high = v / 10000;
-  const std::uint32_t low = v % 10000;
+  const std::size_t high = v / 10000;
+  const std::size_t low = v % 10000;
   std::memcpy(out, kPairs + (high / 100) * 2, 2);
   std::memcpy(out + 2, kPairs + (high % 100) * 2, 2);
   std::memcpy(out + 4, kPairs + (low / 100) * 2, 2);
@@ -116,7 +116,7 @@ char* shortest_number(char* out, double value) {
     at += n + exponent;
   } else if (fixed <= scientific && first >= 0) {
     // The point after the first + 1 (at most 15) digits.
-    const auto whole = static_cast<std::size_t>(first + 1);
+    const int whole = first + 1;
     std::memcpy(at, digits, 16);
     at[whole] = '.';
     std::memcpy(at + whole + 1, digits + whole, 17);
