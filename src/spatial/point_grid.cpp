@@ -17,6 +17,21 @@ void extend_bounds(const Vec3& p, double& x_min, double& x_max, double& y_min, d
   y_max = std::max(y_max, p.y);
 }
 
+// first() on thread 0 and second() on thread 1, at once; a team smaller than asked for
+// (OMP_THREAD_LIMIT, nesting) leaves both to thread 0, first then second.
+template <class First, class Second>
+void on_two_threads(const First& first, const Second& second) {
+#pragma omp parallel num_threads(2)
+  {
+    if (omp_get_thread_num() == 0) {
+      first();
+      if (omp_get_num_threads() < 2) second();
+    } else if (omp_get_thread_num() == 1) {
+      second();
+    }
+  }
+}
+
 }  // namespace
 
 void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads) {
@@ -107,16 +122,7 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads
         ++start_[cell_of_[i] + 1];
       }
     };
-    // A team smaller than asked for (OMP_THREAD_LIMIT, nesting) leaves both halves to thread 0.
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_thread_num() == 0) {
-        count_first();
-        if (omp_get_num_threads() < 2) count_second();
-      } else if (omp_get_thread_num() == 1) {
-        count_second();
-      }
-    }
+    on_two_threads(count_first, count_second);
     std::uint32_t placed = 0;
     for (std::size_t c = 0; c < cells; ++c) {
       const std::uint32_t in_first = split_[c];
@@ -131,15 +137,7 @@ void PointGrid::build(std::span<const Vec3> points, double min_cell, int threads
     const auto scatter_second = [&] {
       for (std::size_t i = half; i < n; ++i) place(i, start_[cell_of_[i]]++);
     };
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_thread_num() == 0) {
-        scatter_first();
-        if (omp_get_num_threads() < 2) scatter_second();
-      } else if (omp_get_thread_num() == 1) {
-        scatter_second();
-      }
-    }
+    on_two_threads(scatter_first, scatter_second);
   }
   // start_[c] now holds the end of cell c; shift back to starts.
   for (std::size_t c = cells; c > 0; --c) start_[c] = start_[c - 1];
