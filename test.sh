@@ -29,10 +29,11 @@ phase build scripts/build.sh
 phase ctest ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 
 if [[ "${COHORT_SKIP_SANITIZERS:-0}" != 1 ]]; then
-  # -O1 -g: the sanitizers' own advice for usable reports, and about 40 % less compile time than
-  # RelWithDebInfo's -O2 (the build is this script's longest phase).
+  # -O1: the sanitizers' own advice for usable reports, and about 40 % less compile time than
+  # RelWithDebInfo's -O2 (the build is this script's longest phase). -g1 keeps the line tables, so
+  # a report still names file and line, at about a fifth less compile time than full -g.
   phase asan-build env COHORT_BUILD_DIR=build-asan COHORT_BUILD_TYPE=RelWithDebInfo \
-    scripts/build.sh -DCOHORT_SANITIZE=ON "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -DNDEBUG"
+    scripts/build.sh -DCOHORT_SANITIZE=ON "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
   # Under the sanitizers: everything whose C++ is ours, except what only repeats it at length
   # (the browser and figure checks run no C++ of ours beyond a plain run; the rescue mission's
   # lockstep run is 17 processes for 12,000 steps, the same code paths as the shorter lockstep

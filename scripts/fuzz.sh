@@ -13,9 +13,10 @@ case "$mode" in
 esac
 seconds=${COHORT_FUZZ_SECONDS:-60}
 if [[ "$mode" != --run-only ]]; then
-  # -O1 -g: libFuzzer's advice, and a quicker build than -O2.
+  # -O1: libFuzzer's advice, and a quicker build than -O2; -g1 (line tables) names file and line
+  # in a report without the cost of full debug information.
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -DNDEBUG" \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
     -DCOHORT_FUZZ=ON -DCOHORT_BUILD_TESTS=OFF -DCOHORT_BUILD_APPS=OFF -DCOHORT_BUILD_PYTHON=OFF >/dev/null
   cmake --build build-fuzz --parallel "$(nproc)" --target cohort_scenario_fuzz
 fi
