@@ -158,15 +158,25 @@ endif()
 if(COHORT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   # The command line as a library (cohort::cli, apps/cohort/include/cohort/cli.hpp): the cohort
-  # executable is main.cpp over it, and a user's project gets the same CLI with its own laws
-  # registered (examples/custom_controller). Always static: it is linked into one executable.
+  # executable is main.cpp over it (over all of it but the DDS commands when DDS is built, below),
+  # and a user's project gets the same CLI with its own laws registered
+  # (examples/custom_controller). Always static: it is linked into one executable.
+  set(COHORT_FIGURES_SCRIPT ${PROJECT_SOURCE_DIR}/plot/cohort_figures.py)
   file(GLOB COHORT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/*.cpp)
-  list(REMOVE_ITEM COHORT_APP_SOURCES ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
+  list(REMOVE_ITEM COHORT_APP_SOURCES ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp
+                                      ${PROJECT_SOURCE_DIR}/apps/cohort/cli.cpp)
+  # The commands' sources, compiled once for the library and for the cohort executable.
+  add_library(cohort_cli_objects OBJECT ${COHORT_APP_SOURCES})
+  set_target_properties(cohort_cli_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(cohort_cli_objects PUBLIC ${PROJECT_SOURCE_DIR}/apps/cohort/include)
+  target_link_libraries(cohort_cli_objects PRIVATE cohort::cohort CLI11::CLI11 cohort_options)
+  target_compile_definitions(cohort_cli_objects PRIVATE COHORT_FIGURES_SOURCE="${COHORT_FIGURES_SCRIPT}"
+                             COHORT_FIGURES_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/cohort")
+  set(COHORT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/apps/cohort/cli.cpp $<TARGET_OBJECTS:cohort_cli_objects>)
   if(COHORT_HAVE_DDS)
     file(GLOB COHORT_DDS_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cohort/dds/*.cpp)
-    list(APPEND COHORT_APP_SOURCES ${COHORT_DDS_APP_SOURCES})
   endif()
-  add_library(cohort_cli_lib STATIC ${COHORT_APP_SOURCES})
+  add_library(cohort_cli_lib STATIC ${COHORT_CLI_SOURCES} ${COHORT_DDS_APP_SOURCES})
   add_library(cohort::cli ALIAS cohort_cli_lib)
   set_target_properties(cohort_cli_lib PROPERTIES OUTPUT_NAME cohort_cli EXPORT_NAME cli
                                                   POSITION_INDEPENDENT_CODE ON)
@@ -175,13 +185,32 @@ if(COHORT_BUILD_APPS)
   # CLI11 is header-only and only in the library's sources: nothing of it reaches the users.
   target_link_libraries(cohort_cli_lib PUBLIC cohort::cohort
                                        PRIVATE $<BUILD_INTERFACE:CLI11::CLI11> $<BUILD_INTERFACE:cohort_options>)
-  add_executable(cohort_cli ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
+  target_compile_definitions(cohort_cli_lib PRIVATE COHORT_VERSION="${PROJECT_VERSION}")
+  if(COHORT_HAVE_DDS)
+    target_link_libraries(cohort_cli_lib PRIVATE cohort::dds)
+    target_compile_definitions(cohort_cli_lib PRIVATE COHORT_HAVE_DDS)
+    # cohort itself runs every command but the DDS ones, and becomes cohort-dds (the whole CLI,
+    # cohort::cli's main) for those, so that run, sweep, bench and validate start without
+    # loading the DDS library and its chain (docs/performance.md, "What bounds the small end").
+    add_library(cohort_cli_local STATIC ${COHORT_CLI_SOURCES})
+    target_include_directories(cohort_cli_local PUBLIC ${PROJECT_SOURCE_DIR}/apps/cohort/include)
+    target_link_libraries(cohort_cli_local PUBLIC cohort::cohort PRIVATE CLI11::CLI11 cohort_options)
+    target_compile_definitions(cohort_cli_local PRIVATE COHORT_VERSION="${PROJECT_VERSION}"
+                               COHORT_DDS_EXECUTABLE="cohort-dds")
+    add_executable(cohort_dds_cli ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
+    set_target_properties(cohort_dds_cli PROPERTIES OUTPUT_NAME cohort-dds)
+    target_link_libraries(cohort_dds_cli PRIVATE cohort::cli cohort_options)
+    add_executable(cohort_cli ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
+    target_link_libraries(cohort_cli PRIVATE cohort_cli_local cohort_options)
+    add_dependencies(cohort_cli cohort_dds_cli)
+  else()
+    add_executable(cohort_cli ${PROJECT_SOURCE_DIR}/apps/cohort/main.cpp)
+    target_link_libraries(cohort_cli PRIVATE cohort::cli cohort_options)
+  endif()
   set_target_properties(cohort_cli PROPERTIES OUTPUT_NAME cohort)
-  target_link_libraries(cohort_cli PRIVATE cohort::cli cohort_options)
   # The figure script (`cohort plot`, `run --plots`) goes next to the binary: bin/../share/cohort;
   # an installed tree's copy and then the source tree's are the fallbacks (a user's own CLI lives
   # in its own build tree).
-  set(COHORT_FIGURES_SCRIPT ${PROJECT_SOURCE_DIR}/plot/cohort_figures.py)
   set(COHORT_FIGURES_COPY ${CMAKE_BINARY_DIR}/share/cohort/cohort_figures.py)
   add_custom_command(OUTPUT ${COHORT_FIGURES_COPY}
                      COMMAND ${CMAKE_COMMAND} -E copy ${COHORT_FIGURES_SCRIPT} ${COHORT_FIGURES_COPY}
@@ -195,12 +224,8 @@ if(COHORT_BUILD_APPS)
                      COMMENT "Copying the sweep figure script to share/cohort")
   add_custom_target(cohort_figures_script ALL DEPENDS ${COHORT_FIGURES_COPY} ${COHORT_SWEEP_FIGURES_COPY})
   add_dependencies(cohort_cli cohort_figures_script)
-  target_compile_definitions(cohort_cli_lib PRIVATE COHORT_FIGURES_SOURCE="${COHORT_FIGURES_SCRIPT}"
-                             COHORT_FIGURES_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/cohort"
-                             COHORT_VERSION="${PROJECT_VERSION}")
-  if(COHORT_HAVE_DDS)
-    target_link_libraries(cohort_cli_lib PRIVATE cohort::dds)
-    target_compile_definitions(cohort_cli_lib PRIVATE COHORT_HAVE_DDS)
+  if(TARGET cohort_dds_cli)
+    add_dependencies(cohort_dds_cli cohort_figures_script)
   endif()
 endif()
 

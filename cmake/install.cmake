@@ -40,6 +40,10 @@ install(FILES ${CMAKE_BINARY_DIR}/cohortConfig.cmake ${CMAKE_BINARY_DIR}/cohortC
 if(COHORT_BUILD_APPS)
   install(FILES ${PROJECT_SOURCE_DIR}/plot/cohort_sweep_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cohort)
   install(TARGETS cohort_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # cohort becomes cohort-dds, next to it, for the DDS commands (world, agent, launch, ...).
+  if(TARGET cohort_dds_cli)
+    install(TARGETS cohort_dds_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
   # `cohort plot` looks for the script in bin/../share/cohort (plot_command.cpp).
   install(FILES ${COHORT_FIGURES_SCRIPT} DESTINATION ${CMAKE_INSTALL_DATADIR}/cohort)
 endif()

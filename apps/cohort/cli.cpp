@@ -4,6 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <utility>
+#ifdef COHORT_DDS_EXECUTABLE
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstring>
+#include <string_view>
+#endif
 
 #include "commands.hpp"
 #include "load.hpp"
@@ -20,7 +28,42 @@ constexpr int kMaxThreads = 1024;
 constexpr int kMaxJobs = 256;
 constexpr int kMaxSeeds = 1'000'000;
 
+#ifdef COHORT_DDS_EXECUTABLE
+// The DDS commands (world, agent, launch, keys, topics) live in a sibling executable, so that
+// every other command starts without loading the DDS library and its chain of libraries (about
+// 12 ms of CPU at every start, docs/performance.md). This one runs only the commands below; for
+// anything else (a DDS command, help, a usage error) it becomes the sibling with the same argv,
+// so those read exactly as from one program.
+bool runs_here(int argc, char** argv) {
+  if (argc < 2) return false;
+  const std::string_view word = argv[1];
+  if (argc == 2 && word == "--version") return true;
+  for (const std::string_view c :
+       {"run", "sweep", "bench", "bench-one", "validate", "list", "laws", "plot"}) {
+    if (word == c) return true;
+  }
+  return false;
+}
+
+// Replaces this process by the sibling; returns only when that failed (after saying so), and
+// the command line is then read here, without the DDS commands.
+void become_dds_executable(char** argv) {
+  char self[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n <= 0) return;
+  std::string path(self, static_cast<std::size_t>(n));
+  path = path.substr(0, path.rfind('/') + 1) + COHORT_DDS_EXECUTABLE;
+  execv(path.c_str(), argv);
+  const int error = errno;
+  cohort::cli::print_error("cannot start " + path + " (" + std::strerror(error) +
+                           "): without it there are no DDS commands (world, agent, launch)");
+}
+#endif
+
 int run(int argc, char** argv) {
+#ifdef COHORT_DDS_EXECUTABLE
+  if (!runs_here(argc, argv)) become_dds_executable(argv);
+#endif
   CLI::App app{"cohort: distributed formation-containment control of robot swarms"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cohort ") + COHORT_VERSION);
