@@ -698,7 +698,9 @@ void communication_graph(const Model& model, std::span<const Vec3> positions, co
     const auto ui = static_cast<std::size_t>(i);
     out.offsets[ui] = static_cast<int>(out.sources.size());
     const std::size_t first = out.sources.size();
-    for (int j : model.fixed_graph.in_neighbours(i)) out.sources.push_back(j);
+    // The fixed edges in one copy (most agents have no radio range and nothing else).
+    const std::span<const int> fixed = model.fixed_graph.in_neighbours(i);
+    out.sources.insert(out.sources.end(), fixed.begin(), fixed.end());
     const double range = model.comm_range[ui];
     const std::span<const int> gated = model.gated_graph.in_neighbours(i);
     if (range > 0.0 && !gated.empty()) {

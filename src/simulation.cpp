@@ -151,17 +151,14 @@ void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
   // neither lower the minimum so far nor break (5) (so the minimum stays exact).
   const double sensed = a.senses_obstacles ? range : -1.0;
   const auto reach = [&] {
-    if (!brute_) return cell_;
     if (safety == nullptr) return sensed;
     return std::max(sensed, std::max(safety->min_obstacle, 0.0) + a.radius + d_safe);
   };
-  const auto visit = [&](int q) {
+  // Obstacle q once it has passed the bound test: its surface distance, the sensor's reading and
+  // the tally's margins.
+  const auto near = [&](int q) {
     const auto uq = static_cast<std::size_t>(q);
-    const Vec3& c = state_.obstacle_center[uq];
-    // A cheap lower bound first: the x-y distance to the centre less the shape's x-y extent.
-    const double dx = p.x - c.x, dy = p.y - c.y, bound = reach() + m.obstacle_xy_extent[uq];
-    if (dx * dx + dy * dy > bound * bound) return;
-    const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], c, p);
+    const SurfacePoint s = surface_distance(m.obstacle_geometry[uq], state_.obstacle_center[uq], p);
     if (a.senses_obstacles && s.distance <= range)
       obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
     if (safety != nullptr) {
@@ -172,8 +169,30 @@ void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
     }
   };
   if (brute_) {
-    for (int q = 0; q < static_cast<int>(m.obstacle_geometry.size()); ++q) visit(q);
-  } else if (obstacle_grid_.sorted()) {
+    // A cheap lower bound first: the x-y distance to the centre less the shape's x-y extent.
+    // The reach is worked out again only after an obstacle that may have lowered the minimum.
+    double r = reach();
+    const Vec3* centres = state_.obstacle_center.data();
+    const double* extents = m.obstacle_xy_extent.data();
+    const int count = static_cast<int>(m.obstacle_geometry.size());
+    for (int q = 0; q < count; ++q) {
+      const auto uq = static_cast<std::size_t>(q);
+      const double dx = p.x - centres[uq].x, dy = p.y - centres[uq].y, bound = r + extents[uq];
+      if (dx * dx + dy * dy > bound * bound) continue;
+      near(q);
+      r = reach();
+    }
+    return;
+  }
+  const auto visit = [&](int q) {
+    const auto uq = static_cast<std::size_t>(q);
+    const Vec3& c = state_.obstacle_center[uq];
+    // The same bound test as above; the grid's reach is one cell.
+    const double dx = p.x - c.x, dy = p.y - c.y, bound = cell_ + m.obstacle_xy_extent[uq];
+    if (dx * dx + dy * dy > bound * bound) return;
+    near(q);
+  };
+  if (obstacle_grid_.sorted()) {
     // The grid's reach (one cell) covers the sensor range and the tally's horizon.
     obstacle_grid_.for_each_candidate(p, visit);
   } else {
