@@ -1,7 +1,9 @@
 #include "cohort/model.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -714,6 +716,19 @@ void communication_graph(const Model& model, std::span<const Vec3> positions, co
       out.sources.erase(
           std::unique(out.sources.begin() + static_cast<std::ptrdiff_t>(first), out.sources.end()),
           out.sources.end());
+    } else if (range > 0.0 && grid == nullptr && model.nearest_leaders[ui] <= 0 && n <= 64) {
+      // All pairs in a small scene: the fixed edges and every agent in range as bits, read out
+      // in ascending order, which is the sorted union the sort below makes.
+      std::uint64_t heard = 0;
+      for (int j : fixed) heard |= std::uint64_t{1} << j;
+      for (int j = 0; j < n; ++j) {
+        if (j != i &&
+            norm_squared(positions[static_cast<std::size_t>(j)] - positions[ui]) <= range * range) {
+          heard |= std::uint64_t{1} << j;
+        }
+      }
+      out.sources.resize(first);
+      for (; heard != 0; heard &= heard - 1) out.sources.push_back(std::countr_zero(heard));
     } else if (range > 0.0) {
       const int nearest = model.nearest_leaders[ui];
       const auto add = [&](int j) {
