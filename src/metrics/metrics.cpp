@@ -1,6 +1,7 @@
 #include "cohort/metrics/metrics.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 
 #include "cohort/geometry/hull.hpp"
@@ -11,19 +12,31 @@ namespace cohort {
 void leaders_reaching(const Model& model, const Digraph& graph, int follower, std::vector<int>& out,
                       std::vector<int>& queue) {
   out.clear();
+  if (graph.nodes <= 64) {
+    // A small scene (where this runs for each follower at every step): the agents still to
+    // expand, those seen and the leaders found as bits; the set does not depend on the order of
+    // the search, and reading the bits out gives it in ascending order without a sort.
+    std::uint64_t todo = std::uint64_t{1} << follower;
+    std::uint64_t seen = todo;
+    std::uint64_t leaders = 0;
+    while (todo != 0) {
+      const int k = std::countr_zero(todo);
+      todo &= todo - 1;
+      for (int j : graph.in_neighbours(k)) {
+        const std::uint64_t bit = std::uint64_t{1} << j;
+        const AgentParams& a = model.agents[static_cast<std::size_t>(j)];
+        if ((seen & bit) != 0 || a.role == Role::kTarget) continue;
+        seen |= bit;
+        (a.control == ControlLaw::kContainment ? todo : leaders) |= bit;
+      }
+    }
+    for (; leaders != 0; leaders &= leaders - 1) out.push_back(std::countr_zero(leaders));
+    return;
+  }
+  // Otherwise `queue` and `out` double as the visited list.
   queue.clear();
   queue.push_back(follower);
-  // Visited agents: a bit each when there are at most 64 (every small scene, where this runs
-  // for each follower at every step), else `queue` and `out` double as the visited list.
-  const bool small = graph.nodes <= 64;
-  std::uint64_t visited = small ? std::uint64_t{1} << follower : 0;
   const auto seen = [&](int j) {
-    if (small) {
-      const std::uint64_t bit = std::uint64_t{1} << j;
-      const bool was = (visited & bit) != 0;
-      visited |= bit;
-      return was;
-    }
     return std::find(queue.begin(), queue.end(), j) != queue.end() ||
            std::find(out.begin(), out.end(), j) != out.end();
   };
