@@ -22,3 +22,8 @@ cd "$work/run"
 "$prefix/bin/cohort" run formation_square --check --quiet --out "$work/run/formation_square"
 test -f "$work/run/formation_square/replay.html"
 echo "installed cohort ran formation_square"
+# With DDS, the installed cohort becomes the installed cohort-dds for the DDS commands.
+if [[ -x "$prefix/bin/cohort-dds" ]]; then
+  "$prefix/bin/cohort" world --help | grep -q -- --lockstep
+  echo "installed cohort world --help answered through cohort-dds"
+fi
