@@ -251,15 +251,16 @@ void compute_references(Model& m, const Digraph& g) {
   }
 }
 
-// Appends one agent's cold data; its AgentParams is pushed by the caller.
-void add_cold(Model& m, std::string id, std::uint16_t kind, const Vec3& start, double heading,
-              double goal_tolerance, double comm_range) {
+// The cold data every generated agent shares (AgentColumn): set once the count is known.
+constexpr double kGeneratedHeading = 0.0;        // rad
+constexpr double kGeneratedGoalTolerance = 0.1;  // m
+constexpr double kGeneratedCommRange = 0.0;      // m: fixed links only
+
+// Appends one agent's cold data of its own; its AgentParams is pushed by the caller.
+void add_cold(Model& m, std::string id, std::uint16_t kind, const Vec3& start) {
   m.ids.push_back(std::move(id));
   m.kind.push_back(kind);
   m.start_position.push_back(start);
-  m.start_heading.push_back(heading);
-  m.goal_tolerance.push_back(goal_tolerance);
-  m.comm_range.push_back(comm_range);
 }
 
 // The swarms of `generate:` (spec.hpp GenerateSpec): appended after the listed agents.
@@ -326,7 +327,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     t.motion = &m.motions.back();
     t.profile = &m.profiles.front();
     m.agents.push_back(t);
-    add_cold(m, prefix + "T", 0, center, 0.0, 0.1, 0.0);
+    add_cold(m, prefix + "T", 0, center);
 
     // Leaders on a regular polygon around the target, in a ring fed by the target at 0 and L/2.
     for (int k = 0; k < gen.leaders; ++k) {
@@ -336,7 +337,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
       const Vec3 start = center + l.offset + Vec3{jitter(0.3), jitter(0.3), 0.0};
       l.origin = start;
       m.agents.push_back(l);
-      add_cold(m, prefix + "L" + std::to_string(k), kind_index, start, 0.0, 0.1, 0.0);
+      add_cold(m, prefix + "L" + std::to_string(k), kind_index, start);
       if (k == 0 || k == gen.leaders / 2) edges.emplace_back(l.index, base);
       edges.emplace_back(l.index, base + 1 + (k + gen.leaders - 1) % gen.leaders);
     }
@@ -351,7 +352,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
           center + Vec3{ring * std::cos(a) + jitter(0.1), ring * std::sin(a) + jitter(0.1), 0.0};
       f.origin = start;
       m.agents.push_back(f);
-      add_cold(m, prefix + "F" + std::to_string(k), kind_index, start, 0.0, 0.1, 0.0);
+      add_cold(m, prefix + "F" + std::to_string(k), kind_index, start);
       for (int j = 0; j < std::min(3, gen.leaders); ++j) {
         edges.emplace_back(f.index, base + 1 + (k + j) % gen.leaders);
       }
@@ -429,6 +430,7 @@ void build_groups(Model& m) {
 
 void schedule_faults(Model& m) {
   const auto n = static_cast<std::size_t>(m.agent_count);
+  // Only the agents a fault names hold values of their own.
   m.fault_at.assign(n, std::numeric_limits<double>::infinity());
   m.fault_mode.assign(n, FaultMode::kStop);
   m.fault_drift.assign(n, Vec3{});
@@ -441,9 +443,9 @@ void schedule_faults(Model& m) {
       throw ScenarioError(f.where, "'" + f.agent + "' is not an agent id");
     }
     const std::size_t i = it->second;
-    m.fault_at[i] = f.at;
-    m.fault_mode[i] = f.mode;
-    m.fault_drift[i] = f.drift_velocity;
+    m.fault_at.set(i, f.at);
+    m.fault_mode.set(i, f.mode);
+    m.fault_drift.set(i, f.drift_velocity);
   }
 }
 
@@ -852,7 +854,10 @@ Model compile(ScenarioSpec spec) {
     for (std::size_t k = 0; k < s.kinds.size(); ++k) {
       if (s.kinds[k].name == a.kind) kind = static_cast<std::uint16_t>(k + 1);
     }
-    add_cold(m, a.id, kind, listed_starts[i], a.heading, a.goal_tolerance, a.comm_range);
+    add_cold(m, a.id, kind, listed_starts[i]);
+    m.start_heading.push_back(a.heading);
+    m.goal_tolerance.push_back(a.goal_tolerance);
+    m.comm_range.push_back(a.comm_range);
     m.nearest_leaders.push_back(a.comm_nearest_leaders);
   }
 
@@ -889,7 +894,12 @@ Model compile(ScenarioSpec spec) {
         g.shape == ObstacleShape::kBox ? std::hypot(g.half_extents.x, g.half_extents.y) : g.radius);
   }
   m.agent_count = static_cast<int>(m.agents.size());
-  m.nearest_leaders.resize(static_cast<std::size_t>(m.agent_count), 0);  // generated: no limit
+  // The generated agents share their cold values (no limit on nearest leaders).
+  const auto count = static_cast<std::size_t>(m.agent_count);
+  m.start_heading.resize(count, kGeneratedHeading);
+  m.goal_tolerance.resize(count, kGeneratedGoalTolerance);
+  m.comm_range.resize(count, kGeneratedCommRange);
+  m.nearest_leaders.resize(count, 0);
   m.fixed_graph = make_digraph(m.agent_count, edges);
   m.gated_graph = make_digraph(m.agent_count, gated);
 

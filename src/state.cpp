@@ -14,7 +14,8 @@ State initial_state(const Model& model) {
   const auto n = static_cast<std::size_t>(model.agent_count);
   s.position = model.start_position;
   s.velocity.assign(n, Vec3{});
-  s.heading = model.start_heading;
+  s.heading.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.heading[i] = model.start_heading[i];
   s.memory.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.memory[i] = initial_memory(model.agents[i]);
   s.obstacle_center = model.obstacle_start;

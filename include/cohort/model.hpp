@@ -3,6 +3,7 @@
 // spec precomputed (per-agent parameters, the fixed graph in CSR, formation references, obstacle
 // geometry, the report's assumption checks). Every step takes `const Model&`.
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <span>
@@ -31,6 +32,66 @@ struct AssumptionCheck {
   bool allowed = false;        // the scenario lists it in graph.allow
   std::string detail;          // which agents break it, or what was found
   std::vector<int> offenders;  // the agents that break it
+};
+
+// A per-agent column whose agents past a prefix all share one value: the generated agents of
+// `generate:` (one kind, one set of values for every swarm) or the many agents no fault names.
+// It holds the prefix's own values and one shared value, so a million generated agents cost
+// nothing per agent in it, and reads like a vector of size() values (docs/performance.md, "The
+// large end").
+template <class T>
+class AgentColumn {
+ public:
+  // size() agents, every one `shared`.
+  void assign(std::size_t count, const T& shared) {
+    own_.clear();
+    shared_ = shared;
+    count_ = count;
+  }
+  // Appends an agent with a value of its own (the prefix grows with it).
+  void push_back(const T& value) {
+    own_.resize(count_, shared_);
+    own_.push_back(value);
+    ++count_;
+  }
+  // size() becomes `count`; the agents added share the shared value, which becomes `shared`.
+  // Call it only with no agent past the prefix yet, or with the value they already share.
+  void resize(std::size_t count, const T& shared) {
+    own_.resize(std::min(own_.size(), count));
+    shared_ = shared;
+    count_ = count;
+  }
+  // Agent i's value becomes `value` (i < size()).
+  void set(std::size_t i, const T& value) {
+    if (i >= own_.size()) own_.resize(i + 1, shared_);
+    own_[i] = value;
+  }
+  T operator[](std::size_t i) const { return i < own_.size() ? own_[i] : shared_; }
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+
+  class const_iterator {
+   public:
+    const_iterator(const AgentColumn* column, std::size_t i) : column_(column), i_(i) {}
+    T operator*() const { return (*column_)[i_]; }
+    const_iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    bool operator==(const const_iterator& other) const { return i_ == other.i_; }
+    bool operator!=(const const_iterator& other) const { return i_ != other.i_; }
+
+   private:
+    const AgentColumn* column_;
+    std::size_t i_;
+  };
+  const_iterator begin() const { return {this, 0}; }
+  const_iterator end() const { return {this, count_}; }
+
+ private:
+  std::vector<T> own_;  // agents [0, own_.size()) with their own values
+  T shared_{};          // everyone else's
+  std::size_t count_ = 0;
 };
 
 // Move-only: the per-agent records point into the Model's own tables (profiles, motions,
@@ -63,13 +124,13 @@ struct COHORT_API Model {
   std::vector<std::uint16_t> kind;      // [agent_count] index into kind_names
   std::vector<std::string> kind_names;  // [kinds + 1]; entry 0 is "" (no kind)
   std::vector<Vec3> start_position;     // [agent_count] m: given, or drawn from the seed
-  std::vector<double> start_heading;    // [agent_count] rad
-  std::vector<double> goal_tolerance;   // [agent_count] m
-  std::vector<double> comm_range;       // [agent_count] m; 0 = fixed links only
+  AgentColumn<double> start_heading;    // [agent_count] rad
+  AgentColumn<double> goal_tolerance;   // [agent_count] m
+  AgentColumn<double> comm_range;       // [agent_count] m; 0 = fixed links only
   bool has_range_links = false;         // some agent hears by range
   Digraph fixed_graph;                  // the `hears` edges: a_ij = 1
   Digraph gated_graph;                  // hears_only_listed edges: a_ij = 1 only within comm range
-  std::vector<int> nearest_leaders;     // [agent_count] comm_nearest_leaders (0 = all in range)
+  AgentColumn<int> nearest_leaders;     // [agent_count] comm_nearest_leaders (0 = all in range)
   std::vector<MissionPlan> missions;    // [explorers] the rescue mission's plans
   struct Outage {
     int from = 0, to = 0;
@@ -110,9 +171,9 @@ struct COHORT_API Model {
   // Formations (a reference and the agents with slots around it), heartbeats and faults.
   std::vector<FormationGroup> groups;  // agents point into it
   int heartbeat_width = 0;             // table width per agent (largest gossiping group), 0 = off
-  std::vector<double> fault_at;        // [agent_count] s; +inf = never fails
-  std::vector<FaultMode> fault_mode;   // [agent_count]
-  std::vector<Vec3> fault_drift;       // [agent_count] m/s
+  AgentColumn<double> fault_at;        // [agent_count] s; +inf = never fails
+  AgentColumn<FaultMode> fault_mode;   // [agent_count]
+  AgentColumn<Vec3> fault_drift;       // [agent_count] m/s
 
   std::int64_t steps = 0;  // duration / dt, rounded to nearest, in [1, kMaxSteps]
 
