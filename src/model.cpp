@@ -257,10 +257,9 @@ constexpr double kGeneratedGoalTolerance = 0.1;  // m
 constexpr double kGeneratedCommRange = 0.0;      // m: fixed links only
 
 // Appends one agent's cold data of its own; its AgentParams is pushed by the caller.
-void add_cold(Model& m, std::string id, std::uint16_t kind, const Vec3& start) {
+void add_cold(Model& m, std::string id, std::uint16_t kind) {
   m.ids.push_back(std::move(id));
   m.kind.push_back(kind);
-  m.start_position.push_back(start);
 }
 
 // The swarms of `generate:` (spec.hpp GenerateSpec): appended after the listed agents.
@@ -327,7 +326,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     t.motion = &m.motions.back();
     t.profile = &m.profiles.front();
     m.agents.push_back(t);
-    add_cold(m, prefix + "T", 0, center);
+    add_cold(m, prefix + "T", 0);
 
     // Leaders on a regular polygon around the target, in a ring fed by the target at 0 and L/2.
     for (int k = 0; k < gen.leaders; ++k) {
@@ -337,7 +336,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
       const Vec3 start = center + l.offset + Vec3{jitter(0.3), jitter(0.3), 0.0};
       l.origin = start;
       m.agents.push_back(l);
-      add_cold(m, prefix + "L" + std::to_string(k), kind_index, start);
+      add_cold(m, prefix + "L" + std::to_string(k), kind_index);
       if (k == 0 || k == gen.leaders / 2) edges.emplace_back(l.index, base);
       edges.emplace_back(l.index, base + 1 + (k + gen.leaders - 1) % gen.leaders);
     }
@@ -352,7 +351,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
           center + Vec3{ring * std::cos(a) + jitter(0.1), ring * std::sin(a) + jitter(0.1), 0.0};
       f.origin = start;
       m.agents.push_back(f);
-      add_cold(m, prefix + "F" + std::to_string(k), kind_index, start);
+      add_cold(m, prefix + "F" + std::to_string(k), kind_index);
       for (int j = 0; j < std::min(3, gen.leaders); ++j) {
         edges.emplace_back(f.index, base + 1 + (k + j) % gen.leaders);
       }
@@ -510,8 +509,9 @@ void check_initial_overlap(const Model& m) {
                                    " at t = 0; move the start, or set "
                                    "'allow_initial_overlap: true' if this is intended");
   };
+  const std::vector<Vec3> starts = m.start_positions();
   PointGrid grid;
-  grid.build(m.start_position, std::max(2.0 * m.max_radius, 1e-3));
+  grid.build(starts, std::max(2.0 * m.max_radius, 1e-3));
   const double cell = grid.cell_size();
   // Obstacles: every body within the shape's x-y reach of its centre, ring by ring (a cylinder of
   // unbounded height reaches every z, so a 3D radius query would miss bodies above it).
@@ -524,8 +524,7 @@ void check_initial_overlap(const Model& m) {
       const bool inside = grid.for_each_in_ring(c, ring, [&](int i) {
         const double r = m.body_radius[static_cast<std::size_t>(i)];
         if (r < 0.0) return;  // a virtual target has no body
-        const double d =
-            surface_distance(g, c, m.start_position[static_cast<std::size_t>(i)]).distance;
+        const double d = surface_distance(g, c, starts[static_cast<std::size_t>(i)]).distance;
         if (d < r) {
           overlap(i, "overlaps obstacle '" + m.obstacle_ids[k] + "' (surface distance " +
                          number_text(d) + " m < radius " + number_text(r) + " m)");
@@ -538,13 +537,13 @@ void check_initial_overlap(const Model& m) {
   for (const int i : m.physical) {
     const auto ui = static_cast<std::size_t>(i);
     const double ri = m.body_radius[ui];
-    const Vec3& p = m.start_position[ui];
+    const Vec3& p = starts[ui];
     int other = -1;
     double gap = 0.0;
     grid.for_each_within(p, ri + m.max_radius, [&](int j) {
       const double rj = m.body_radius[static_cast<std::size_t>(j)];
       if (j <= i || rj < 0.0 || (other >= 0 && j > other)) return;
-      const double d = norm(m.start_position[static_cast<std::size_t>(j)] - p);
+      const double d = norm(starts[static_cast<std::size_t>(j)] - p);
       if (d < ri + rj) {
         other = j;
         gap = d;
@@ -629,6 +628,13 @@ SizeProblem check_run_size(const ScenarioSpec& s) {
                 (ring ? " or a shorter delay" : "")};
   }
   return {};
+}
+
+std::vector<Vec3> Model::start_positions() const {
+  std::vector<Vec3> out;
+  out.reserve(agents.size());
+  for (const AgentParams& a : agents) out.push_back(a.origin);
+  return out;
 }
 
 SourceLocation Model::where(int i) const {
@@ -854,7 +860,7 @@ Model compile(ScenarioSpec spec) {
     for (std::size_t k = 0; k < s.kinds.size(); ++k) {
       if (s.kinds[k].name == a.kind) kind = static_cast<std::uint16_t>(k + 1);
     }
-    add_cold(m, a.id, kind, listed_starts[i]);
+    add_cold(m, a.id, kind);
     m.start_heading.push_back(a.heading);
     m.goal_tolerance.push_back(a.goal_tolerance);
     m.comm_range.push_back(a.comm_range);
@@ -925,7 +931,7 @@ Model compile(ScenarioSpec spec) {
   for (double r : m.comm_range) m.has_range_links = m.has_range_links || r > 0.0;
 
   check_initial_overlap(m);
-  const Digraph initial = communication_graph(m, m.start_position);
+  const Digraph initial = communication_graph(m, m.start_positions());
   check_assumptions(m, initial);
   compute_references(m, initial);
   upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);

@@ -12,7 +12,7 @@ State initial_state(const Model& model) {
   // A stream of its own, so drawing the starts and later randomness never share draws.
   s.rng.seed(model.spec.seed ^ 0x9e3779b97f4a7c15ULL);
   const auto n = static_cast<std::size_t>(model.agent_count);
-  s.position = model.start_position;
+  s.position = model.start_positions();
   s.velocity.assign(n, Vec3{});
   s.heading.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.heading[i] = model.start_heading[i];

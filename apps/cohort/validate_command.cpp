@@ -79,13 +79,13 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
       }
       const std::string& kind = m.kind_names[m.kind[ui]];
       table.push_back({m.ids[ui], to_string(a.role), kind.empty() ? "-" : kind,
-                       to_string(a.control), vec_text(m.start_position[ui]), sig(a.radius),
+                       to_string(a.control), vec_text(m.start(static_cast<int>(ui))), sig(a.radius),
                        sig(a.u_max), hears.empty() ? "-" : hears});
     }
     print_table(table);
     if (shown < m.agent_count) std::cout << "... and " << m.agent_count - shown << " more\n";
 
-    const Digraph g = communication_graph(m, m.start_position);
+    const Digraph g = communication_graph(m, m.start_positions());
     std::cout << "\ngraph at t = 0: " << g.edge_count() << " directed links"
               << (m.has_range_links ? " (fixed + range-based)" : " (fixed)") << '\n';
     if (m.agent_count <= kSpectrumLimit) {

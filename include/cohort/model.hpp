@@ -123,7 +123,6 @@ struct COHORT_API Model {
   std::vector<std::string> ids;         // [agent_count]
   std::vector<std::uint16_t> kind;      // [agent_count] index into kind_names
   std::vector<std::string> kind_names;  // [kinds + 1]; entry 0 is "" (no kind)
-  std::vector<Vec3> start_position;     // [agent_count] m: given, or drawn from the seed
   AgentColumn<double> start_heading;    // [agent_count] rad
   AgentColumn<double> goal_tolerance;   // [agent_count] m
   AgentColumn<double> comm_range;       // [agent_count] m; 0 = fixed links only
@@ -176,6 +175,11 @@ struct COHORT_API Model {
   AgentColumn<Vec3> fault_drift;       // [agent_count] m/s
 
   std::int64_t steps = 0;  // duration / dt, rounded to nearest, in [1, kMaxSteps]
+
+  // Agent i's start, m: given, or drawn from the seed. It is the record's `origin` (where its
+  // `motion` starts from), which the record keeps anyway, so it is not stored twice.
+  const Vec3& start(int i) const { return agents[static_cast<std::size_t>(i)].origin; }
+  std::vector<Vec3> start_positions() const;  // [agent_count] every agent's start, m
 
   // Where agent i was declared (its list entry, or the generate section).
   SourceLocation where(int i) const;

@@ -39,7 +39,7 @@ void plan_mission(Model& m, const std::map<std::string, int>& index,
   const std::vector<int> lost = indices(ms.lost, index);
   const std::size_t e_count = explorers.size();
   const std::size_t per = rescuers.size() / e_count;
-  const auto start = [&](int i) { return m.start_position[static_cast<std::size_t>(i)]; };
+  const auto start = [&](int i) { return m.start(i); };
 
   // The slots of a regular polygon around an explorer, the first one ahead (+x).
   std::vector<Vec3> slot(per);

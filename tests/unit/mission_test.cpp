@@ -80,7 +80,7 @@ agents:
 )",
                                              "t.yaml"));
   // F is a follower and far; of the leaders within 3 m the three nearest are A, B, C.
-  std::vector<Vec3> at = m.start_position;
+  std::vector<Vec3> at = m.start_positions();
   at[4] = {0.5, 0.5, 0};  // F close by: still not heard (not a leader)
   const Digraph g = communication_graph(m, at);
   const auto in = g.in_neighbours(5);

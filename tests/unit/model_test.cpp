@@ -117,19 +117,19 @@ TEST(Compile, StartsAreDrawnInsideTheirRegionsAndApart) {
   }
   const Model m = compile_text(text);
   for (int i = 0; i < 20; ++i) {
-    const Vec3& p = m.start_position[static_cast<std::size_t>(i)];
+    const Vec3& p = m.start(i);
     EXPECT_GE(p.x, 0.0);
     EXPECT_LE(p.x, 4.0);
     EXPECT_EQ(p.z, 0.0);
     for (int j = 0; j < i; ++j) {
-      EXPECT_GE(norm(p - m.start_position[static_cast<std::size_t>(j)]), 0.6 + 2 * 0.1);
+      EXPECT_GE(norm(p - m.start(j)), 0.6 + 2 * 0.1);
     }
   }
   // The same seed draws the same starts; another seed others.
-  EXPECT_EQ(compile_text(text).start_position, m.start_position);
+  EXPECT_EQ(compile_text(text).start_positions(), m.start_positions());
   std::string other = text;
   other.replace(other.find("seed: 5"), 7, "seed: 6");
-  EXPECT_NE(compile_text(other).start_position, m.start_position);
+  EXPECT_NE(compile_text(other).start_positions(), m.start_positions());
 }
 
 TEST(Compile, RegionWithoutRoomIsAnError) {

@@ -234,7 +234,7 @@ obstacles:
 std::pair<double, double> mean_nearest(const Model& m) {
   PointGrid bodies, obstacles;
   std::vector<Vec3> body_pos;
-  for (int i : m.physical) body_pos.push_back(m.start_position[static_cast<std::size_t>(i)]);
+  for (int i : m.physical) body_pos.push_back(m.start(i));
   bodies.build(body_pos, 2.0);
   obstacles.build(m.obstacle_start, 2.0);
   double agent_sum = 0, obstacle_sum = 0;
@@ -268,7 +268,7 @@ TEST(Generate, DensityIsConstantInTheNumberOfSwarms) {
     // Bodies per square metre of the lattice cells they occupy (one swarm per cell).
     double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
     for (int i : m.physical) {
-      const Vec3& p = m.start_position[static_cast<std::size_t>(i)];
+      const Vec3& p = m.start(i);
       x_lo = std::min(x_lo, p.x);
       x_hi = std::max(x_hi, p.x);
       y_lo = std::min(y_lo, p.y);
