@@ -369,7 +369,6 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
       m.obstacle_geometry.push_back(make_geometry(o));
       m.obstacle_ids.push_back(prefix + "O");
       m.obstacle_start.push_back(o.center);
-      m.obstacle_motion.push_back(o.motion);
     }
   }
 }
@@ -891,6 +890,7 @@ Model compile(ScenarioSpec spec) {
     m.obstacles_move = m.obstacles_move || o.motion.type != PathType::kStatic;
   }
   generate_swarms(m, edges);
+  m.obstacle_motion.resize(m.obstacle_geometry.size(), PathSpec{});  // generated: static
   if (s.mission) plan_mission(m, index, edges);
   for (const PathSpec& motion : m.obstacle_motion) {
     m.obstacle_speed.push_back(path_max_speed(motion));

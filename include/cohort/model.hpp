@@ -35,7 +35,8 @@ struct AssumptionCheck {
 };
 
 // A per-agent column whose agents past a prefix all share one value: the generated agents of
-// `generate:` (one kind, one set of values for every swarm) or the many agents no fault names.
+// `generate:` (one kind, one set of values for every swarm) or the many agents no fault names
+// (and the same for the generated obstacles, which all stand still).
 // It holds the prefix's own values and one shared value, so a million generated agents cost
 // nothing per agent in it, and reads like a vector of size() values (docs/performance.md, "The
 // large end").
@@ -66,14 +67,14 @@ class AgentColumn {
     if (i >= own_.size()) own_.resize(i + 1, shared_);
     own_[i] = value;
   }
-  T operator[](std::size_t i) const { return i < own_.size() ? own_[i] : shared_; }
+  const T& operator[](std::size_t i) const { return i < own_.size() ? own_[i] : shared_; }
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
 
   class const_iterator {
    public:
     const_iterator(const AgentColumn* column, std::size_t i) : column_(column), i_(i) {}
-    T operator*() const { return (*column_)[i_]; }
+    const T& operator*() const { return (*column_)[i_]; }
     const_iterator& operator++() {
       ++i_;
       return *this;
@@ -153,7 +154,7 @@ struct COHORT_API Model {
   std::vector<ObstacleGeometry> obstacle_geometry;  // [obstacles]
   std::vector<std::string> obstacle_ids;            // [obstacles]
   std::vector<Vec3> obstacle_start;                 // [obstacles] m
-  std::vector<PathSpec> obstacle_motion;            // [obstacles]
+  AgentColumn<PathSpec> obstacle_motion;            // [obstacles] (generated ones: static)
   std::vector<double> obstacle_xy_extent;           // [obstacles] m: farthest x-y reach of the
                                                     // shape from its centre (radius, box corner)
   bool obstacles_move = false;
