@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -235,6 +236,52 @@ TEST(Compile, StepCountIs64BitAndChecked) {
   spec.duration = 1.0;
   spec.generate.swarms = 2'000'000;  // 2e7 agents, before any of them is allocated
   EXPECT_THROW(compile(spec), ScenarioError);
+}
+
+}  // namespace
+}  // namespace cohort
+
+namespace cohort {
+namespace {
+
+// The listed agents' own values, one shared value past them: reads as the vector it replaces.
+TEST(AgentColumn, ReadsLikeTheVectorItReplaces) {
+  AgentColumn<double> c;
+  c.push_back(1.5);
+  c.push_back(-2.0);
+  c.resize(5, 0.25);  // three more agents, sharing 0.25
+  c.set(3, 7.0);      // one of them gets its own
+  const std::vector<double> expected{1.5, -2.0, 0.25, 7.0, 0.25};
+  ASSERT_EQ(c.size(), expected.size());
+  std::vector<double> read;
+  for (double v : c) read.push_back(v);
+  EXPECT_EQ(read, expected);
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(c[i], expected[i]);
+  c.assign(3, -1.0);  // everyone shares again
+  EXPECT_EQ(c.size(), 3U);
+  EXPECT_EQ(c[0], -1.0);
+  EXPECT_EQ(c[2], -1.0);
+}
+
+// A generated field: every generated agent reads the values the generator gives them, and its
+// start is its record's origin.
+TEST(AgentColumn, GeneratedAgentsShareTheirColdValues) {
+  ScenarioSpec spec = load_scenario_text(find_builtin("scale_swarms")->text, "scale_swarms.yaml");
+  spec.generate.swarms = 4;
+  const Model m = compile(spec);
+  ASSERT_EQ(m.agent_count, m.listed_count + 40);
+  ASSERT_EQ(m.start_positions().size(), 40U + static_cast<std::size_t>(m.listed_count));
+  for (int i = m.listed_count; i < m.agent_count; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    EXPECT_EQ(m.start_heading[ui], 0.0);
+    EXPECT_EQ(m.goal_tolerance[ui], 0.1);
+    EXPECT_EQ(m.comm_range[ui], 0.0);
+    EXPECT_EQ(m.nearest_leaders[ui], 0);
+    EXPECT_FALSE(std::isfinite(m.fault_at[ui]));
+    EXPECT_EQ(m.start_positions()[ui], m.agents[ui].origin);
+  }
+  EXPECT_EQ(m.obstacle_motion.size(), m.obstacle_geometry.size());
+  for (const PathSpec& p : m.obstacle_motion) EXPECT_EQ(p.type, PathType::kStatic);
 }
 
 }  // namespace
