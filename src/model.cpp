@@ -253,15 +253,15 @@ void compute_references(Model& m, const Digraph& g) {
   }
 }
 
-// Appends one agent's cold data; its AgentParams is pushed by the caller.
-void add_cold(Model& m, std::string id, std::uint16_t kind, const Vec3& start, double heading,
-              double goal_tolerance, double comm_range) {
+// The cold data every generated agent shares (AgentColumn): set once the count is known.
+constexpr double kGeneratedHeading = 0.0;        // rad
+constexpr double kGeneratedGoalTolerance = 0.1;  // m
+constexpr double kGeneratedCommRange = 0.0;      // m: fixed links only
+
+// Appends one agent's cold data of its own; its AgentParams is pushed by the caller.
+void add_cold(Model& m, std::string id, std::uint16_t kind) {
   m.ids.push_back(std::move(id));
   m.kind.push_back(kind);
-  m.start_position.push_back(start);
-  m.start_heading.push_back(heading);
-  m.goal_tolerance.push_back(goal_tolerance);
-  m.comm_range.push_back(comm_range);
 }
 
 // The swarms of `generate:` (spec.hpp GenerateSpec): appended after the listed agents.
@@ -328,7 +328,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     t.motion = &m.motions.back();
     t.profile = &m.profiles.front();
     m.agents.push_back(t);
-    add_cold(m, prefix + "T", 0, center, 0.0, 0.1, 0.0);
+    add_cold(m, prefix + "T", 0);
 
     // Leaders on a regular polygon around the target, in a ring fed by the target at 0 and L/2.
     for (int k = 0; k < gen.leaders; ++k) {
@@ -338,7 +338,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
       const Vec3 start = center + l.offset + Vec3{jitter(0.3), jitter(0.3), 0.0};
       l.origin = start;
       m.agents.push_back(l);
-      add_cold(m, prefix + "L" + std::to_string(k), kind_index, start, 0.0, 0.1, 0.0);
+      add_cold(m, prefix + "L" + std::to_string(k), kind_index);
       if (k == 0 || k == gen.leaders / 2) edges.emplace_back(l.index, base);
       edges.emplace_back(l.index, base + 1 + (k + gen.leaders - 1) % gen.leaders);
     }
@@ -353,7 +353,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
           center + Vec3{ring * std::cos(a) + jitter(0.1), ring * std::sin(a) + jitter(0.1), 0.0};
       f.origin = start;
       m.agents.push_back(f);
-      add_cold(m, prefix + "F" + std::to_string(k), kind_index, start, 0.0, 0.1, 0.0);
+      add_cold(m, prefix + "F" + std::to_string(k), kind_index);
       for (int j = 0; j < std::min(3, gen.leaders); ++j) {
         edges.emplace_back(f.index, base + 1 + (k + j) % gen.leaders);
       }
@@ -371,7 +371,6 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
       m.obstacle_geometry.push_back(make_geometry(o));
       m.obstacle_ids.push_back(prefix + "O");
       m.obstacle_start.push_back(o.center);
-      m.obstacle_motion.push_back(o.motion);
     }
   }
 }
@@ -431,6 +430,7 @@ void build_groups(Model& m) {
 
 void schedule_faults(Model& m) {
   const auto n = static_cast<std::size_t>(m.agent_count);
+  // Only the agents a fault names hold values of their own.
   m.fault_at.assign(n, std::numeric_limits<double>::infinity());
   m.fault_mode.assign(n, FaultMode::kStop);
   m.fault_drift.assign(n, Vec3{});
@@ -443,9 +443,9 @@ void schedule_faults(Model& m) {
       throw ScenarioError(f.where, "'" + f.agent + "' is not an agent id");
     }
     const std::size_t i = it->second;
-    m.fault_at[i] = f.at;
-    m.fault_mode[i] = f.mode;
-    m.fault_drift[i] = f.drift_velocity;
+    m.fault_at.set(i, f.at);
+    m.fault_mode.set(i, f.mode);
+    m.fault_drift.set(i, f.drift_velocity);
   }
 }
 
@@ -510,8 +510,9 @@ void check_initial_overlap(const Model& m) {
                                    " at t = 0; move the start, or set "
                                    "'allow_initial_overlap: true' if this is intended");
   };
+  const std::vector<Vec3> starts = m.start_positions();
   PointGrid grid;
-  grid.build(m.start_position, std::max(2.0 * m.max_radius, 1e-3));
+  grid.build(starts, std::max(2.0 * m.max_radius, 1e-3));
   const double cell = grid.cell_size();
   // Obstacles: every body within the shape's x-y reach of its centre, ring by ring (a cylinder of
   // unbounded height reaches every z, so a 3D radius query would miss bodies above it).
@@ -524,8 +525,7 @@ void check_initial_overlap(const Model& m) {
       const bool inside = grid.for_each_in_ring(c, ring, [&](int i) {
         const double r = m.body_radius[static_cast<std::size_t>(i)];
         if (r < 0.0) return;  // a virtual target has no body
-        const double d =
-            surface_distance(g, c, m.start_position[static_cast<std::size_t>(i)]).distance;
+        const double d = surface_distance(g, c, starts[static_cast<std::size_t>(i)]).distance;
         if (d < r) {
           overlap(i, "overlaps obstacle '" + m.obstacle_ids[k] + "' (surface distance " +
                          number_text(d) + " m < radius " + number_text(r) + " m)");
@@ -538,13 +538,13 @@ void check_initial_overlap(const Model& m) {
   for (const int i : m.physical) {
     const auto ui = static_cast<std::size_t>(i);
     const double ri = m.body_radius[ui];
-    const Vec3& p = m.start_position[ui];
+    const Vec3& p = starts[ui];
     int other = -1;
     double gap = 0.0;
     grid.for_each_within(p, ri + m.max_radius, [&](int j) {
       const double rj = m.body_radius[static_cast<std::size_t>(j)];
       if (j <= i || rj < 0.0 || (other >= 0 && j > other)) return;
-      const double d = norm(m.start_position[static_cast<std::size_t>(j)] - p);
+      const double d = norm(starts[static_cast<std::size_t>(j)] - p);
       if (d < ri + rj) {
         other = j;
         gap = d;
@@ -629,6 +629,13 @@ SizeProblem check_run_size(const ScenarioSpec& s) {
                 (ring ? " or a shorter delay" : "")};
   }
   return {};
+}
+
+std::vector<Vec3> Model::start_positions() const {
+  std::vector<Vec3> out;
+  out.reserve(agents.size());
+  for (const AgentParams& a : agents) out.push_back(a.origin);
+  return out;
 }
 
 SourceLocation Model::where(int i) const {
@@ -869,7 +876,10 @@ Model compile(ScenarioSpec spec) {
     for (std::size_t k = 0; k < s.kinds.size(); ++k) {
       if (s.kinds[k].name == a.kind) kind = static_cast<std::uint16_t>(k + 1);
     }
-    add_cold(m, a.id, kind, listed_starts[i], a.heading, a.goal_tolerance, a.comm_range);
+    add_cold(m, a.id, kind);
+    m.start_heading.push_back(a.heading);
+    m.goal_tolerance.push_back(a.goal_tolerance);
+    m.comm_range.push_back(a.comm_range);
     m.nearest_leaders.push_back(a.comm_nearest_leaders);
   }
 
@@ -897,6 +907,7 @@ Model compile(ScenarioSpec spec) {
     m.obstacles_move = m.obstacles_move || o.motion.type != PathType::kStatic;
   }
   generate_swarms(m, edges);
+  m.obstacle_motion.resize(m.obstacle_geometry.size(), PathSpec{});  // generated: static
   if (s.mission) plan_mission(m, index, edges);
   for (const PathSpec& motion : m.obstacle_motion) {
     m.obstacle_speed.push_back(path_max_speed(motion));
@@ -906,7 +917,12 @@ Model compile(ScenarioSpec spec) {
         g.shape == ObstacleShape::kBox ? std::hypot(g.half_extents.x, g.half_extents.y) : g.radius);
   }
   m.agent_count = static_cast<int>(m.agents.size());
-  m.nearest_leaders.resize(static_cast<std::size_t>(m.agent_count), 0);  // generated: no limit
+  // The generated agents share their cold values (no limit on nearest leaders).
+  const auto count = static_cast<std::size_t>(m.agent_count);
+  m.start_heading.resize(count, kGeneratedHeading);
+  m.goal_tolerance.resize(count, kGeneratedGoalTolerance);
+  m.comm_range.resize(count, kGeneratedCommRange);
+  m.nearest_leaders.resize(count, 0);
   m.fixed_graph = make_digraph(m.agent_count, edges);
   m.gated_graph = make_digraph(m.agent_count, gated);
 
@@ -932,7 +948,7 @@ Model compile(ScenarioSpec spec) {
   for (double r : m.comm_range) m.has_range_links = m.has_range_links || r > 0.0;
 
   check_initial_overlap(m);
-  const Digraph initial = communication_graph(m, m.start_position);
+  const Digraph initial = communication_graph(m, m.start_positions());
   check_assumptions(m, initial);
   compute_references(m, initial);
   upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);

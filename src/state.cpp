@@ -12,9 +12,10 @@ State initial_state(const Model& model) {
   // A stream of its own, so drawing the starts and later randomness never share draws.
   s.rng.seed(model.spec.seed ^ 0x9e3779b97f4a7c15ULL);
   const auto n = static_cast<std::size_t>(model.agent_count);
-  s.position = model.start_position;
+  s.position = model.start_positions();
   s.velocity.assign(n, Vec3{});
-  s.heading = model.start_heading;
+  s.heading.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.heading[i] = model.start_heading[i];
   s.memory.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.memory[i] = initial_memory(model.agents[i]);
   s.obstacle_center = model.obstacle_start;
