@@ -35,6 +35,12 @@ apf:
   # pushed a little by its neighbours is not taken for a stall.
   escape: true
   stall_pull: 2.0
+# The safety filter keeps (5)-(6) at every step (docs/safety.md). Run here it never has to change
+# a command (the APF keeps the margins first), but a robot that runs free over DDS acts on views
+# a few steps old, and then the filter's delay margin is what keeps every pair and obstacle
+# clear (docs/distributed.md, "The rescue mission running free").
+safety:
+  filter: cbf
 mission:
   explorers: [E1, E2]
   rescuers: [R1, R2, R3, R4, R5, R6, R7, R8, R9, R10]
@@ -54,9 +60,12 @@ kinds:
   # keeps every slot, the hull and the lost robots carried inside it clear of obstacles, with
   # room for a few steps of stale commands. Its sensor is the UAV's camera footprint.
   projection: {radius: 2.5, u_max: 0.4, sensor_range: 6.0}
-  uav: {radius: 0.3, u_max: 3.0, planar: false, senses_obstacles: false}
-  ugv: {radius: 0.25, u_max: 1.2, sensor_range: 3.0}
-  lost: {radius: 0.2, u_max: 0.8, sensor_range: 2.0, senses_obstacles: false, comm_range: 4.5}
+  # Sensor ranges of 3.5 m: over DDS a view may be ~0.5 s old with its hold, and the filter can
+  # trust it only while nothing it cannot see could have come within reach (safety/barrier.hpp,
+  # sensed_delay_limit: 0.35 s for a UAV, 0.55 s for a rescuer, 0.64 s for a lost robot).
+  uav: {radius: 0.3, u_max: 3.0, planar: false, senses_obstacles: false, sensor_range: 3.5}
+  ugv: {radius: 0.25, u_max: 1.2, sensor_range: 3.5}
+  lost: {radius: 0.2, u_max: 0.8, sensor_range: 3.5, senses_obstacles: false, comm_range: 4.5}
 agents:
   - {id: E1, role: target, kind: projection, control: mission, start: [-6, 3]}
   - {id: E2, role: target, kind: projection, control: mission, start: [-6, -3]}

@@ -81,19 +81,35 @@ for k in range(1, runs + 1):
                      for p in s.get("safety", {}).get("collision_pairs", [])],
            "min_agent_margin": s.get("safety", {}).get("min_agent_margin"),
            "min_obstacle_margin": s.get("safety", {}).get("min_obstacle_margin"),
+           "obstacle_violations": s.get("safety", {}).get("obstacle_violations"),
+           "agent_violations": s.get("safety", {}).get("agent_violations"),
+           "filter_active": s.get("safety", {}).get("filter_active"),
+           "filter_infeasible": s.get("safety", {}).get("filter_infeasible"),
+           "expired_agent_steps": s.get("dds", {}).get("agent_steps_command_expired"),
+           "reason": s.get("reason"),
            "staleness_steps": {x: st.get(x) for x in ("mean", "p99", "max")},
            "t_end": s.get("t_end", s.get("duration"))}
     rows.append(row)
     print(f"run {k}: exit {code}, {row['status']}, success {row['success']}, rescued {row['rescued']}, "
           f"collisions {row['collisions']} {row['pairs']}, min margin agents "
           f"{row['min_agent_margin']:.3f} / obstacles {row['min_obstacle_margin']:.3f} m, staleness "
-          f"mean / p99 / max {st.get('mean', float('nan')):.3g} / {st.get('p99')} / {st.get('max')} steps")
+          f"mean / p99 / max {st.get('mean', float('nan')):.3g} / {st.get('p99')} / {st.get('max')} steps, "
+          f"violations (5) {row['obstacle_violations']} (6) {row['agent_violations']}, "
+          f"expired agent-steps {row['expired_agent_steps']}"
+          + (f", reason: {row['reason']}" if row['status'] != 'completed' and row['reason'] else ""))
 ok = [r for r in rows if "success" in r]
 total = {"scenario": scenario, "rate": rate, "runs": runs,
          "successes": sum(1 for r in ok if r["success"] and r["status"] == "completed"),
          "zero_collision_runs": sum(1 for r in ok if r["collisions"] == 0),
          "collisions_per_run": [r.get("collisions") for r in rows],
          "collision_pairs": sorted({p for r in ok for p in r["pairs"]}),
+         # (5)/(6) broken (the margin d_safe entered) by any agent, and the filter's own record.
+         "runs_with_violations": sum(1 for r in ok
+                                     if (r["obstacle_violations"] or 0) + (r["agent_violations"] or 0)),
+         "violations_per_run": [(r.get("obstacle_violations"), r.get("agent_violations")) for r in ok],
+         "filter_infeasible_runs": sum(1 for r in ok if (r["filter_infeasible"] or 0) > 0),
+         "expired_agent_steps": [r.get("expired_agent_steps") for r in ok],
+         "statuses": [r.get("status") for r in rows],
          "min_agent_margin": min((r["min_agent_margin"] for r in ok), default=None),
          "min_obstacle_margin": min((r["min_obstacle_margin"] for r in ok), default=None),
          "staleness_mean_steps": [r["staleness_steps"]["mean"] for r in ok],

@@ -9,6 +9,7 @@
 
 #include "checks.hpp"
 #include "cohort/error.hpp"
+#include "cohort/safety/barrier.hpp"
 #include "common.hpp"
 
 namespace cohort::dds {
@@ -123,6 +124,24 @@ int agent_loop(const AgentOptions& options) {
   const std::int64_t margin = lockstep ? 2 : 10;
   const double dt = model.spec.dt;
   Rejections rejected;
+  // Free-running with the safety filter: its margins cover the age of the view it acts on plus
+  // the hold (AgentOptions), and a view older than its sensor range covers is not acted on: a
+  // body it cannot see may be closer by then (safety/barrier.hpp, sensed_delay_limit).
+  const bool ages = !lockstep && self.barrier;
+  double age_limit = 0.0;
+  if (ages) {
+    double fastest = 0.0;  // the fastest other body it may meet, m/s
+    for (std::size_t j = 0; j < model.agents.size(); ++j) {
+      if (j != ui && model.agents[j].role != Role::kTarget) {
+        fastest = std::max(fastest, model.max_speed[j]);
+      }
+    }
+    for (const double v : model.obstacle_speed) fastest = std::max(fastest, v);
+    age_limit =
+        sensed_delay_limit(self.sensor_range, self.radius, model.max_radius, model.spec.apf.d_safe,
+                           self.u_max, fastest, dt, model.spec.safety.gamma);
+  }
+  std::int64_t too_old = 0;  // views it stopped on, being older than age_limit allows
   // The world's `done` ends the agent only once it has decided the step the world ended at: the
   // world publishes it after the last step, so it cannot come earlier from the world itself.
   std::int64_t done_at = -1;
@@ -207,8 +226,29 @@ int agent_loop(const AgentOptions& options) {
     obs.agents = view->agents;
     obs.corridor = view->corridor;
     obs.heartbeats = std::span<const double>(table.data(), table.size());
-    const Command c = decide_into(self, memory, obs, next,
-                                  std::span<double>(table_next.data(), table_next.size()));
+    // The view's age when the command stops acting: now less the world's stamp (the clocks of
+    // world and agent agree, docs/distributed.md "Clocks"), in simulated s, plus the hold.
+    double valid_for = 0.0;
+    if (ages) {
+      const double age =
+          std::max(0.0, static_cast<double>(now_ns() - view->sent_ns) * 1e-9) * options.rate;
+      valid_for = age + options.hold;
+      obs.delay = valid_for;
+    }
+    Command c = decide_into(self, memory, obs, next,
+                            std::span<double>(table_next.data(), table_next.size()));
+    if (ages && valid_for > age_limit) {
+      // Too old to trust: stop (a zero command keeps every margin a static body or a filtering
+      // agent shares), and for good, until a fresher view replaces it.
+      if (too_old++ == 0) {
+        std::cerr << "agent " << id << ": view of t = " << view->t << " s is " << valid_for
+                  << " s old with its hold, beyond the " << age_limit
+                  << " s its sensor range covers: stopped on it (and on any such view)\n";
+      }
+      c.u = {};
+      c.filter = FilterOutcome::kProjected;
+      valid_for = 0.0;
+    }
 
     CommandMsg cmd{};
     cmd.step = view->step;
@@ -222,6 +262,7 @@ int agent_loop(const AgentOptions& options) {
     cmd.memory._buffer = reinterpret_cast<std::uint8_t*>(&next);
     cmd.memory._release = false;
     cmd.view_sent_ns = view->sent_ns;
+    cmd.valid_for = valid_for;
     command_writer.write(cmd);
     memory = next;
     table.swap(table_next);
@@ -229,6 +270,10 @@ int agent_loop(const AgentOptions& options) {
     heartbeat.step.store(decided);
     heartbeat.written.store(state_writer.written() + pose_writer.written() +
                             command_writer.written());
+  }
+  if (too_old > 0) {
+    std::cerr << "agent " << id << ": stopped on " << too_old << " view(s) older than its "
+              << age_limit << " s\n";
   }
   return g_stop.load() ? 130 : 0;
 }

@@ -65,7 +65,9 @@ Verdict check_view(const SensorViewMsg& m, int owner, double dt) {
 Verdict check_command(const CommandMsg& m, int owner, std::int64_t world_step, double u_max,
                       const SentView& sent) {
   if (m.agent != owner) return Verdict::kWrongSender;
-  if (!finite({m.u.x, m.u.y, m.u.z, m.xi_sq, m.zeta_sq})) return Verdict::kNonFinite;
+  if (!finite({m.u.x, m.u.y, m.u.z, m.xi_sq, m.zeta_sq, m.valid_for})) {
+    return Verdict::kNonFinite;
+  }
   // No one decides a step the world has not reached.
   if (m.step > world_step) return Verdict::kFutureStep;
   const double u2 = m.u.x * m.u.x + m.u.y * m.u.y + m.u.z * m.u.z;

@@ -214,7 +214,8 @@ int run_launch(const LaunchOptions& options) {
       if (external[static_cast<std::size_t>(i)] != 0) continue;  // its controller is outside
       std::vector<std::string> agent{options.self, "agent"};
       agent.insert(agent.end(), shared.begin(), shared.end());
-      agent.insert(agent.end(), {"--id", std::to_string(i)});
+      agent.insert(agent.end(), {"--id", std::to_string(i), "--rate", num(options.rate), "--hold",
+                                 num(options.hold)});
       children.push_back({model.ids[static_cast<std::size_t>(i)], spawn(agent, group), true});
     }
   } catch (const std::exception& e) {

@@ -227,6 +227,7 @@ void World::take_commands(Link& l, int i, std::int64_t step) {
                   static_cast<FilterOutcome>(std::clamp(c.filter, 0, 2))};
     l.memory = memory_from_bytes(c.memory, sim_.state().memory[ui]);
     l.latency_s = static_cast<double>(now_ns() - c.view_sent_ns) * 1e-9;
+    l.valid_for = std::max(c.valid_for, 0.0);
     return true;
   });
 }
@@ -355,6 +356,16 @@ void World::supply(std::int64_t step) {
       sim_.supply(ii, {}, sim_.state().memory[i]);
       continue;
     }
+    // A command filtered for views up to valid_for old acts no longer than that: past it, the
+    // margins it kept no longer cover how far the bodies can have moved (docs/safety.md, "Delay"),
+    // so the robot stops, as a velocity controller's command timeout stops it. The margin is
+    // checked in steps of the world's own clock, so it holds however the agents' clocks are set.
+    if (!common_.lockstep && l.valid_for > 0.0 &&
+        static_cast<double>(step - l.command_step) * model_.spec.dt > l.valid_for * (1.0 + 1e-9)) {
+      ++l.expired;
+      sim_.supply(ii, {}, sim_.state().memory[i]);
+      continue;
+    }
     sim_.supply(ii, l.decision, l.memory);
     ++l.commands;
     stats_.command_s.push_back(l.latency_s);
@@ -376,6 +387,7 @@ World::Account World::account() {
     if (heartbeat_foreign > 0) a.contested.push_back(agent_topic(model_.ids[i], "heartbeat"));
     rejected_.foreign_writer += command_foreign + heartbeat_foreign;
     a.held += l.held;
+    a.expired += l.expired;
     a.agents_dropped += l.rejected;
   }
   a.rejected = {{"foreign_writer", rejected_.foreign_writer},
@@ -413,6 +425,7 @@ Json World::summary_dds(const Account& a) const {
           {"lost_agents", a.lost},
           {"never_commanded", a.silent},
           {"agent_steps_without_command", a.held},
+          {"agent_steps_command_expired", a.expired},
           {"rejected_samples", a.rejected},
           {"topics_with_other_writers", a.contested},
           // What running over the network did to the run (free-running above all).
@@ -487,6 +500,10 @@ void World::print_result(const Account& a, const Json& summary, double wall) con
               << " ms after their view (p50 / p99; " << fig(a.latency_periods, "p50", 100) << " / "
               << fig(a.latency_periods, "p99", 100) << " % of a step)";
     if (a.held > 0) std::cout << "; " << a.held << " agent-steps held still without a command";
+    if (a.expired > 0) {
+      std::cout << "; " << a.expired << " agent-steps stopped, their command older than its "
+                << "filter allowed for";
+    }
     std::cout << '\n';
   }
   std::cout << "  results in " << out_.string() << '\n';

@@ -47,6 +47,10 @@ class World {
     double latency_s = 0.0;     // its command's view sent to received, wall s
     std::int64_t commands = 0;  // commands taken and used
     std::int64_t held = 0;      // steps held still for want of any command (running free)
+    // Running free: its command acts only while its view is at most this old, s (the delay its
+    // safety filter allowed for; 0 = no bound), and the steps it stood still once it was older.
+    double valid_for = 0.0;
+    std::int64_t expired = 0;
     // The views sent it lately, by step: a command must answer one of them (its view_sent_ns).
     std::array<SentView, 256> sent{};
   };
@@ -85,6 +89,7 @@ class World {
     Json contested = Json::array();  // the world's topics that another writer wrote on
     Json rejected;                   // samples dropped, by why
     std::int64_t held = 0;           // agent-steps without a command
+    std::int64_t expired = 0;        // agent-steps stopped: the command outlived its view
     std::uint64_t agents_dropped = 0;
     std::string problem;  // why the run is not completed ("" = nothing lost)
     Json step_latency, command_latency, latency_periods, staleness, staleness_s;

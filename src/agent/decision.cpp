@@ -250,7 +250,9 @@ Command after_law(const AgentParams& self, const AgentMemory& memory, const Obse
 
   // The safety filter: the closest command that keeps (5)-(6) at t + dt (safety/barrier.hpp).
   FilterOutcome filter = FilterOutcome::kUnchanged;
-  if (self.barrier && law.filter) {
+  // Most steps no condition can bind: a first count into no room says so, without filling (and
+  // zeroing) the 96-condition buffer, which cost more than the conditions themselves.
+  if (self.barrier && law.filter && barrier_conditions(self, obs, {}).overflow) {
     std::array<HalfSpace, kMaxHalfSpaces> conditions;
     const BarrierConditions bc = barrier_conditions(self, obs, conditions);
     const Projection safe =

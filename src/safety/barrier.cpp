@@ -12,7 +12,9 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
   const ControlProfile& profile = *self.profile;
   const double rate = profile.safety.gamma / profile.dt;  // gamma / dt, 1/s
   const double d_safe = profile.apf.d_safe;
-  const double tau = profile.delay;  // s: the view's largest age when the command acts
+  // s: the view's largest age when the command acts: the declared bound, or the age a stamped
+  // view is known to reach when that is longer.
+  const double tau = std::max(profile.delay, obs.delay);
   // Under a delay h is the worst case when the command acts; below zero the agent may only not
   // close in (barrier.hpp): the margin is then possibly, not surely, short, and pushing away at
   // gamma |h| / dt would ask for more than u_max.

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -224,6 +225,73 @@ TEST(SafetyBarrier, DelayMarginByHand) {
   const BarrierConditions bc3 = barrier_conditions(self, obs, out);
   ASSERT_EQ(bc3.count, 1u);
   EXPECT_NEAR(out[0].b, -2.5 * (0.1 - 1e-6), 1e-12);
+}
+
+// A stamped view's age (Observation::delay, the DDS agent's view age + hold) takes the margins
+// short when it is longer than the declared bound, and only then.
+TEST(SafetyBarrier, ObservedDelayTakesOverWhenLonger) {
+  ControlProfile profile;
+  profile.dt = 0.1;
+  profile.apf.d_safe = 0.1;
+  profile.safety.gamma = 0.5;  // gamma / dt = 5 /s
+  profile.delay = 0.1;         // declared tau
+  AgentParams self;
+  self.index = 1;
+  self.radius = 0.2;
+  self.u_max = 1.0;
+  self.profile = &profile;
+  // A static obstacle at 0.6 m: h = 0.6 - 0.3 - 1e-6 = 0.299999 before any delay.
+  const std::vector<SensedObstacle> obstacles{{0, 0.6, {1, 0, 0}, 0.0}};
+  // A sharing agent at 1.3 m moving up to 1 m/s: h = 1.3 - 0.6 - 1e-6 = 0.699999.
+  const std::vector<SensedAgent> agents{{0, {0, 1.3, 0}, 0.2, 1.0, true}};
+  Observation obs;
+  obs.obstacles = obstacles;
+  obs.agents = agents;
+  std::array<HalfSpace, 8> out;
+  // A view younger than the declared bound: the declared 0.1 s counts. Obstacle: h = 0.299999 -
+  // 1 * 0.1 = 0.199999, b = -5 h = -0.999995 (binds: above -u_max). Agent: h = 0.699999 -
+  // 2 * 0.1 = 0.499999, b = -2.5 h = -1.2499975: cannot bind.
+  obs.delay = 0.05;
+  BarrierConditions bc = barrier_conditions(self, obs, out);
+  ASSERT_EQ(bc.count, 1u);
+  EXPECT_NEAR(out[0].b, -0.999995, 1e-12);
+  // 0.25 s old with its hold: obstacle h = 0.299999 - 0.25 = 0.049999, b = -0.249995; agent
+  // h = 0.699999 - 2 * 0.25 = 0.199999, b = -0.4999975.
+  obs.delay = 0.25;
+  bc = barrier_conditions(self, obs, out);
+  ASSERT_EQ(bc.count, 2u);
+  EXPECT_NEAR(out[0].b, -0.249995, 1e-12);
+  EXPECT_NEAR(out[1].b, -0.4999975, 1e-12);
+  EXPECT_DOUBLE_EQ(out[1].a.y, -1.0);
+  // 0.6 s old: both margins possibly short (0.299999 - 0.6 < 0, 0.699999 - 1.2 < 0): do not close
+  // in on either, b = 0, which the zero command still satisfies.
+  obs.delay = 0.6;
+  bc = barrier_conditions(self, obs, out);
+  ASSERT_EQ(bc.count, 2u);
+  EXPECT_EQ(out[0].b, 0.0);
+  EXPECT_EQ(out[1].b, 0.0);
+  // With nothing declared, the observed age alone: 0.25 s gives the same as above.
+  profile.delay = 0.0;
+  obs.delay = 0.25;
+  bc = barrier_conditions(self, obs, out);
+  ASSERT_EQ(bc.count, 2u);
+  EXPECT_NEAR(out[0].b, -0.249995, 1e-12);
+}
+
+// How old a view may be before the sensor can miss a body that matters: the load check's
+// bound solved for tau, for one agent. A ground robot (r 0.25, 1.2 m/s, range 3.5) among bodies
+// of radius <= 0.3 moving <= 3 m/s, d_safe 0.1, dt 0.05, gamma 0.3:
+// (3.5 - 0.25 - 0.3 - 0.2 - 2e-6) / (1.2 + 3) - 0.05 / 0.3 = 0.48809476... s.
+TEST(SafetyBarrier, SensedDelayLimitByHand) {
+  EXPECT_NEAR(sensed_delay_limit(3.5, 0.25, 0.3, 0.1, 1.2, 3.0, 0.05, 0.3),
+              (2.75 - 2e-6) / 4.2 - 0.05 / 0.3, 1e-12);
+  // Faster than everything else: the half of a shared condition binds at 2 u_max dt / gamma.
+  EXPECT_NEAR(sensed_delay_limit(3.5, 0.25, 0.3, 0.1, 1.2, 0.5, 0.05, 0.3),
+              (2.75 - 2e-6) / 2.4 - 0.05 / 0.3, 1e-12);
+  // Too short a range for any delay: negative, so no view is acted on.
+  EXPECT_LT(sensed_delay_limit(1.0, 0.25, 0.3, 0.1, 1.2, 3.0, 0.05, 0.3), 0.0);
+  // Nothing moves: any age will do.
+  EXPECT_TRUE(std::isinf(sensed_delay_limit(1.0, 0.25, 0.3, 0.1, 0.0, 0.0, 0.05, 0.3)));
 }
 
 TEST(SafetyBarrier, ScenarioDelayReachesTheFilterOnlyWithTheMargin) {

@@ -84,6 +84,17 @@ DdsCommands* add_dds_commands(CLI::App& app) {
   d->agent = app.add_subcommand("agent", "Over DDS: one agent of a scenario, in this process");
   add_common(d->agent, d->agent_options.common);
   d->agent->add_option("--id", d->agent_options.id, "Agent id (or index)")->required();
+  d->agent
+      ->add_option("--rate", d->agent_options.rate,
+                   "Free-running: the world's simulated seconds per wall second")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  d->agent
+      ->add_option("--hold", d->agent_options.hold,
+                   "Free-running with the safety filter: how long a command may act after its "
+                   "decision, simulated s (its margins cover the view's age plus this)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
 
   d->launch = app.add_subcommand(
       "launch", "Over DDS: start the world and one process per agent, collect the record");
@@ -94,6 +105,12 @@ DdsCommands* add_dds_commands(CLI::App& app) {
                    "Free-running: simulated seconds per wall second")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  d->launch
+      ->add_option("--hold", d->launch_options.hold,
+                   "Free-running with the safety filter: how long a command may act after its "
+                   "decision, simulated s (its margins cover the view's age plus this)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
   d->launch->add_option("--kill", d->launch_options.kills,
                         "SIGKILL an agent's process at a simulated time: ID@SECONDS (repeatable)");
   d->launch->add_flag("--quiet", d->launch_options.quiet, "Print nothing but errors");

@@ -72,6 +72,11 @@ struct Observation {
   std::span<const SensedAgent> agents;        // inside own sensor range, targets excluded
   CorridorReading corridor;                   // look-ahead sensor (scaling leaders only)
   std::span<const double> heartbeats;         // own heartbeat table at t (see Message)
+  // s: how old this view may be when the command decided from it stops acting (its age now plus
+  // the hold until the next command replaces it), as a runtime that stamps its views knows it.
+  // The safety filter takes its margins max(this, the declared asynchrony.max_delay) short
+  // (safety/barrier.hpp); 0 = only the declared bound (the simulator's own views).
+  double delay = 0.0;
 };
 
 // The mission phases an explorer goes through (its memory's `phase`; mission/explorer.hpp).

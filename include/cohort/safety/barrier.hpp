@@ -12,7 +12,8 @@
 // where n is the unit gradient of h. Each h is taken kBarrierMargin short, so rounding cannot
 // carry a margin that converges to the boundary below zero.
 //
-// Delay (profile.delay = tau > 0, the scenario's asynchrony.max_delay): the command acts up to tau
+// Delay (tau = max(profile.delay, obs.delay) > 0: the scenario's asynchrony.max_delay, or the age
+// a stamped view reaches over DDS, whichever is longer): the command acts up to tau
 // after the view it was decided from, and meanwhile agent i may have moved up to u_max_i tau and
 // the other body up to s tau (s_o, s_j; 0 for a static obstacle). The margins are 1-Lipschitz in
 // each position, so every condition is written for the worst-case margin when the command acts,
@@ -23,6 +24,7 @@
 // >= 0 (docs/safety.md, "Delay"). The idea of Singletary, Chen and Ames's barrier functions for
 // sampled-data systems with input delay (CDC 2020), the displacement bounded by the speeds (1).
 
+#include <limits>
 #include <span>
 
 #include "cohort/agent/vocabulary.hpp"
@@ -37,6 +39,20 @@ inline constexpr double kBarrierMargin = 1e-6;  // m
 // margin is taken short by under a declared delay, m.
 constexpr double delay_margin(double v_i, double v_other, double tau) {
   return (v_i + v_other) * tau;
+}
+
+// The longest delay tau for which agent i's sensor (range R) still sees every body whose condition
+// can bind, a body of radius at most r_max moving at most v_other: a condition binds while its
+// margin h_tau is below (u_max_i + max(u_max_i, v_other)) dt / gamma (the half of a shared one
+// binds at 2 u_max_i dt / gamma), and h_tau = h - (u_max_i + v_other) tau, so the sensor must
+// reach r_i + r_max + 2 d_safe + (v_i + max(v_i, v_other)) (dt / gamma + tau) (the load check's
+// bound, model.cpp, for one agent). A view older than this may miss a body that matters: the
+// runtime does not act on it (docs/safety.md, "Delay"). Negative: no delay is safe.
+constexpr double sensed_delay_limit(double range, double r_i, double r_max, double d_safe,
+                                    double v_i, double v_other, double dt, double gamma) {
+  const double closing = v_i + (v_i > v_other ? v_i : v_other);
+  if (closing <= 0.0) return std::numeric_limits<double>::infinity();  // nothing moves
+  return (range - r_i - r_max - 2.0 * d_safe - 2.0 * kBarrierMargin) / closing - dt / gamma;
 }
 
 struct BarrierConditions {

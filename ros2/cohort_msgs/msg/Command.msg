@@ -11,3 +11,4 @@ int32 apf_clamped
 int32 filter                    # cohort::FilterOutcome: 0 unchanged, 1 projected, 2 infeasible
 byte[] memory                   # its cohort::AgentMemory after the step (same build), for the record
 int64 view_sent_ns              # sent_ns of the view it decided from
+float64 valid_for               # s: acts only while its view is at most this old; 0 = no bound

@@ -50,6 +50,13 @@ struct WorldOptions {
 struct AgentOptions {
   CommonOptions common;
   std::string id;  // agent id (or index)
+  // Free-running with the safety filter (docs/safety.md, "Delay"): the world's simulated seconds
+  // per wall second (to turn a view's age on the wall clock into simulated time), and the hold,
+  // simulated s: how long after its decision a command may still act (the way back to the world
+  // and the wait for the next decision). Each command is filtered for the view's age + hold and
+  // acts no longer than that.
+  double rate = 1.0;
+  double hold = 0.2;
 };
 
 struct LaunchOptions {
@@ -58,6 +65,7 @@ struct LaunchOptions {
   bool quiet = false;
   bool check = false;
   double rate = 1.0;
+  double hold = 0.2;  // each agent's AgentOptions::hold
   // Faults for real: SIGKILL agent ID once the world's time reaches T ("ID@T"); these deaths are
   // expected, any other death of a process stops the run.
   std::vector<std::string> kills;
