@@ -66,7 +66,10 @@ if(COHORT_BUILD_APPS AND COHORT_HAVE_DDS)
       "ids_test\;topic_ids\;22"
       "security_test\;formation_containment_sine\;23"
       # A free-running run's staleness and latency, in summary.json and on the console.
-      "freerun_test\;formation_containment_sine\;24")
+      "freerun_test\;formation_containment_sine\;24"
+      # The filter running free: (5)-(6) kept at 5x real time, and commands that outlive the
+      # delay their filter allowed for stop the robot.
+      "filter_freerun_test\;apf_single_agent\;25")
   foreach(entry IN LISTS COHORT_DDS_TESTS)
     list(GET entry 0 script)
     list(GET entry 1 scenario)

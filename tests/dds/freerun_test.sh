@@ -5,7 +5,7 @@
 # wall s, and running free in control periods), and the console has one line saying the run was
 # free-running and how stale and late it was. The figures must be present, finite and consistent:
 # max >= p99 >= p90 >= p50 >= 0 and max >= mean >= 0, s = steps * dt, periods = latency * rate / dt,
-# one staleness per agent-step that had a command; and in lockstep staleness is exactly 0.
+# one staleness per agent-step that had a command in force; and in lockstep staleness is exactly 0.
 source "$(dirname "$0")/lib.sh"
 SCENARIO=${4:-formation_containment_sine}
 RATE=2
@@ -43,9 +43,12 @@ if steps and steps_s:
         if steps[k] != int(steps[k]): bad.append(f"staleness {k} {steps[k]} is not a whole step")
     # One staleness per agent-step that had a command (nobody died here).
     dds = json.load(open(summary.replace("summary.json", "dds.json")))
-    expected = dds["steps"] * dds["agents"] - d["agent_steps_without_command"]
+    # (A command that outlived the delay its filter allowed for is not applied: the robot stops.)
+    expected = (dds["steps"] * dds["agents"] - d["agent_steps_without_command"]
+                - d["agent_steps_command_expired"])
     if steps["count"] != expected:
-        bad.append(f"{steps['count']} staleness samples, expected {expected} (steps x agents - held)")
+        bad.append(f"{steps['count']} staleness samples, expected {expected} "
+                   "(steps x agents - held - expired)")
 if mode == "lockstep":
     if steps and (steps["max"] != 0 or steps["mean"] != 0):
         bad.append(f"lockstep staleness is not exactly 0: {steps}")
