@@ -8,7 +8,8 @@
 # the scenario failed (`--check`).
 #
 # Usage: scripts/measure_rescue_freerun.sh [--runs N] [--rate R] [--jobs J] [--out DIR]
-#                                          [--scenario S] [--set KEY=VALUE]...
+#                                          [--scenario S] [--set KEY=VALUE]... [--summarise]
+# --summarise: start nothing, only summarise the RUNS runs already in --out.
 # Needs root (for unshare -n) and a build (scripts/build.sh); COHORT= picks another binary. A run
 # lasts the mission's simulated time / RATE of wall time (about 330 s at 1x); runs go in parallel,
 # but each (the world and 17 agent processes at 20 Hz) takes about a third of a core at 1x, and
@@ -21,6 +22,7 @@ RATE=1
 JOBS=3
 OUT=
 SCENARIO=rescue_mission
+SUMMARISE=0
 sets=()
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -30,6 +32,7 @@ while [[ $# -gt 0 ]]; do
     --out) OUT=$2; shift 2 ;;
     --scenario) SCENARIO=$2; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
+    --summarise) SUMMARISE=1; shift ;;
     -h | --help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "measure_rescue_freerun.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -55,7 +58,8 @@ one() {
 }
 
 running=0
-for k in $(seq 1 "$RUNS"); do
+((SUMMARISE)) && RUNS_TO_START=0 || RUNS_TO_START=$RUNS
+for k in $(seq 1 "$RUNS_TO_START"); do
   one "$k" &
   running=$((running + 1))
   if ((running >= JOBS)); then wait -n || true; running=$((running - 1)); fi
@@ -66,6 +70,8 @@ wait
 import json, os, sys
 out, runs, rate, scenario = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 rows = []
+def fmt(x):
+    return "-" if x is None else f"{x:.3f}"
 for k in range(1, runs + 1):
     path = os.path.join(out, f"run-{k}", "summary.json")
     code = open(os.path.join(out, f"run-{k}.code")).read().strip()
@@ -74,8 +80,8 @@ for k in range(1, runs + 1):
     s = json.load(open(path))
     st = s.get("dds", {}).get("command_staleness_steps") or {}
     row = {"run": k, "exit": int(code), "status": s.get("status"),
-           "success": bool(s.get("mission", {}).get("success")),
-           "rescued": s.get("mission", {}).get("rescued"),
+           "success": bool((s.get("mission") or {"success": True}).get("success")),
+           "rescued": (s.get("mission") or {}).get("rescued"),
            "collisions": s.get("safety", {}).get("collisions"),
            "pairs": ["-".join(p) if isinstance(p, list) else p
                      for p in s.get("safety", {}).get("collision_pairs", [])],
@@ -92,7 +98,7 @@ for k in range(1, runs + 1):
     rows.append(row)
     print(f"run {k}: exit {code}, {row['status']}, success {row['success']}, rescued {row['rescued']}, "
           f"collisions {row['collisions']} {row['pairs']}, min margin agents "
-          f"{row['min_agent_margin']:.3f} / obstacles {row['min_obstacle_margin']:.3f} m, staleness "
+          f"{fmt(row['min_agent_margin'])} / obstacles {fmt(row['min_obstacle_margin'])} m, staleness "
           f"mean / p99 / max {st.get('mean', float('nan')):.3g} / {st.get('p99')} / {st.get('max')} steps, "
           f"violations (5) {row['obstacle_violations']} (6) {row['agent_violations']}, "
           f"expired agent-steps {row['expired_agent_steps']}"
@@ -100,6 +106,7 @@ for k in range(1, runs + 1):
 ok = [r for r in rows if "success" in r]
 total = {"scenario": scenario, "rate": rate, "runs": runs,
          "successes": sum(1 for r in ok if r["success"] and r["status"] == "completed"),
+         "expectations_met": sum(1 for r in rows if r["exit"] == 0),
          "zero_collision_runs": sum(1 for r in ok if r["collisions"] == 0),
          "collisions_per_run": [r.get("collisions") for r in rows],
          "collision_pairs": sorted({p for r in ok for p in r["pairs"]}),
@@ -110,8 +117,10 @@ total = {"scenario": scenario, "rate": rate, "runs": runs,
          "filter_infeasible_runs": sum(1 for r in ok if (r["filter_infeasible"] or 0) > 0),
          "expired_agent_steps": [r.get("expired_agent_steps") for r in ok],
          "statuses": [r.get("status") for r in rows],
-         "min_agent_margin": min((r["min_agent_margin"] for r in ok), default=None),
-         "min_obstacle_margin": min((r["min_obstacle_margin"] for r in ok), default=None),
+         "min_agent_margin": min((r["min_agent_margin"] for r in ok
+                                  if r["min_agent_margin"] is not None), default=None),
+         "min_obstacle_margin": min((r["min_obstacle_margin"] for r in ok
+                                     if r["min_obstacle_margin"] is not None), default=None),
          "staleness_mean_steps": [r["staleness_steps"]["mean"] for r in ok],
          "staleness_p99_steps": [r["staleness_steps"]["p99"] for r in ok],
          "staleness_max_steps": [r["staleness_steps"]["max"] for r in ok]}
