@@ -37,7 +37,8 @@ if st["count"] + (expired or 0) != total:
     bad.append(f"{st['count']} applied + {expired} expired != {total} agent-steps with a command")
 if bad:
     print("\n".join(bad)); sys.exit(1)
-print(f"hold {hold:g}: margins {sa['min_obstacle_margin']:.3f} / {sa['min_agent_margin']:.3f} m, "
+fmt = lambda x: "-" if x is None else f"{x:.3f}"
+print(f"hold {hold:g}: margins {fmt(sa['min_obstacle_margin'])} / {fmt(sa['min_agent_margin'])} m, "
       f"{expired} agent-steps expired of {total}, staleness max {st['max']:g} steps")
 PY
 }
