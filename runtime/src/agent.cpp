@@ -226,8 +226,9 @@ int agent_loop(const AgentOptions& options) {
     obs.agents = view->agents;
     obs.corridor = view->corridor;
     obs.heartbeats = std::span<const double>(table.data(), table.size());
-    // The view's age when the command stops acting: now less the world's stamp (the clocks of
-    // world and agent agree, docs/distributed.md "Clocks"), in simulated s, plus the hold.
+    // The view's age when the command stops acting: now less the world's stamp, in simulated s,
+    // plus the hold. A clock error costs only stops: the world checks the age in its own steps
+    // (docs/distributed.md, "Deploying on real robots").
     double valid_for = 0.0;
     if (ages) {
       const double age =
