@@ -19,7 +19,7 @@ wait_up() {  # wait_up LOG: until launch's world and 7 agents are running
 "$COHORT" launch "$SCENARIO" --domain "$DOMAIN" --out "$WORK/died" >"$WORK/died.log" 2>&1 &
 launch=$!
 wait_up "$WORK/died.log"
-kill -KILL "$(pgrep -g "$(launch_group "$WORK/died.log")" -f -- "--id 3$")"
+kill -KILL "$(pgrep -g "$(launch_group "$WORK/died.log")" -f -- "--id 3 ")"
 wait $launch; code=$?
 [[ $code -eq 1 ]] && passes=$((passes + 1)) || { failures=$((failures + 1)); echo "FAIL: died: launch exit $code, expected 1"; cat "$WORK/died.log"; }
 expect_text "agent L3 killed by signal" "$WORK/died.log" "died: launch names the dead agent"
