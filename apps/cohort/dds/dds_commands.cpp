@@ -27,6 +27,15 @@ struct DdsCommands {
 
 namespace {
 
+// --hold, the same on `agent` and `launch` (which passes it to every agent).
+void add_hold(CLI::App* c, double& hold) {
+  c->add_option("--hold", hold,
+                "Free-running with the safety filter: how long a command may act after its "
+                "decision, simulated s (its margins cover the view's age plus this)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
+}
+
 void add_common(CLI::App* c, dds::CommonOptions& o) {
   c->add_option("scenario", o.scenario, "YAML file or built-in scenario name")->required();
   c->add_option("--set", o.overrides, "Override a value: KEY=VALUE (dotted path)");
@@ -89,12 +98,7 @@ DdsCommands* add_dds_commands(CLI::App& app) {
                    "Free-running: the world's simulated seconds per wall second")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  d->agent
-      ->add_option("--hold", d->agent_options.hold,
-                   "Free-running with the safety filter: how long a command may act after its "
-                   "decision, simulated s (its margins cover the view's age plus this)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 60.0));
+  add_hold(d->agent, d->agent_options.hold);
 
   d->launch = app.add_subcommand(
       "launch", "Over DDS: start the world and one process per agent, collect the record");
@@ -105,12 +109,7 @@ DdsCommands* add_dds_commands(CLI::App& app) {
                    "Free-running: simulated seconds per wall second")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  d->launch
-      ->add_option("--hold", d->launch_options.hold,
-                   "Free-running with the safety filter: how long a command may act after its "
-                   "decision, simulated s (its margins cover the view's age plus this)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 60.0));
+  add_hold(d->launch, d->launch_options.hold);
   d->launch->add_option("--kill", d->launch_options.kills,
                         "SIGKILL an agent's process at a simulated time: ID@SECONDS (repeatable)");
   d->launch->add_flag("--quiet", d->launch_options.quiet, "Print nothing but errors");
