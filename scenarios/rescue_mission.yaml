@@ -38,9 +38,12 @@ apf:
 # The safety filter keeps (5)-(6) at every step (docs/safety.md). Run here it never has to change
 # a command (the APF keeps the margins first), but a robot that runs free over DDS acts on views
 # a few steps old, and then the filter's delay margin is what keeps every pair and obstacle
-# clear (docs/distributed.md, "The rescue mission running free").
+# clear (docs/distributed.md, "The rescue mission running free"). A robot cannot stop the world:
+# where no command meets every condition (a rescuer between the moving obstacle and another, both
+# margins possibly short), it takes the one that falls short by the least (docs/safety.md).
 safety:
   filter: cbf
+  infeasible: relax
 mission:
   explorers: [E1, E2]
   rescuers: [R1, R2, R3, R4, R5, R6, R7, R8, R9, R10]

@@ -91,6 +91,7 @@ for k in range(1, runs + 1):
            "agent_violations": s.get("safety", {}).get("agent_violations"),
            "filter_active": s.get("safety", {}).get("filter_active"),
            "filter_infeasible": s.get("safety", {}).get("filter_infeasible"),
+           "filter_relaxed": s.get("safety", {}).get("filter_relaxed"),
            "expired_agent_steps": s.get("dds", {}).get("agent_steps_command_expired"),
            "reason": s.get("reason"),
            "staleness_steps": {x: st.get(x) for x in ("mean", "p99", "max")},
@@ -101,7 +102,7 @@ for k in range(1, runs + 1):
           f"{fmt(row['min_agent_margin'])} / obstacles {fmt(row['min_obstacle_margin'])} m, staleness "
           f"mean / p99 / max {st.get('mean', float('nan')):.3g} / {st.get('p99')} / {st.get('max')} steps, "
           f"violations (5) {row['obstacle_violations']} (6) {row['agent_violations']}, "
-          f"expired agent-steps {row['expired_agent_steps']}"
+          f"expired agent-steps {row['expired_agent_steps']}, relaxed {row['filter_relaxed']}"
           + (f", reason: {row['reason']}" if row['status'] != 'completed' and row['reason'] else ""))
 ok = [r for r in rows if "success" in r]
 total = {"scenario": scenario, "rate": rate, "runs": runs,
@@ -115,6 +116,8 @@ total = {"scenario": scenario, "rate": rate, "runs": runs,
                                      if (r["obstacle_violations"] or 0) + (r["agent_violations"] or 0)),
          "violations_per_run": [(r.get("obstacle_violations"), r.get("agent_violations")) for r in ok],
          "filter_infeasible_runs": sum(1 for r in ok if (r["filter_infeasible"] or 0) > 0),
+         # Agent-steps with no command that met every condition, relaxed (safety.infeasible).
+         "filter_relaxed_agent_steps": [r.get("filter_relaxed") for r in ok],
          "expired_agent_steps": [r.get("expired_agent_steps") for r in ok],
          "statuses": [r.get("status") for r in rows],
          "min_agent_margin": min((r["min_agent_margin"] for r in ok

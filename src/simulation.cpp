@@ -67,6 +67,7 @@ struct alignas(64) Simulation::ChunkTotals {
   double min_scale = 1.0;
   int followers_inside = 0, apf_clamped = 0;
   int filter_active = 0;
+  int relaxed = 0;      // commands that fall short of their conditions by the least
   int infeasible = -1;  // the lowest agent the safety filter found no command for
 };
 
@@ -434,7 +435,7 @@ void Simulation::measure_block(int c, Scratch& s) {
   ChunkTotals& t = chunks_[static_cast<std::size_t>(c)];
   t.formation_sq = t.xi_sq = t.zeta_sq = t.containment_sq = 0.0;
   t.min_scale = 1.0;
-  t.followers_inside = t.apf_clamped = t.filter_active = 0;
+  t.followers_inside = t.apf_clamped = t.filter_active = t.relaxed = 0;
   t.infeasible = -1;
   const int end = std::min(m.agent_count, (c + 1) * kChunk);
   for (int i = c * kChunk; i < end; ++i) {
@@ -445,7 +446,9 @@ void Simulation::measure_block(int c, Scratch& s) {
     t.xi_sq += d.xi_sq;
     t.zeta_sq += d.zeta_sq;
     t.apf_clamped += d.apf_clamped;
-    t.filter_active += d.filter == FilterOutcome::kProjected ? 1 : 0;
+    t.filter_active +=
+        d.filter == FilterOutcome::kProjected || d.filter == FilterOutcome::kRelaxed ? 1 : 0;
+    t.relaxed += d.filter == FilterOutcome::kRelaxed ? 1 : 0;
     if (d.filter == FilterOutcome::kInfeasible && t.infeasible < 0) t.infeasible = i;
 
     // (2): formation error against the reference each slot is defined from: the acting
@@ -485,6 +488,7 @@ StepMetrics Simulation::sum_blocks() {
     row.scale = std::min(row.scale, t.min_scale);
     row.apf_clamped += t.apf_clamped;
     row.filter_active += t.filter_active;
+    record_.filter_relaxed += t.relaxed;
     if (t.infeasible >= 0) record_.note_infeasible(t.infeasible, state_.t);
   }
   row.formation_error = std::sqrt(formation_sq);

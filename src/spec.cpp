@@ -30,6 +30,8 @@ constexpr EnumName<FaultMode> kFaultModes[] = {{FaultMode::kStop, "stop"},
                                                {FaultMode::kDrift, "drift"}};
 constexpr EnumName<SafetyFilter> kSafetyFilters[] = {{SafetyFilter::kNone, "none"},
                                                      {SafetyFilter::kCbf, "cbf"}};
+constexpr EnumName<SafetyInfeasible> kSafetyInfeasibles[] = {{SafetyInfeasible::kStop, "stop"},
+                                                             {SafetyInfeasible::kRelax, "relax"}};
 
 template <class E>
 const char* name_of(E value) {
@@ -49,6 +51,9 @@ std::span<const EnumName<PathType>> enum_names(PathType) { return kPathTypes; }
 std::span<const EnumName<ObstacleShape>> enum_names(ObstacleShape) { return kShapes; }
 std::span<const EnumName<FaultMode>> enum_names(FaultMode) { return kFaultModes; }
 std::span<const EnumName<SafetyFilter>> enum_names(SafetyFilter) { return kSafetyFilters; }
+std::span<const EnumName<SafetyInfeasible>> enum_names(SafetyInfeasible) {
+  return kSafetyInfeasibles;
+}
 
 }  // namespace io
 
@@ -60,5 +65,6 @@ const char* to_string(PathType type) { return io::name_of(type); }
 const char* to_string(ObstacleShape shape) { return io::name_of(shape); }
 const char* to_string(FaultMode mode) { return io::name_of(mode); }
 const char* to_string(SafetyFilter filter) { return io::name_of(filter); }
+const char* to_string(SafetyInfeasible infeasible) { return io::name_of(infeasible); }
 
 }  // namespace cohort

@@ -50,6 +50,12 @@ void print_summary(const Json& j, const ScenarioSpec& spec) {
             << "\n              inside the margin d_safe: " << s["obstacle_violations"]
             << " agent-obstacle pairs, " << s["agent_violations"] << " agent pairs; collisions "
             << s["collisions"] << '\n';
+  if (s["filter_relaxed"].get<long>() > 0) {
+    std::cout
+        << "              the filter found no command that keeps (5)-(6) for "
+        << s["filter_relaxed"]
+        << " agent-steps and took the one that falls short by the least (safety.infeasible)\n";
+  }
   if (!j["mission"].is_null()) {
     std::cout << "  mission     " << (j["mission"]["success"].get<bool>() ? "success" : "failed")
               << ": " << j["mission"]["rescued"] << "/" << j["mission"]["lost"]

@@ -184,12 +184,18 @@ struct ApfSpec {
 // The safety filter (SPEC "Beyond the report"): after its controller, each agent projects its
 // command onto the commands that keep (5) and (6) true at the next step. YAML `safety:`.
 enum class SafetyFilter : std::uint8_t { kNone, kCbf };
+// What an agent does when no command within u_max meets every condition (docs/safety.md,
+// "When no command meets every condition").
+enum class SafetyInfeasible : std::uint8_t { kStop, kRelax };
 struct SafetySpec {
   SafetyFilter filter = SafetyFilter::kNone;  // `filter`: none | cbf
   double gamma = 0.5;  // `gamma`, in (0, 1]: each margin h keeps h(t + dt) >= (1 - gamma) h(t)
   // `delay_margin`: every margin is taken short by how far the two bodies can move in
   // asynchrony.max_delay (docs/safety.md, "Delay"); false only to show what it prevents.
   bool delay_margin = true;
+  // `infeasible`: stop (the run ends before the step, as an error) | relax (the command that
+  // falls short of its conditions by the least: what a robot that cannot stop the world does).
+  SafetyInfeasible infeasible = SafetyInfeasible::kStop;
 };
 
 struct ObstacleSpec {
@@ -398,5 +404,6 @@ COHORT_API const char* to_string(PathType type);
 COHORT_API const char* to_string(ObstacleShape shape);
 COHORT_API const char* to_string(FaultMode mode);
 COHORT_API const char* to_string(SafetyFilter filter);
+COHORT_API const char* to_string(SafetyInfeasible infeasible);
 
 }  // namespace cohort

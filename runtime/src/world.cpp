@@ -224,7 +224,7 @@ void World::take_commands(Link& l, int i, std::int64_t step) {
                   c.xi_sq,
                   c.zeta_sq,
                   c.apf_clamped,
-                  static_cast<FilterOutcome>(std::clamp(c.filter, 0, 2))};
+                  static_cast<FilterOutcome>(std::clamp(c.filter, 0, 3))};
     l.memory = memory_from_bytes(c.memory, sim_.state().memory[ui]);
     l.latency_s = static_cast<double>(now_ns() - c.view_sent_ns) * 1e-9;
     l.valid_for = std::max(c.valid_for, 0.0);

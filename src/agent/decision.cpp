@@ -258,7 +258,12 @@ Command after_law(const AgentParams& self, const AgentMemory& memory, const Obse
     const Projection safe =
         bc.overflow ? Projection{u, false, true}
                     : project_command(u, std::span(conditions.data(), bc.count), self.u_max);
-    if (!safe.feasible) {
+    if (!safe.feasible && !bc.overflow &&
+        self.profile->safety.infeasible == SafetyInfeasible::kRelax) {
+      // A robot cannot stop the world: it takes the command that breaks its conditions least.
+      u = relax_command(u, std::span(conditions.data(), bc.count), self.u_max).u;
+      filter = FilterOutcome::kRelaxed;
+    } else if (!safe.feasible) {
       filter = FilterOutcome::kInfeasible;
     } else if (safe.changed) {
       filter = FilterOutcome::kProjected;

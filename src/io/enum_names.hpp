@@ -26,6 +26,7 @@ std::span<const EnumName<PathType>> enum_names(PathType);
 std::span<const EnumName<ObstacleShape>> enum_names(ObstacleShape);
 std::span<const EnumName<FaultMode>> enum_names(FaultMode);
 std::span<const EnumName<SafetyFilter>> enum_names(SafetyFilter);
+std::span<const EnumName<SafetyInfeasible>> enum_names(SafetyInfeasible);
 
 template <class E>
 std::optional<E> enum_from_string(std::string_view text) {

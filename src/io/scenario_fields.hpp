@@ -99,6 +99,8 @@ inline constexpr Field<SafetySpec> kSafetyFields[] = {
     field<&SafetySpec::gamma>("gamma", kUnitInterval, "", "h(t + dt) >= (1 - gamma) h(t)"),
     field<&SafetySpec::delay_margin>("delay_margin", "margins allow for asynchrony.max_delay")
         .when_set(),
+    field<&SafetySpec::infeasible>("infeasible", "stop, or relax every condition by the least")
+        .when_set(),
 };
 
 inline constexpr Field<MetricsSpec> kMetricsFields[] = {

@@ -143,6 +143,7 @@ Json summarize(const Simulation& sim, double wall_time_s, const std::string& int
                  {"filter", to_string(m.spec.safety.filter)},
                  {"filter_active", rec.filter_active},
                  {"filter_infeasible", rec.filter_infeasible_agent >= 0 ? 1 : 0},
+                 {"filter_relaxed", rec.filter_relaxed},
                  {"apf_clamped", rec.apf_clamped}};
 
   // Navigation: agents that steer to a goal.

@@ -1,5 +1,6 @@
 #include "cohort/safety/qp.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -231,6 +232,35 @@ Projection project_command_exhaustive(const Vec3& u_nom, std::span<const HalfSpa
     return false;
   });
   return out;
+}
+
+Projection relax_command(const Vec3& u_nom, std::span<const HalfSpace> constraints, double u_max) {
+  const std::size_t n = std::min(constraints.size(), kMaxHalfSpaces);
+  // At t = max_k (b_k + |a_k| u_max) every |u| <= u_max meets every relaxed condition.
+  double hi = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+    hi = std::max(hi, constraints[k].b + norm(constraints[k].a) * u_max);
+  std::array<HalfSpace, kMaxHalfSpaces> relaxed;
+  const auto at = [&](double t) {
+    for (std::size_t k = 0; k < n; ++k) relaxed[k] = {constraints[k].a, constraints[k].b - t};
+    return project_command(u_nom, std::span(relaxed.data(), n), u_max);
+  };
+  Projection best = at(hi);
+  double lo = 0.0;  // the caller found t = 0 infeasible
+  for (int i = 0; i < 100 && hi - lo > 1e-12 * (1.0 + hi); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const Projection p = at(mid);
+    if (p.feasible) {
+      hi = mid;
+      best = p;
+    } else {
+      lo = mid;
+    }
+  }
+  best.feasible = false;
+  best.changed = true;
+  best.shortfall = hi;
+  return best;
 }
 
 }  // namespace cohort

@@ -188,6 +188,16 @@ check '[[ $(json "$WORK/failed/summary.json" "d[\"status\"], d[\"stopped\"], \"s
   "the failed run's summary: status failed, the reason, the time"
 check '[[ -s "$WORK/failed/trajectory.csv" && -f "$WORK/failed/replay.html" ]]' "the failed run's files are there"
 
+# With safety.infeasible: relax the same run goes on to its end: the console and the summary say
+# how many agent-steps had no command that kept (5)-(6), and the collision is still reported.
+expect_exit 0 "a relaxed run goes on" -- \
+  "$COHORT" run "$WORK/run_down.yaml" --set safety.infeasible=relax --no-replay --out "$WORK/relaxed"
+expect_text "agent-steps and took the one that falls short by the least" "$WORK/stdout" "the console says the filter relaxed"
+check '[[ $(json "$WORK/relaxed/summary.json" "d[\"status\"], d[\"sim_time\"], d[\"safety\"][\"filter_relaxed\"] > 0, d[\"safety\"][\"filter_infeasible\"], d[\"safety\"][\"collisions\"] > 0") == "('"'"'completed'"'"', 10.0, True, 0, True)" ]]' \
+  "the relaxed run's summary: completed at 10 s, relaxed steps counted, the collision reported"
+check '[[ $(grep -c "infeasible: relax" "$WORK/relaxed/scenario.resolved.yaml") == 1 ]]' \
+  "the resolved scenario says relax"
+
 # ---- stop: mission_done ends the rescue when its mission is done
 
 expect_exit 0 "rescue_mission --check" -- "$COHORT" run rescue_mission --no-replay --out "$WORK/rescue" --quiet --check

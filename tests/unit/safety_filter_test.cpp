@@ -2,6 +2,7 @@
 // sampling; the barrier conditions against (5)-(6) by hand; and runs that try to break it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -118,6 +119,49 @@ TEST(SafetyQp, AgreesWithTheExhaustiveSolverOnRandomProblems) {
   EXPECT_GT(infeasible, 100);
   EXPECT_GT(changed, 1000);
   EXPECT_GT(feasible - changed, 100);
+}
+
+TEST(SafetyQp, RelaxedOppositeConditionsMeetHalfway) {
+  // "move away from x = 0 at 0.2" and "do not move towards x = 0 from the other side": no u
+  // meets both; the least shortfall is 0.1, at u.x = 0.1, and the free y keeps the nominal 0.5.
+  const std::vector<HalfSpace> h{{{1, 0, 0}, 0.2}, {{-1, 0, 0}, 0.0}};
+  ASSERT_FALSE(project_command({0, 0.5, 0}, h, 1.0).feasible);
+  const Projection r = relax_command({0, 0.5, 0}, h, 1.0);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_TRUE(r.changed);
+  EXPECT_NEAR(r.shortfall, 0.1, 1e-9);
+  EXPECT_NEAR(r.u.x, 0.1, 1e-9);
+  EXPECT_NEAR(r.u.y, 0.5, 1e-6);
+  EXPECT_NEAR(r.u.z, 0.0, 1e-9);
+}
+
+TEST(SafetyQp, RelaxedShortfallIsTheLeastAnyCommandAchieves) {
+  // On random infeasible problems: the relaxed command meets every condition less its
+  // shortfall, within the speed bound, and no sampled command falls short by less.
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto worst_shortfall = [](const Vec3& u, const std::vector<HalfSpace>& h) {
+    double w = 0.0;
+    for (const HalfSpace& c : h) w = std::max(w, c.b - dot(c.a, u));
+    return w;
+  };
+  int tried = 0;
+  for (int trial = 0; trial < 2000 && tried < 150; ++trial) {
+    const bool planar = trial % 2 == 0;
+    const RandomProblem p = random_problem(rng, planar);
+    if (project_command(p.u_nom, p.h, p.u_max).feasible) continue;
+    ++tried;
+    const Projection r = relax_command(p.u_nom, p.h, p.u_max);
+    EXPECT_LE(norm(r.u), p.u_max * (1 + 1e-9)) << "trial " << trial;
+    EXPECT_LE(worst_shortfall(r.u, p.h), r.shortfall + 1e-8) << "trial " << trial;
+    EXPECT_GT(r.shortfall, 0.0) << "trial " << trial;
+    for (int s = 0; s < 2000; ++s) {
+      Vec3 u = Vec3{unit(rng), unit(rng), planar ? 0.0 : unit(rng)} * p.u_max;
+      if (norm(u) > p.u_max) u = u * (p.u_max / norm(u));
+      EXPECT_GE(worst_shortfall(u, p.h), r.shortfall - 1e-8) << "trial " << trial;
+    }
+  }
+  EXPECT_GE(tried, 100);
 }
 
 TEST(SafetyQp, NoSampledFeasibleCommandIsCloser) {
@@ -257,6 +301,45 @@ obstacles:
   EXPECT_GE(sim.record().filter_infeasible_agent, 0);
   EXPECT_TRUE(sim.record().safety.obstacle_violations.empty());
   EXPECT_LT(sim.state().t, 10.0);
+}
+
+TEST(SafetyFilter, RelaxedTakesTheCommandThatFallsShortLeastAndSaysSo) {
+  // The same ram with safety.infeasible: relax: the agent cannot keep (5), so it flees at its
+  // full speed straight away from the ram (the command whose condition falls short the least)
+  // and the run goes on; the ram still catches it, and the record says so.
+  const Model m = compile_text(R"(name: run_down
+dt: 0.05
+duration: 10
+apf: {enabled: false}
+safety: {filter: cbf, infeasible: relax}
+agents:
+  - {id: A, role: follower, control: goal, u_max: 0.5, sensor_range: 3, start: [0, 0], goal: [0, 0]}
+obstacles:
+  - {id: ram, shape: sphere, center: [6, 0, 0], radius: 0.5, motion: {type: velocity, velocity: [-2, 0, 0]}}
+)");
+  Simulation sim(m);
+  bool checked = false;
+  bool relaxed = false;  // the last step decided a relaxed command, which the next step applies
+  while (!sim.finished()) {
+    const std::int64_t before = sim.record().filter_relaxed;
+    const Vec3 p0 = sim.state().position[0];
+    sim.step();
+    if (!checked && relaxed) {
+      // The first relaxed command: displacement u dt with u = 0.5 m/s along -x.
+      const Vec3 v = (sim.state().position[0] - p0) / 0.05;
+      EXPECT_NEAR(v.x, -0.5, 1e-9);
+      EXPECT_NEAR(v.y, 0.0, 1e-9);
+      EXPECT_NEAR(v.z, 0.0, 1e-9);
+      checked = true;
+    }
+    relaxed = sim.record().filter_relaxed > before;
+  }
+  EXPECT_TRUE(checked) << "no step was relaxed";
+  EXPECT_FALSE(sim.failed()) << sim.error();
+  EXPECT_EQ(sim.record().filter_infeasible_agent, -1);
+  EXPECT_GT(sim.record().filter_relaxed, 0);
+  EXPECT_FALSE(sim.record().safety.obstacle_violations.empty());  // honest: it was run down
+  EXPECT_DOUBLE_EQ(sim.state().t, 10.0);
 }
 
 TEST(SafetyFilter, ChangesNothingWhenNothingIsNear) {

@@ -128,6 +128,7 @@ enum class FilterOutcome : std::uint8_t {
   kUnchanged,   // the controller's command already kept (5)-(6) (or no filter)
   kProjected,   // replaced by the closest command that does
   kInfeasible,  // no command within u_max does: the step must not be taken
+  kRelaxed,     // none does, and (safety.infeasible: relax) the one that falls short by the least
 };
 
 // What decide_into returns; the memory it writes in place.

@@ -26,6 +26,9 @@ struct COHORT_API RunRecord {
   // The safety filter: agent-steps whose command it changed, and the first agent for which no
   // command kept (5)-(6) (the run stops there; -1 = never).
   std::int64_t filter_active = 0;
+  // Agent-steps with no command that kept them, where (safety.infeasible: relax) the agent took
+  // the one that falls short of its conditions by the least; (5)-(6) are measured as ever.
+  std::int64_t filter_relaxed = 0;
   int filter_infeasible_agent = -1;
   double filter_infeasible_t = -1.0;
   SafetyRecord safety;

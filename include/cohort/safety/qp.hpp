@@ -26,6 +26,8 @@ struct Projection {
   Vec3 u;                // the filtered command (u_nom when feasible already; else the optimum)
   bool feasible = true;  // false: no command satisfies every constraint and the bound
   bool changed = false;  // u differs from u_nom
+  // relax_command only: by how much the command falls short of its tightest condition, m/s.
+  double shortfall = 0.0;
 };
 
 // The exact solution. No allocation; `constraints` at most kMaxHalfSpaces.
@@ -37,6 +39,14 @@ COHORT_API Projection project_command(const Vec3& u_nom, std::span<const HalfSpa
 COHORT_API Projection project_command_exhaustive(const Vec3& u_nom,
                                                  std::span<const HalfSpace> constraints,
                                                  double u_max);
+
+// When project_command finds no command: the smallest t >= 0 for which some |u| <= u_max meets
+// every a_k . u >= b_k - t (the command that falls short of its conditions by the least; for
+// unit normals, a speed), and the command closest to u_nom that meets them at that t. Found by
+// bisection on project_command, which decides exactly whether a relaxed set is empty: t to about
+// 1e-12 of its bracket. No allocation; returns feasible = false, changed = true, shortfall = t.
+COHORT_API Projection relax_command(const Vec3& u_nom, std::span<const HalfSpace> constraints,
+                                    double u_max);
 
 inline constexpr std::size_t kMaxHalfSpaces = 96;
 
