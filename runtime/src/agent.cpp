@@ -142,6 +142,7 @@ int agent_loop(const AgentOptions& options) {
                            self.u_max, fastest, dt, model.spec.safety.gamma);
   }
   std::int64_t too_old = 0;  // views it stopped on, being older than age_limit allows
+  std::int64_t relaxed = 0;  // commands that fall short of their conditions by the least
   // The world's `done` ends the agent only once it has decided the step the world ended at: the
   // world publishes it after the last step, so it cannot come earlier from the world itself.
   std::int64_t done_at = -1;
@@ -259,6 +260,7 @@ int agent_loop(const AgentOptions& options) {
     cmd.zeta_sq = norm_squared(c.zeta);
     cmd.apf_clamped = c.apf_clamped;
     cmd.filter = static_cast<std::int32_t>(c.filter);
+    relaxed += c.filter == FilterOutcome::kRelaxed ? 1 : 0;
     cmd.memory._maximum = cmd.memory._length = sizeof(AgentMemory);
     cmd.memory._buffer = reinterpret_cast<std::uint8_t*>(&next);
     cmd.memory._release = false;
@@ -275,6 +277,10 @@ int agent_loop(const AgentOptions& options) {
   if (too_old > 0) {
     std::cerr << "agent " << id << ": stopped on " << too_old << " view(s) older than its "
               << age_limit << " s\n";
+  }
+  if (relaxed > 0) {
+    std::cerr << "agent " << id << ": no command kept every safety condition for " << relaxed
+              << " view(s); it sent the one that falls short by the least (safety.infeasible)\n";
   }
   return g_stop.load() ? 130 : 0;
 }
