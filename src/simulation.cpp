@@ -21,9 +21,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+std::int64_t ticks_now() { return Clock::now().time_since_epoch().count(); }
 
 // Agents per block of measure(): partial sums are per block and added in block order, so the
 // totals do not depend on how many threads there are.
@@ -116,6 +114,7 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   cell_ = std::max(
       {model.max_sensor_range, 2.0 * model.max_radius + 2.0 * model.spec.apf.d_safe, 1e-3});
   obstacle_grid_.build(model.obstacle_geometry, state_.obstacle_center, cell_, cell_);
+  mark_ = ticks_now();
   decide_and_measure();  // the decisions at t = 0, which the first step() applies
   stop_if_infeasible();
 }
@@ -235,9 +234,26 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
     }
   };
   if (brute_) {
+    // A bound first, inline: beyond the sensor range and beyond the widest reach of (6) (the
+    // largest body, the same sums in the same order as visit's, so it is never below it) a body
+    // is neither sensed nor near enough to lower the minimum or break (6). Pairs (i, j <= i) are
+    // not tallied here, so for them only the sensor range counts. The reach is worked out again
+    // only after a pair that may have lowered the minimum.
+    const double sensed2 = a.senses_agents ? r2 : -1.0;
+    const auto widest = [&] {
+      if (safety == nullptr) return sensed2;
+      const double reach =
+          std::max(safety->min_agent, 0.0) + a.radius + m.max_radius + 2.0 * d_safe;
+      return std::max(sensed2, reach * reach);
+    };
+    double later2 = widest();
+    const Vec3* positions = state_.position.data();
     for (int j : m.physical) {
-      const Vec3& q = state_.position[static_cast<std::size_t>(j)];
-      visit(j, q, norm_squared(q - p));
+      const Vec3& q = positions[static_cast<std::size_t>(j)];
+      const double d2 = norm_squared(q - p);
+      if (d2 > (j > i ? later2 : sensed2)) continue;
+      visit(j, q, d2);
+      if (j > i) later2 = widest();
     }
     return;
   }
@@ -351,15 +367,20 @@ void Simulation::decide_and_measure() {
   index();
   decide_all();
   if (options_.external_decisions) return;  // commit_supplied() measures
-  const auto t0 = Clock::now();
   measure();
-  profile_.measure += seconds_since(t0);
+  lap(profile_.measure);
+}
+
+void Simulation::lap(double& phase) {
+  // The phase that ends now began at the last boundary: one clock read per boundary.
+  const std::int64_t now = ticks_now();
+  phase += std::chrono::duration<double>(Clock::duration(now - mark_)).count();
+  mark_ = now;
 }
 
 void Simulation::index() {
   // The grids the neighbour queries read, and the range links.
   const Model& m = model_;
-  const auto t0 = Clock::now();
   if (!brute_) {
     agent_grid_.build(state_.position, cell_, parallel_ ? threads_ : 1);
     if (m.obstacles_move) {
@@ -369,14 +390,13 @@ void Simulation::index() {
   if (m.has_range_links) {
     communication_graph(m, state_.position, brute_ ? nullptr : &agent_grid_, range_links_);
   }
-  profile_.index += seconds_since(t0);
+  lap(profile_.index);
 }
 
 void Simulation::decide_all() {
   // Sense, communicate and decide, agent by agent from the snapshot at t.
   const Model& m = model_;
   const int n = m.agent_count;
-  const auto t0 = Clock::now();
   for (Scratch& s : scratch_) s.tally.clear();
   const auto decide_agent = [&](int i, Scratch& s) {
     const auto ui = static_cast<std::size_t>(i);
@@ -425,7 +445,7 @@ void Simulation::decide_all() {
   } else {
     for (int i = 0; i < n; ++i) decide_agent(i, scratch_.front());
   }
-  profile_.decide += seconds_since(t0);
+  lap(profile_.decide);
 }
 
 void Simulation::measure_block(int c, Scratch& s) {
@@ -636,8 +656,9 @@ void Simulation::step() {
   const Model& m = model_;
   const int n = m.agent_count;
 
-  // Act: apply every decision taken at t, move obstacles, advance time.
-  const auto t0 = Clock::now();
+  // Act: apply every decision taken at t, move obstacles, advance time. The phase profile reads
+  // the clock once per boundary: here, then after act, index, decide and measure.
+  mark_ = ticks_now();
   const double dt = m.spec.dt;
   const auto act_agent = [&](int i) {  // true when agent i's state turned non-finite
     const auto ui = static_cast<std::size_t>(i);
@@ -687,7 +708,7 @@ void Simulation::step() {
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
   if (network_.enabled()) network_.record(state_);
-  profile_.act += seconds_since(t0);
+  lap(profile_.act);
   ++profile_.steps;
 
   // Then at the new t: index, sense, communicate, decide, measure; a command the safety filter
@@ -713,9 +734,9 @@ void Simulation::supply(int i, const Commitment& decision, const AgentMemory& ne
 }
 
 void Simulation::commit_supplied() {
-  const auto t0 = Clock::now();
+  mark_ = ticks_now();
   measure();
-  profile_.measure += seconds_since(t0);
+  lap(profile_.measure);
   stop_if_infeasible();
 }
 

@@ -146,8 +146,9 @@ class COHORT_API Simulation {
   // What a step does after act, at state_.t (and the constructor at t = 0): index(), then
   // decide_all() (sense, communicate, decide per agent), then measure().
   void decide_and_measure();
-  void index();       // the grids and the range links
-  void decide_all();  // per agent, in parallel, from the snapshot at t
+  void index();             // the grids and the range links
+  void decide_all();        // per agent, in parallel, from the snapshot at t
+  void lap(double& phase);  // adds the time since mark_ to the phase; mark_ = now
   // Agent i's observation at t in the caller's buffers; with a tally, its share of (5)-(6).
   Observation observe_into(int i, std::vector<Message>& inbox,
                            std::vector<SensedObstacle>& obstacles, std::vector<SensedAgent>& agents,
@@ -180,6 +181,7 @@ class COHORT_API Simulation {
   StepMetrics metrics_;
   RunRecord record_;
   StepProfile profile_;
+  std::int64_t mark_ = 0;  // steady_clock ticks at the last phase boundary (lap())
   std::string error_;
   Digraph range_links_;  // fixed + range links at state_.t (used when the model has range links)
 
