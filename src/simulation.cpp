@@ -36,6 +36,10 @@ constexpr int kParallelAgents = 4096;
 constexpr int kAllPairsAgents = 32;
 constexpr std::size_t kAllPairsObstacles = 32;
 
+// Up to this many agents, decide_all() builds every agent's message once a step and communicate()
+// copies it into each inbox, instead of building it again for every receiver.
+constexpr int kOutboxAgents = 64;
+
 // Safety pairs (violations, collisions) a thread's tally holds in a step before it grows (once
 // per doubling).
 constexpr std::size_t kSafetyPairs = 1024;
@@ -80,6 +84,7 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   bad_state_.assign(n, 0);
   heartbeat_next_ = state_.heartbeat;
   published_.resize(n);
+  if (model.agent_count <= kOutboxAgents) outbox_.resize(n);
   for (std::size_t i = 0; i < n; ++i) publish_memory(i);
   network_ = SimulatedNetwork(model);
   if (network_.enabled()) network_.record(state_);
@@ -298,6 +303,14 @@ std::size_t Simulation::communicate(int i, std::vector<Message>& inbox) const {
   if (inbox.size() < senders.size()) inbox.resize(senders.size());
   if (network_.enabled()) return network_.receive(i, senders, state_, inbox);
   std::size_t received = 0;
+  if (outbox_ready_) {  // the messages of this t, built once (decide_all)
+    for (int j : senders) {
+      const auto uj = static_cast<std::size_t>(j);
+      if (state_.failed[uj] != 0) continue;  // a failed agent is silent
+      inbox[received++] = outbox_[uj];
+    }
+    return received;
+  }
   for (int j : senders) {
     if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
     // Agent j's message from the State and its published memory, in place (make_message, the
@@ -398,6 +411,16 @@ void Simulation::decide_all() {
   const Model& m = model_;
   const int n = m.agent_count;
   for (Scratch& s : scratch_) s.tally.clear();
+  if (!outbox_.empty() && !network_.enabled()) {
+    // Every agent's message at t, as communicate() would build it for each receiver.
+    for (std::size_t j = 0; j < outbox_.size(); ++j) {
+      make_message(
+          m.agents[j], published_[j], state_.position[j], state_.velocity[j], state_.t,
+          heartbeat_table(m, std::span<const double>(state_.heartbeat), static_cast<int>(j)),
+          outbox_[j]);
+    }
+    outbox_ready_ = true;
+  }
   const auto decide_agent = [&](int i, Scratch& s) {
     const auto ui = static_cast<std::size_t>(i);
     if (state_.failed[ui] != 0) {
@@ -655,6 +678,7 @@ void Simulation::step() {
   if (finished()) return;
   const Model& m = model_;
   const int n = m.agent_count;
+  outbox_ready_ = false;  // the messages are of the state at t, which act changes
 
   // Act: apply every decision taken at t, move obstacles, advance time. The phase profile reads
   // the clock once per boundary: here, then after act, index, decide and measure.

@@ -194,6 +194,8 @@ class COHORT_API Simulation {
   std::vector<std::uint8_t> bad_state_;  // [agents] act(): 1 where the state turned non-finite
   std::vector<double> heartbeat_next_;   // [agents * heartbeat_width] tables decided at t
   std::vector<Published> published_;     // [agents] the message fields of the memory at t
+  std::vector<Message> outbox_;  // [agents] of a small scene: each agent's message at t, or empty
+  bool outbox_ready_ = false;    // outbox_ holds the messages of the state as it is now
   // The memories decided at t: decide writes them in place, so this is state_.memory itself.
   std::vector<AgentMemory>& memory_next_ = state_.memory;
   SimulatedNetwork network_;      // the scenario's `network:`, if any
