@@ -85,6 +85,7 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   heartbeat_next_ = state_.heartbeat;
   published_.resize(n);
   if (model.agent_count <= kOutboxAgents) outbox_.resize(n);
+  if (brute_ && model.agent_count <= kAllPairsAgents) bodies_.resize(3 * model.physical.size());
   for (std::size_t i = 0; i < n; ++i) publish_memory(i);
   network_ = SimulatedNetwork(model);
   if (network_.enabled()) network_.record(state_);
@@ -253,7 +254,45 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
     };
     double later2 = widest();
     const Vec3* positions = state_.position.data();
-    for (int j : m.physical) {
+    const int* bodies = m.physical.data();
+    const std::size_t count = m.physical.size();
+    if (bodies_ready_) {
+      // The squared distances first, over index()'s three streams (no branch, so the compiler
+      // can do them two at a time), then the bound test on each.
+      std::array<double, kAllPairsAgents> d2;
+      const double* xs = bodies_.data();
+      const double* ys = xs + count;
+      const double* zs = ys + count;
+      for (std::size_t k = 0; k < count; ++k) {
+        const double dx = xs[k] - p.x, dy = ys[k] - p.y, dz = zs[k] - p.z;
+        d2[k] = dx * dx + dy * dy + dz * dz;
+      }
+      // What visit does, written out: as a call it cost more than the test itself.
+      for (std::size_t k = 0; k < count; ++k) {
+        const int j = bodies[k];
+        const double dd = d2[k];
+        if (dd > (j > i ? later2 : sensed2) || j == i) continue;
+        const auto uj = static_cast<std::size_t>(j);
+        const double r_j = m.body_radius[uj];
+        if (r_j < 0.0) continue;
+        if (a.senses_agents && dd <= r2)
+          agents.push_back({j, positions[uj], r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
+        if (safety != nullptr && j > i) {  // each pair once, (6)
+          const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
+          if (dd < reach * reach) {
+            const double dist = std::sqrt(dd);
+            const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
+            safety->min_agent = std::min(safety->min_agent, margin);
+            if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
+            if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
+            later2 = widest();
+          }
+        }
+      }
+      return;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      const int j = bodies[k];
       const Vec3& q = positions[static_cast<std::size_t>(j)];
       const double d2 = norm_squared(q - p);
       if (d2 > (j > i ? later2 : sensed2)) continue;
@@ -399,6 +438,17 @@ void Simulation::index() {
     if (m.obstacles_move) {
       obstacle_grid_.build(m.obstacle_geometry, state_.obstacle_center, cell_, cell_);
     }
+  }
+  if (!bodies_.empty()) {
+    // A small scene's body positions as three streams for sense_agents.
+    const std::size_t count = m.physical.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const Vec3& q = state_.position[static_cast<std::size_t>(m.physical[k])];
+      bodies_[k] = q.x;
+      bodies_[count + k] = q.y;
+      bodies_[2 * count + k] = q.z;
+    }
+    bodies_ready_ = true;
   }
   if (m.has_range_links) {
     communication_graph(m, state_.position, brute_ ? nullptr : &agent_grid_, range_links_);
@@ -678,7 +728,8 @@ void Simulation::step() {
   if (finished()) return;
   const Model& m = model_;
   const int n = m.agent_count;
-  outbox_ready_ = false;  // the messages are of the state at t, which act changes
+  // The messages and the body streams are of the state at t, which act changes.
+  outbox_ready_ = bodies_ready_ = false;
 
   // Act: apply every decision taken at t, move obstacles, advance time. The phase profile reads
   // the clock once per boundary: here, then after act, index, decide and measure.

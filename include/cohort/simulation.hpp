@@ -196,6 +196,10 @@ class COHORT_API Simulation {
   std::vector<Published> published_;     // [agents] the message fields of the memory at t
   std::vector<Message> outbox_;  // [agents] of a small scene: each agent's message at t, or empty
   bool outbox_ready_ = false;    // outbox_ holds the messages of the state as it is now
+  // A small all-pairs scene's body positions (model.physical's order): x, then y, then z; or
+  // empty. index() fills them.
+  std::vector<double> bodies_;
+  bool bodies_ready_ = false;  // bodies_ holds the positions as they are now
   // The memories decided at t: decide writes them in place, so this is state_.memory itself.
   std::vector<AgentMemory>& memory_next_ = state_.memory;
   SimulatedNetwork network_;      // the scenario's `network:`, if any
