@@ -40,6 +40,12 @@ constexpr std::size_t kAllPairsObstacles = 32;
 // copies it into each inbox, instead of building it again for every receiver.
 constexpr int kOutboxAgents = 64;
 
+// Up to this many agents a step takes a few microseconds, and reading the clock at each of its
+// five phase boundaries (some 40 ns a read under kvm-clock) would be several percent of it: the
+// phase profile times one step in kProfileEvery and counts it kProfileEvery times.
+constexpr int kProfileSampledAgents = 64;
+constexpr int kProfileEvery = 8;
+
 // Safety pairs (violations, collisions) a thread's tally holds in a step before it grows (once
 // per doubling).
 constexpr std::size_t kSafetyPairs = 1024;
@@ -85,6 +91,7 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   heartbeat_next_ = state_.heartbeat;
   published_.resize(n);
   if (model.agent_count <= kOutboxAgents) outbox_.resize(n);
+  if (model.agent_count <= kProfileSampledAgents) profile_every_ = kProfileEvery;
   if (brute_ && model.agent_count <= kAllPairsAgents) bodies_.resize(3 * model.physical.size());
   for (std::size_t i = 0; i < n; ++i) publish_memory(i);
   network_ = SimulatedNetwork(model);
@@ -424,9 +431,11 @@ void Simulation::decide_and_measure() {
 }
 
 void Simulation::lap(double& phase) {
-  // The phase that ends now began at the last boundary: one clock read per boundary.
+  // The phase that ends now began at the last boundary: one clock read per boundary, none on a
+  // step the profile does not time.
+  if (lap_weight_ == 0.0) return;
   const std::int64_t now = ticks_now();
-  phase += std::chrono::duration<double>(Clock::duration(now - mark_)).count();
+  phase += lap_weight_ * std::chrono::duration<double>(Clock::duration(now - mark_)).count();
   mark_ = now;
 }
 
@@ -732,8 +741,11 @@ void Simulation::step() {
   outbox_ready_ = bodies_ready_ = false;
 
   // Act: apply every decision taken at t, move obstacles, advance time. The phase profile reads
-  // the clock once per boundary: here, then after act, index, decide and measure.
-  mark_ = ticks_now();
+  // the clock once per boundary: here, then after act, index, decide and measure (in a small
+  // scene on one step in kProfileEvery, which then counts for them all).
+  const bool timed = state_.step % profile_every_ == 0;
+  lap_weight_ = timed ? static_cast<double>(profile_every_) : 0.0;
+  if (timed) mark_ = ticks_now();
   const double dt = m.spec.dt;
   const auto act_agent = [&](int i) {  // true when agent i's state turned non-finite
     const auto ui = static_cast<std::size_t>(i);
@@ -809,7 +821,7 @@ void Simulation::supply(int i, const Commitment& decision, const AgentMemory& ne
 }
 
 void Simulation::commit_supplied() {
-  mark_ = ticks_now();
+  if (lap_weight_ != 0.0) mark_ = ticks_now();
   measure();
   lap(profile_.measure);
   stop_if_infeasible();

@@ -40,7 +40,9 @@ struct SimulationOptions {
   bool external_decisions = false;
 };
 
-// Wall time spent in each phase, summed over steps, s.
+// Wall time spent in each phase, summed over steps, s. A scene of at most 64 agents times one
+// step in eight and counts it eight times (its clock reads would otherwise cost several percent
+// of a step of a few microseconds), so its figures are estimates from that sample.
 struct StepProfile {
   double index = 0;    // rebuilding the spatial grids and the range links
   double decide = 0;   // sense + communicate + decide, per agent, in parallel
@@ -181,7 +183,9 @@ class COHORT_API Simulation {
   StepMetrics metrics_;
   RunRecord record_;
   StepProfile profile_;
-  std::int64_t mark_ = 0;  // steady_clock ticks at the last phase boundary (lap())
+  std::int64_t mark_ = 0;    // steady_clock ticks at the last phase boundary (lap())
+  int profile_every_ = 1;    // the profile times one step in this many (a small scene: several)
+  double lap_weight_ = 1.0;  // what lap() counts a phase as: profile_every_, or 0 (not timed)
   std::string error_;
   Digraph range_links_;  // fixed + range links at state_.t (used when the model has range links)
 
