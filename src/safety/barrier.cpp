@@ -37,14 +37,21 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
     }
   }
   if (self.senses_agents && self.role != Role::kTarget) {
+    // add() drops a condition with b <= -u_max |n|. The n of a pair is a unit vector as rounded
+    // (|n| within a few ulps of 1, less when planar), so a b at or below -u_max (1 + 1e-9) is
+    // dropped whatever n is: such a pair skips the divisions and the norm that n takes. (A pair
+    // so close that rounding bends |n|, below ~1e-150 m apart, has b > -u_max: never skipped.)
+    const double drop = -self.u_max * (1.0 + 1e-9);
     for (const SensedAgent& a : obs.agents) {
       // (6): h = |p_i - p_j| - (r_i + r_j + 2 d_safe).
       const Vec3 diff = obs.position - a.position;
       const double dist = norm(diff);
-      const Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};
       const double h = agent_effective_distance(dist, self.radius, a.radius, d_safe) -
                        kBarrierMargin - delay_margin(self.u_max, a.speed, tau);
-      add(n, a.shares_barrier ? -0.5 * rate * held(h) : -rate * held(h) + a.speed);
+      const double b = a.shares_barrier ? -0.5 * rate * held(h) : -rate * held(h) + a.speed;
+      if (b <= drop) continue;
+      const Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};
+      add(n, b);
     }
   }
   return result;
