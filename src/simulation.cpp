@@ -494,9 +494,10 @@ void Simulation::decide_all() {
     if (options_.external_decisions) return;  // supply() brings the decision
     const auto decide = [&]() -> Commitment {
       // The next memory is written in place over the one at t, which decide reads from a copy
-      // (the others hear the published snapshot, not this).
+      // (the others hear the published snapshot, not this): it already holds what decide_into
+      // would copy into it first.
       s.memory = state_.memory[ui];
-      const Command d = decide_into(m.agents[ui], s.memory, obs, state_.memory[ui],
+      const Command d = decide_onto(m.agents[ui], s.memory, obs, state_.memory[ui],
                                     heartbeat_table(m, std::span<double>(heartbeat_next_), i));
       return {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
     };

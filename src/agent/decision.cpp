@@ -156,10 +156,15 @@ void lead_scaling(const AgentParams& self, const AgentMemory& memory, const Obse
 
 Command decide_into(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
                     AgentMemory& next, std::span<double> heartbeats_out) {
+  next = memory;
+  return decide_onto(self, memory, obs, next, heartbeats_out);
+}
+
+Command decide_onto(const AgentParams& self, const AgentMemory& memory, const Observation& obs,
+                    AgentMemory& next, std::span<double> heartbeats_out) {
   // Locals, assembled into the Command at the end (zero-filling the result first showed up in
   // the profile); the memory is written where the caller keeps it, not copied there afterwards
-  // (a store-forwarding stall, docs/performance.md).
-  next = memory;
+  // (a store-forwarding stall, docs/performance.md). `next` starts as a copy of `memory`.
 
   // A formation member works out who is alive, who leads, its slot and its scale.
   Vec3 offset = self.offset;

@@ -44,4 +44,10 @@ COHORT_API Command decide_into(const AgentParams& self, const AgentMemory& memor
                                const Observation& obs, AgentMemory& next,
                                std::span<double> heartbeats_out = {});
 
+// decide_into for a `next` that already holds a copy of `memory` (the step copies the memory
+// out and decides over the original: one copy instead of two).
+COHORT_API Command decide_onto(const AgentParams& self, const AgentMemory& memory,
+                               const Observation& obs, AgentMemory& next,
+                               std::span<double> heartbeats_out = {});
+
 }  // namespace cohort
