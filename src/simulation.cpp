@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
@@ -263,23 +264,32 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
     const Vec3* positions = state_.position.data();
     const int* bodies = m.physical.data();
     const std::size_t count = m.physical.size();
+    // The squared distances first: in a small scene over index()'s three streams (no branch, so
+    // the compiler does them two at a time), else in the loop from the positions.
+    std::array<double, kAllPairsAgents> streamed;
     if (bodies_ready_) {
-      // The squared distances first, over index()'s three streams (no branch, so the compiler
-      // can do them two at a time), then the bound test on each.
-      std::array<double, kAllPairsAgents> d2;
       const double* xs = bodies_.data();
       const double* ys = xs + count;
       const double* zs = ys + count;
       for (std::size_t k = 0; k < count; ++k) {
         const double dx = xs[k] - p.x, dy = ys[k] - p.y, dz = zs[k] - p.z;
-        d2[k] = dx * dx + dy * dy + dz * dz;
+        streamed[k] = dx * dx + dy * dy + dz * dz;
       }
-      // What visit does, written out: as a call it cost more than the test itself.
+    }
+    // What visit does, written out: as a call it cost more than the test itself (and a second
+    // call of visit would take it out of line for the grid's loop too). One loop for each source
+    // of the distances, so the small scene's has no branch on it.
+    const auto scan = [&](auto from_streams) {
       for (std::size_t k = 0; k < count; ++k) {
         const int j = bodies[k];
-        const double dd = d2[k];
-        if (dd > (j > i ? later2 : sensed2) || j == i) continue;
         const auto uj = static_cast<std::size_t>(j);
+        double dd = 0.0;
+        if constexpr (decltype(from_streams)::value) {
+          dd = streamed[k];
+        } else {
+          dd = norm_squared(positions[uj] - p);
+        }
+        if (dd > (j > i ? later2 : sensed2) || j == i) continue;
         const double r_j = m.body_radius[uj];
         if (r_j < 0.0) continue;
         if (a.senses_agents && dd <= r2)
@@ -296,15 +306,11 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
           }
         }
       }
-      return;
-    }
-    for (std::size_t k = 0; k < count; ++k) {
-      const int j = bodies[k];
-      const Vec3& q = positions[static_cast<std::size_t>(j)];
-      const double d2 = norm_squared(q - p);
-      if (d2 > (j > i ? later2 : sensed2)) continue;
-      visit(j, q, d2);
-      if (j > i) later2 = widest();
+    };
+    if (bodies_ready_) {
+      scan(std::true_type{});
+    } else {
+      scan(std::false_type{});
     }
     return;
   }

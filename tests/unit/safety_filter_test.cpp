@@ -2,12 +2,15 @@
 // sampling; the barrier conditions against (5)-(6) by hand; and runs that try to break it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "cohort/avoidance/apf.hpp"
 #include "cohort/io/builtin_scenarios.hpp"
 #include "cohort/io/scenario_loader.hpp"
 #include "cohort/safety/barrier.hpp"
@@ -177,6 +180,85 @@ TEST(SafetyBarrier, ConditionsMatchTheMarginsByHand) {
   const BarrierConditions bc2 = barrier_conditions(self, obs, out);
   ASSERT_EQ(bc2.count, 1u);
   EXPECT_NEAR(out[0].b, -0.5 * h_a / 0.1 + 0.3, 1e-12);
+}
+
+// The conditions of the agents as barrier_conditions worked them out before it skipped pairs
+// whose b is at or below -u_max (1 + 1e-9) without their normal: the second method.
+std::vector<HalfSpace> agent_conditions_by_hand(const AgentParams& self, const Observation& obs) {
+  const ControlProfile& profile = *self.profile;
+  const double rate = profile.safety.gamma / profile.dt;
+  const double tau = std::max(profile.delay, obs.delay);
+  const auto held = [tau](double h) { return tau > 0.0 ? std::max(h, 0.0) : h; };
+  std::vector<HalfSpace> out;
+  for (const SensedAgent& a : obs.agents) {
+    const Vec3 diff = obs.position - a.position;
+    const double dist = norm(diff);
+    Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};
+    const double h = agent_effective_distance(dist, self.radius, a.radius, profile.apf.d_safe) -
+                     kBarrierMargin - delay_margin(self.u_max, a.speed, tau);
+    const double b = a.shares_barrier ? -0.5 * rate * held(h) : -rate * held(h) + a.speed;
+    if (self.planar) n.z = 0.0;
+    if (b <= -self.u_max * norm(n)) continue;
+    out.push_back({n, b});
+  }
+  return out;
+}
+
+TEST(SafetyBarrier, PairsSkippedEarlyAreThoseAnyUnitNormalDrops) {
+  // Pairs placed where b crosses -u_max (the edge of the early skip), in 3D and planar, sharing
+  // or not, with and without a delay: the same conditions, bit for bit, as working out every n.
+  ControlProfile profile;
+  profile.dt = 0.05;
+  profile.apf.d_safe = 0.1;
+  profile.safety.gamma = 0.3;
+  AgentParams self;
+  self.index = 5;
+  self.radius = 0.25;
+  self.profile = &profile;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int kept = 0, dropped = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    self.u_max = 0.5 + 2.0 * (unit(rng) + 1.0);
+    self.planar = trial % 2 == 0;
+    profile.delay = trial % 3 == 0 ? 0.1 : 0.0;
+    const double tau = profile.delay;
+    const double rate = profile.safety.gamma / profile.dt;
+    Observation obs;
+    obs.position = {10 * unit(rng), 10 * unit(rng), self.planar ? 0.0 : unit(rng)};
+    std::vector<SensedAgent> agents;
+    for (int k = 0; k < 6; ++k) {
+      SensedAgent a;
+      a.index = k < 5 ? k : 6 + k;
+      a.radius = 0.2 + 0.1 * (unit(rng) + 1.0);
+      a.speed = 0.8 * (unit(rng) + 1.0);
+      a.shares_barrier = k % 2 == 0;
+      // The h at which b = -u_max, then a distance a few ulps to a millimetre either side.
+      const double h = a.shares_barrier ? 2.0 * self.u_max / rate : (self.u_max + a.speed) / rate;
+      const double spread = k < 3 ? 1e-13 : 1e-3;
+      const double dist = h + spread * unit(rng) + self.radius + a.radius + 2.0 * 0.1 +
+                          kBarrierMargin + delay_margin(self.u_max, a.speed, tau);
+      Vec3 dir{unit(rng), unit(rng), self.planar ? 0.0 : unit(rng)};
+      dir = dir / norm(dir);
+      a.position = obs.position + dir * dist;
+      agents.push_back(a);
+    }
+    obs.agents = agents;
+    const std::vector<HalfSpace> expected = agent_conditions_by_hand(self, obs);
+    kept += static_cast<int>(expected.size());
+    dropped += static_cast<int>(agents.size() - expected.size());
+    std::array<HalfSpace, 8> out;
+    const BarrierConditions bc = barrier_conditions(self, obs, out);
+    ASSERT_EQ(bc.count, expected.size()) << "trial " << trial;
+    EXPECT_FALSE(bc.overflow);
+    EXPECT_EQ(std::memcmp(out.data(), expected.data(), expected.size() * sizeof(HalfSpace)), 0)
+        << "trial " << trial;
+    // The count-only pass (no room) says whether any condition is left.
+    EXPECT_EQ(barrier_conditions(self, obs, {}).overflow, !expected.empty()) << "trial " << trial;
+  }
+  // Both sides of the edge were visited, many times.
+  EXPECT_GT(kept, 2000);
+  EXPECT_GT(dropped, 2000);
 }
 
 // A goal straight through an obstacle and no potential field: only the filter stands between

@@ -287,5 +287,93 @@ agents:
   }
 }
 
+TEST(Simulation, SmallSceneInboxesHoldTheSendersStateAtT) {
+  // A small scene builds each message once a step and copies it into the inboxes: every live
+  // in-neighbour's, in ascending order, with the sender's state at t; a failed one is silent,
+  // also when it fails between steps (after the messages were built).
+  const Model m = compile(load_scenario("rescue_mission"));
+  Simulation sim(m);
+  for (int k = 0; k < 40; ++k) sim.step();
+  const auto check = [&](int failed) {
+    std::vector<Message> inbox;
+    std::vector<SensedObstacle> obstacles;
+    std::vector<SensedAgent> agents;
+    for (int i = 0; i < m.agent_count; ++i) {
+      const Observation obs = sim.observe_agent(i, inbox, obstacles, agents);
+      std::vector<int> expected;
+      for (int j : sim.links().in_neighbours(i)) {
+        if (j != failed) expected.push_back(j);
+      }
+      ASSERT_EQ(obs.inbox.size(), expected.size()) << "agent " << i;
+      for (std::size_t k = 0; k < expected.size(); ++k) {
+        const Message& msg = obs.inbox[k];
+        const auto j = static_cast<std::size_t>(expected[k]);
+        EXPECT_EQ(msg.sender, expected[k]);
+        EXPECT_EQ(msg.stamp, sim.state().t);
+        EXPECT_EQ(std::memcmp(&msg.position, &sim.state().position[j], sizeof(Vec3)), 0);
+        EXPECT_EQ(std::memcmp(&msg.velocity, &sim.state().velocity[j], sizeof(Vec3)), 0);
+        EXPECT_EQ(msg.role, m.agents[j].role);
+      }
+    }
+  };
+  check(-1);
+  // R1 (index 4) hears and is heard by its swarm; after it fails nobody hears it.
+  bool heard = false;
+  for (int i = 0; i < m.agent_count; ++i) {
+    for (int j : sim.links().in_neighbours(i)) heard = heard || j == 4;
+  }
+  ASSERT_TRUE(heard);
+  sim.fail(4);
+  check(4);
+}
+
+TEST(Simulation, DecideOntoIsDecideIntoWithoutTheFirstCopy) {
+  // The step decides with decide_onto over a next memory that already holds the memory; a
+  // caller's decide_into copies it first. Same command, same next memory, for every agent of
+  // the mission at a few points of it.
+  const Model m = compile(load_scenario("rescue_mission"));
+  Simulation sim(m);
+  std::vector<Message> inbox;
+  std::vector<SensedObstacle> obstacles;
+  std::vector<SensedAgent> agents;
+  const auto same = [](const Vec3& a, const Vec3& b) {
+    return std::memcmp(&a, &b, sizeof(Vec3)) == 0;
+  };
+  for (int round = 0; round < 4; ++round) {
+    for (int k = 0; k < 400; ++k) sim.step();
+    for (int i = 0; i < m.agent_count; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const Observation obs = sim.observe_agent(i, inbox, obstacles, agents);
+      const AgentMemory memory = sim.state().memory[ui];
+      std::vector<double> table_a(obs.heartbeats.size()), table_b(obs.heartbeats.size());
+      AgentMemory into;
+      const Command a = decide_into(m.agents[ui], memory, obs, into, table_a);
+      AgentMemory onto = memory;
+      const Command b = decide_onto(m.agents[ui], memory, obs, onto, table_b);
+      EXPECT_TRUE(same(a.u, b.u) && same(a.xi, b.xi) && same(a.zeta, b.zeta) &&
+                  same(a.avoidance, b.avoidance))
+          << "agent " << i;
+      EXPECT_EQ(a.apf_clamped, b.apf_clamped);
+      EXPECT_EQ(a.filter, b.filter);
+      EXPECT_EQ(std::memcmp(&into, &onto, sizeof(AgentMemory)), 0) << "agent " << i;
+      EXPECT_EQ(table_a, table_b);
+    }
+  }
+}
+
+TEST(Simulation, SmallSceneProfileCountsEveryPhase) {
+  // A small scene times one step in eight and counts it eight times: after 24 steps every
+  // phase has been timed (three sampled steps), and the steps are all counted.
+  const Model m = compile(load_scenario("formation_hexagon"));
+  Simulation sim(m);
+  for (int k = 0; k < 24; ++k) sim.step();
+  const StepProfile& p = sim.profile();
+  EXPECT_EQ(p.steps, 24);
+  EXPECT_GT(p.act, 0.0);
+  EXPECT_GT(p.index, 0.0);
+  EXPECT_GT(p.decide, 0.0);
+  EXPECT_GT(p.measure, 0.0);
+}
+
 }  // namespace
 }  // namespace cohort

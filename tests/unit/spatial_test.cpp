@@ -199,6 +199,15 @@ graph: {allow: [leader_reachable, hull]}
   expect_same_run(r, {1, NeighbourSearch::kGrid}, {1, NeighbourSearch::kBrute}, 1000);
 }
 
+TEST(Simulation, RescueMissionAllPairsAndGridGiveTheSameBits) {
+  // The 17-agent mission takes the small scene's paths (kAuto: the bodies as three streams in
+  // sense_agents, each message built once a step, the sampled phase profile); the grid search
+  // works every neighbourhood out on its own. Through the search, the rescue and the filter.
+  const Model m = compile(load_scenario("rescue_mission"));
+  ASSERT_EQ(m.agent_count, 17);
+  expect_same_run(m, {1, NeighbourSearch::kGrid}, {1, NeighbourSearch::kAuto}, 3000);
+}
+
 TEST(Simulation, ThreadCountChangesNothing) {
   // Enough agents for the step to run in parallel.
   const Override more{"generate.swarms", "500"};
