@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
@@ -21,9 +22,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+std::int64_t ticks_now() { return Clock::now().time_since_epoch().count(); }
 
 // Agents per block of measure(): partial sums are per block and added in block order, so the
 // totals do not depend on how many threads there are.
@@ -37,6 +36,16 @@ constexpr int kParallelAgents = 4096;
 // searches for the exact minimum margins (docs/performance.md).
 constexpr int kAllPairsAgents = 32;
 constexpr std::size_t kAllPairsObstacles = 32;
+
+// Up to this many agents, decide_all() builds every agent's message once a step and communicate()
+// copies it into each inbox, instead of building it again for every receiver.
+constexpr int kOutboxAgents = 64;
+
+// Up to this many agents a step takes a few microseconds, and reading the clock at each of its
+// five phase boundaries (some 40 ns a read under kvm-clock) would be several percent of it: the
+// phase profile times one step in kProfileEvery and counts it kProfileEvery times.
+constexpr int kProfileSampledAgents = 64;
+constexpr int kProfileEvery = 8;
 
 // Safety pairs (violations, collisions) a thread's tally holds in a step before it grows (once
 // per doubling).
@@ -83,6 +92,9 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   bad_state_.assign(n, 0);
   heartbeat_next_ = state_.heartbeat;
   published_.resize(n);
+  if (model.agent_count <= kOutboxAgents) outbox_.resize(n);
+  if (model.agent_count <= kProfileSampledAgents) profile_every_ = kProfileEvery;
+  if (brute_ && model.agent_count <= kAllPairsAgents) bodies_.resize(3 * model.physical.size());
   for (std::size_t i = 0; i < n; ++i) publish_memory(i);
   network_ = SimulatedNetwork(model);
   if (network_.enabled()) network_.record(state_);
@@ -117,6 +129,7 @@ Simulation::Simulation(const Model& model, SimulationOptions options)
   cell_ = std::max(
       {model.max_sensor_range, 2.0 * model.max_radius + 2.0 * model.spec.apf.d_safe, 1e-3});
   obstacle_grid_.build(model.obstacle_geometry, state_.obstacle_center, cell_, cell_);
+  mark_ = ticks_now();
   decide_and_measure();  // the decisions at t = 0, which the first step() applies
   stop_if_infeasible();
 }
@@ -236,9 +249,69 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
     }
   };
   if (brute_) {
-    for (int j : m.physical) {
-      const Vec3& q = state_.position[static_cast<std::size_t>(j)];
-      visit(j, q, norm_squared(q - p));
+    // A bound first, inline: beyond the sensor range and beyond the widest reach of (6) (the
+    // largest body, the same sums in the same order as visit's, so it is never below it) a body
+    // is neither sensed nor near enough to lower the minimum or break (6). Pairs (i, j <= i) are
+    // not tallied here, so for them only the sensor range counts. The reach is worked out again
+    // only after a pair that may have lowered the minimum.
+    const double sensed2 = a.senses_agents ? r2 : -1.0;
+    const auto widest = [&] {
+      if (safety == nullptr) return sensed2;
+      const double reach =
+          std::max(safety->min_agent, 0.0) + a.radius + m.max_radius + 2.0 * d_safe;
+      return std::max(sensed2, reach * reach);
+    };
+    double later2 = widest();
+    const Vec3* positions = state_.position.data();
+    const int* bodies = m.physical.data();
+    const std::size_t count = m.physical.size();
+    // The squared distances first: in a small scene over index()'s three streams (no branch, so
+    // the compiler does them two at a time), else in the loop from the positions.
+    std::array<double, kAllPairsAgents> streamed;
+    if (bodies_ready_) {
+      const double* xs = bodies_.data();
+      const double* ys = xs + count;
+      const double* zs = ys + count;
+      for (std::size_t k = 0; k < count; ++k) {
+        const double dx = xs[k] - p.x, dy = ys[k] - p.y, dz = zs[k] - p.z;
+        streamed[k] = dx * dx + dy * dy + dz * dz;
+      }
+    }
+    // What visit does, written out: as a call it cost more than the test itself (and a second
+    // call of visit would take it out of line for the grid's loop too). One loop for each source
+    // of the distances, so the small scene's has no branch on it.
+    const auto scan = [&](auto from_streams) {
+      for (std::size_t k = 0; k < count; ++k) {
+        const int j = bodies[k];
+        const auto uj = static_cast<std::size_t>(j);
+        double dd = 0.0;
+        if constexpr (decltype(from_streams)::value) {
+          dd = streamed[k];
+        } else {
+          dd = norm_squared(positions[uj] - p);
+        }
+        if (dd > (j > i ? later2 : sensed2) || j == i) continue;
+        const double r_j = m.body_radius[uj];
+        if (r_j < 0.0) continue;
+        if (a.senses_agents && dd <= r2)
+          agents.push_back({j, positions[uj], r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
+        if (safety != nullptr && j > i) {  // each pair once, (6)
+          const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
+          if (dd < reach * reach) {
+            const double dist = std::sqrt(dd);
+            const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
+            safety->min_agent = std::min(safety->min_agent, margin);
+            if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
+            if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
+            later2 = widest();
+          }
+        }
+      }
+    };
+    if (bodies_ready_) {
+      scan(std::true_type{});
+    } else {
+      scan(std::false_type{});
     }
     return;
   }
@@ -283,6 +356,14 @@ std::size_t Simulation::communicate(int i, std::vector<Message>& inbox) const {
   if (inbox.size() < senders.size()) inbox.resize(senders.size());
   if (network_.enabled()) return network_.receive(i, senders, state_, inbox);
   std::size_t received = 0;
+  if (outbox_ready_) {  // the messages of this t, built once (decide_all)
+    for (int j : senders) {
+      const auto uj = static_cast<std::size_t>(j);
+      if (state_.failed[uj] != 0) continue;  // a failed agent is silent
+      inbox[received++] = outbox_[uj];
+    }
+    return received;
+  }
   for (int j : senders) {
     if (state_.failed[static_cast<std::size_t>(j)] != 0) continue;  // a failed agent is silent
     // Agent j's message from the State and its published memory, in place (make_message, the
@@ -352,33 +433,60 @@ void Simulation::decide_and_measure() {
   index();
   decide_all();
   if (options_.external_decisions) return;  // commit_supplied() measures
-  const auto t0 = Clock::now();
   measure();
-  profile_.measure += seconds_since(t0);
+  lap(profile_.measure);
+}
+
+void Simulation::lap(double& phase) {
+  // The phase that ends now began at the last boundary: one clock read per boundary, none on a
+  // step the profile does not time.
+  if (lap_weight_ == 0.0) return;
+  const std::int64_t now = ticks_now();
+  phase += lap_weight_ * std::chrono::duration<double>(Clock::duration(now - mark_)).count();
+  mark_ = now;
 }
 
 void Simulation::index() {
   // The grids the neighbour queries read, and the range links.
   const Model& m = model_;
-  const auto t0 = Clock::now();
   if (!brute_) {
     agent_grid_.build(state_.position, cell_, parallel_ ? threads_ : 1);
     if (m.obstacles_move) {
       obstacle_grid_.build(m.obstacle_geometry, state_.obstacle_center, cell_, cell_);
     }
   }
+  if (!bodies_.empty()) {
+    // A small scene's body positions as three streams for sense_agents.
+    const std::size_t count = m.physical.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const Vec3& q = state_.position[static_cast<std::size_t>(m.physical[k])];
+      bodies_[k] = q.x;
+      bodies_[count + k] = q.y;
+      bodies_[2 * count + k] = q.z;
+    }
+    bodies_ready_ = true;
+  }
   if (m.has_range_links) {
     communication_graph(m, state_.position, brute_ ? nullptr : &agent_grid_, range_links_);
   }
-  profile_.index += seconds_since(t0);
+  lap(profile_.index);
 }
 
 void Simulation::decide_all() {
   // Sense, communicate and decide, agent by agent from the snapshot at t.
   const Model& m = model_;
   const int n = m.agent_count;
-  const auto t0 = Clock::now();
   for (Scratch& s : scratch_) s.tally.clear();
+  if (!outbox_.empty() && !network_.enabled()) {
+    // Every agent's message at t, as communicate() would build it for each receiver.
+    for (std::size_t j = 0; j < outbox_.size(); ++j) {
+      make_message(
+          m.agents[j], published_[j], state_.position[j], state_.velocity[j], state_.t,
+          heartbeat_table(m, std::span<const double>(state_.heartbeat), static_cast<int>(j)),
+          outbox_[j]);
+    }
+    outbox_ready_ = true;
+  }
   const auto decide_agent = [&](int i, Scratch& s) {
     const auto ui = static_cast<std::size_t>(i);
     if (state_.failed[ui] != 0) {
@@ -393,9 +501,10 @@ void Simulation::decide_all() {
     if (options_.external_decisions) return;  // supply() brings the decision
     const auto decide = [&]() -> Commitment {
       // The next memory is written in place over the one at t, which decide reads from a copy
-      // (the others hear the published snapshot, not this).
+      // (the others hear the published snapshot, not this): it already holds what decide_into
+      // would copy into it first.
       s.memory = state_.memory[ui];
-      const Command d = decide_into(m.agents[ui], s.memory, obs, state_.memory[ui],
+      const Command d = decide_onto(m.agents[ui], s.memory, obs, state_.memory[ui],
                                     heartbeat_table(m, std::span<double>(heartbeat_next_), i));
       return {d.u, norm_squared(d.xi), norm_squared(d.zeta), d.apf_clamped, d.filter};
     };
@@ -426,7 +535,7 @@ void Simulation::decide_all() {
   } else {
     for (int i = 0; i < n; ++i) decide_agent(i, scratch_.front());
   }
-  profile_.decide += seconds_since(t0);
+  lap(profile_.decide);
 }
 
 void Simulation::measure_block(int c, Scratch& s) {
@@ -639,9 +748,15 @@ void Simulation::step() {
   if (finished()) return;
   const Model& m = model_;
   const int n = m.agent_count;
+  // The messages and the body streams are of the state at t, which act changes.
+  outbox_ready_ = bodies_ready_ = false;
 
-  // Act: apply every decision taken at t, move obstacles, advance time.
-  const auto t0 = Clock::now();
+  // Act: apply every decision taken at t, move obstacles, advance time. The phase profile reads
+  // the clock once per boundary: here, then after act, index, decide and measure (in a small
+  // scene on one step in kProfileEvery, which then counts for them all).
+  const bool timed = state_.step % profile_every_ == 0;
+  lap_weight_ = timed ? static_cast<double>(profile_every_) : 0.0;
+  if (timed) mark_ = ticks_now();
   const double dt = m.spec.dt;
   const auto act_agent = [&](int i) {  // true when agent i's state turned non-finite
     const auto ui = static_cast<std::size_t>(i);
@@ -691,7 +806,7 @@ void Simulation::step() {
   ++state_.step;
   state_.t = static_cast<double>(state_.step) * dt;  // no drift from summing dt
   if (network_.enabled()) network_.record(state_);
-  profile_.act += seconds_since(t0);
+  lap(profile_.act);
   ++profile_.steps;
 
   // Then at the new t: index, sense, communicate, decide, measure; a command the safety filter
@@ -717,9 +832,9 @@ void Simulation::supply(int i, const Commitment& decision, const AgentMemory& ne
 }
 
 void Simulation::commit_supplied() {
-  const auto t0 = Clock::now();
+  if (lap_weight_ != 0.0) mark_ = ticks_now();
   measure();
-  profile_.measure += seconds_since(t0);
+  lap(profile_.measure);
   stop_if_infeasible();
 }
 

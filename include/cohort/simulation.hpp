@@ -40,7 +40,9 @@ struct SimulationOptions {
   bool external_decisions = false;
 };
 
-// Wall time spent in each phase, summed over steps, s.
+// Wall time spent in each phase, summed over steps, s. A scene of at most 64 agents times one
+// step in eight and counts it eight times (its clock reads would otherwise cost several percent
+// of a step of a few microseconds), so its figures are estimates from that sample.
 struct StepProfile {
   double index = 0;    // rebuilding the spatial grids and the range links
   double decide = 0;   // sense + communicate + decide, per agent, in parallel
@@ -146,8 +148,9 @@ class COHORT_API Simulation {
   // What a step does after act, at state_.t (and the constructor at t = 0): index(), then
   // decide_all() (sense, communicate, decide per agent), then measure().
   void decide_and_measure();
-  void index();       // the grids and the range links
-  void decide_all();  // per agent, in parallel, from the snapshot at t
+  void index();             // the grids and the range links
+  void decide_all();        // per agent, in parallel, from the snapshot at t
+  void lap(double& phase);  // adds the time since mark_ to the phase; mark_ = now
   // Agent i's observation at t in the caller's buffers; with a tally, its share of (5)-(6).
   Observation observe_into(int i, std::vector<Message>& inbox,
                            std::vector<SensedObstacle>& obstacles, std::vector<SensedAgent>& agents,
@@ -180,6 +183,9 @@ class COHORT_API Simulation {
   StepMetrics metrics_;
   RunRecord record_;
   StepProfile profile_;
+  std::int64_t mark_ = 0;    // steady_clock ticks at the last phase boundary (lap())
+  int profile_every_ = 1;    // the profile times one step in this many (a small scene: several)
+  double lap_weight_ = 1.0;  // what lap() counts a phase as: profile_every_, or 0 (not timed)
   std::string error_;
   Digraph range_links_;  // fixed + range links at state_.t (used when the model has range links)
 
@@ -192,6 +198,12 @@ class COHORT_API Simulation {
   std::vector<std::uint8_t> bad_state_;  // [agents] act(): 1 where the state turned non-finite
   std::vector<double> heartbeat_next_;   // [agents * heartbeat_width] tables decided at t
   std::vector<Published> published_;     // [agents] the message fields of the memory at t
+  std::vector<Message> outbox_;  // [agents] of a small scene: each agent's message at t, or empty
+  bool outbox_ready_ = false;    // outbox_ holds the messages of the state as it is now
+  // A small all-pairs scene's body positions (model.physical's order): x, then y, then z; or
+  // empty. index() fills them.
+  std::vector<double> bodies_;
+  bool bodies_ready_ = false;  // bodies_ holds the positions as they are now
   // The memories decided at t: decide writes them in place, so this is state_.memory itself.
   std::vector<AgentMemory>& memory_next_ = state_.memory;
   SimulatedNetwork network_;      // the scenario's `network:`, if any
