@@ -18,6 +18,42 @@
 #include "mission/plan.hpp"
 
 namespace cohort {
+
+std::string IdColumn::operator[](std::size_t i) const {
+  if (i < own_.size()) return own_[i];
+  const std::size_t j = i - own_.size();
+  const auto per = static_cast<std::size_t>(per_swarm_);
+  const auto r = static_cast<int>(j % per);
+  std::string id;
+  id.reserve(24);
+  id.push_back('s');
+  id.append(std::to_string(j / per));
+  id.push_back('.');
+  if (r == 0) {
+    id.push_back('T');
+  } else if (r <= leaders_) {
+    id.push_back('L');
+    id.append(std::to_string(r - 1));
+  } else {
+    id.push_back('F');
+    id.append(std::to_string(r - 1 - leaders_));
+  }
+  return id;
+}
+
+std::vector<std::string> IdColumn::to_vector() const {
+  std::vector<std::string> out;
+  out.reserve(count_);
+  for (std::size_t i = 0; i < count_; ++i) out.push_back((*this)[i]);
+  return out;
+}
+
+int IdColumn::find(const std::string& id) const {
+  for (std::size_t i = 0; i < count_; ++i) {
+    if ((*this)[i] == id) return static_cast<int>(i);
+  }
+  return -1;
+}
 namespace {
 
 // A registered law and its parameters for agent `a` (control/law.hpp); the loader checked them
@@ -49,7 +85,7 @@ bool is_reference_law(ControlLaw law) {
          law == ControlLaw::kMission;
 }
 
-std::string join_ids(const std::vector<std::string>& ids, const std::vector<int>& which) {
+std::string join_ids(const IdColumn& ids, const std::vector<int>& which) {
   std::string out;
   const std::size_t shown = std::min<std::size_t>(which.size(), 10);
   for (std::size_t k = 0; k < shown; ++k) {
@@ -306,6 +342,8 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     return p;
   };
 
+  // Their ids are made from their place (IdColumn): swarm s's target, leaders, followers.
+  m.ids.generate(gen.swarms, gen.leaders, gen.followers);
   for (int s = 0; s < gen.swarms; ++s) {
     const int column = s % side;
     const int row = s / side;  // lattice row: integer division on purpose
@@ -328,7 +366,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     t.motion = &m.motions.back();
     t.profile = &m.profiles.front();
     m.agents.push_back(t);
-    add_cold(m, prefix + "T", 0);
+    m.kind.push_back(0);
 
     // Leaders on a regular polygon around the target, in a ring fed by the target at 0 and L/2.
     for (int k = 0; k < gen.leaders; ++k) {
@@ -338,7 +376,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
       const Vec3 start = center + l.offset + Vec3{jitter(0.3), jitter(0.3), 0.0};
       l.origin = start;
       m.agents.push_back(l);
-      add_cold(m, prefix + "L" + std::to_string(k), kind_index);
+      m.kind.push_back(kind_index);
       if (k == 0 || k == gen.leaders / 2) edges.emplace_back(l.index, base);
       edges.emplace_back(l.index, base + 1 + (k + gen.leaders - 1) % gen.leaders);
     }
@@ -353,7 +391,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
           center + Vec3{ring * std::cos(a) + jitter(0.1), ring * std::sin(a) + jitter(0.1), 0.0};
       f.origin = start;
       m.agents.push_back(f);
-      add_cold(m, prefix + "F" + std::to_string(k), kind_index);
+      m.kind.push_back(kind_index);
       for (int j = 0; j < std::min(3, gen.leaders); ++j) {
         edges.emplace_back(f.index, base + 1 + (k + j) % gen.leaders);
       }
@@ -387,6 +425,8 @@ void build_groups(Model& m) {
   m.groups.reserve(by_reference.size());  // agents point into it: no reallocation after this
   for (auto& [ref, slot_holders] : by_reference) {
     FormationGroup g;
+    g.members.reserve(slot_holders.size() + 1);  // exact sizes: one group per generated swarm
+    g.original.reserve(slot_holders.size() + 1);
     g.members.push_back(ref);
     g.members.insert(g.members.end(), slot_holders.begin(), slot_holders.end());
     for (int k : g.members) {
@@ -811,6 +851,8 @@ Model compile(ScenarioSpec spec) {
                         "generate.swarms");
   }
   m.listed_count = static_cast<int>(listed);
+  m.kind.reserve(listed + generated);
+  m.body_radius.reserve(listed + generated);
 
   // Shared tables first, sized once: the agents point into them.
   m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, 0.0, s.resilience, s.scaling});
@@ -945,6 +987,7 @@ Model compile(ScenarioSpec spec) {
     }
     m.max_sensor_range = std::max(m.max_sensor_range, a.sensor_range);
   }
+  m.physical.shrink_to_fit();
   for (double r : m.comm_range) m.has_range_links = m.has_range_links || r > 0.0;
 
   check_initial_overlap(m);
@@ -952,6 +995,7 @@ Model compile(ScenarioSpec spec) {
   check_assumptions(m, initial);
   compute_references(m, initial);
   upstream_leaders(m, m.fixed_graph, m.upstream_offsets, m.upstream_leaders);
+  m.upstream_leaders.shrink_to_fit();  // grown by doubling: up to twice what it holds
   build_groups(m);
   schedule_faults(m);
   prepare_safety_filter(m);

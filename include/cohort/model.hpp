@@ -95,6 +95,38 @@ class AgentColumn {
   std::size_t count_ = 0;
 };
 
+// The agents' ids: the listed agents' own, then the generated swarms' made from their place in
+// the lattice when asked for ("s12.T", "s12.L3", "s12.F0": swarm, role, index in the role), so a
+// million generated agents cost nothing per agent here. Reads like a vector of size() strings;
+// operator[] returns the id by value.
+class COHORT_API IdColumn {
+ public:
+  // Appends a listed agent's id (before any generated swarm).
+  void push_back(std::string id) {
+    own_.push_back(std::move(id));
+    ++count_;
+  }
+  // Appends `swarms` generated swarms of one target, `leaders` leaders and `followers` followers.
+  void generate(int swarms, int leaders, int followers) {
+    leaders_ = leaders;
+    per_swarm_ = 1 + leaders + followers;
+    count_ += static_cast<std::size_t>(swarms) * static_cast<std::size_t>(per_swarm_);
+  }
+  std::string operator[](std::size_t i) const;
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  // Every id, in agent order.
+  std::vector<std::string> to_vector() const;
+  // The index of `id`, or -1.
+  int find(const std::string& id) const;
+
+ private:
+  std::vector<std::string> own_;  // the listed agents'
+  int leaders_ = 0;               // per generated swarm
+  int per_swarm_ = 1;             // agents per generated swarm
+  std::size_t count_ = 0;
+};
+
 // Move-only: the per-agent records point into the Model's own tables (profiles, motions,
 // dynamics), whose buffers a move keeps in place.
 struct COHORT_API Model {
@@ -121,7 +153,7 @@ struct COHORT_API Model {
   std::vector<AgentParams> agents;  // [agent_count]
 
   // Cold, per agent: names and set-up values for output and state initialisation.
-  std::vector<std::string> ids;         // [agent_count]
+  IdColumn ids;                         // [agent_count]
   std::vector<std::uint16_t> kind;      // [agent_count] index into kind_names
   std::vector<std::string> kind_names;  // [kinds + 1]; entry 0 is "" (no kind)
   AgentColumn<double> start_heading;    // [agent_count] rad

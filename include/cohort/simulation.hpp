@@ -120,7 +120,7 @@ class COHORT_API Simulation {
   // What agent j's messages carry of its memory (make_message reads these fields), as it was at
   // state_.t: a snapshot taken in act, so an agent that decides earlier in the step (or on
   // another thread) and writes its next memory in place cannot change what the others hear.
-  // 56 bytes per agent instead of a second 208-byte memory buffer.
+  // 56 bytes per agent instead of a second 176-byte memory buffer.
   struct Published {
     Vec3 offset;                            // m
     double scale = 1.0;                     // (10)-(11)

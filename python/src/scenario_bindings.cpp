@@ -140,7 +140,8 @@ messages name "<dict>" and a line of that text. Raises ScenarioError.
           "agent_count", [](const PyScenario& s) { return s.model->agent_count; },
           "Agents, generated ones and virtual targets included.")
       .def_property_readonly(
-          "ids", [](const PyScenario& s) { return s.model->ids; }, "Agent ids, in agent order.")
+          "ids", [](const PyScenario& s) { return s.model->ids.to_vector(); },
+          "Agent ids, in agent order.")
       .def_property_readonly(
           "roles", [](const PyScenario& s) { return role_names(*s.model); },
           "Agent roles (\"leader\", \"follower\", \"target\"), in agent order.")

@@ -152,7 +152,7 @@ class PySimulation {
     py::array_t<double> yaw({frames, agents});
     std::copy(frame_yaw_.begin(), frame_yaw_.end(), yaw.mutable_data());
     out["yaw"] = yaw;
-    out["ids"] = model.ids;
+    out["ids"] = model.ids.to_vector();
     out["roles"] = roles();
     out["kinds"] = kinds();
     return out;
@@ -304,7 +304,7 @@ Simulation was made with record_trajectory=False.
           "velocities", [](const PySimulation& s) { return from_vec3s(s.sim().state().velocity); },
           "Agent velocities now, (N, 3) float64 in m/s: a copy.")
       .def_property_readonly(
-          "ids", [](const PySimulation& s) { return s.scenario().model->ids; },
+          "ids", [](const PySimulation& s) { return s.scenario().model->ids.to_vector(); },
           "Agent ids (list of str), in the row order of positions.")
       .def_property_readonly("roles", &PySimulation::roles,
                              "Agent roles (\"leader\", \"follower\", \"target\"), in row order.")

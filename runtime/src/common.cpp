@@ -52,8 +52,7 @@ std::vector<int> possible_senders(const Model& model, int i) {
 }
 
 int find_agent(const Model& model, const std::string& id) {
-  const auto it = std::find(model.ids.begin(), model.ids.end(), id);
-  if (it != model.ids.end()) return static_cast<int>(it - model.ids.begin());
+  if (const int i = model.ids.find(id); i >= 0) return i;
   if (!id.empty() &&
       std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     const long i = std::stol(id);

@@ -29,7 +29,7 @@ dds_entity_t make_writer(Domain& domain, const dds_topic_descriptor_t* desc, con
 RosClockTf::RosClockTf(Domain& domain, const Model& model)
     : clock_(make_writer(domain, &rosgraph_msgs_msg_dds__Clock__desc, kClockTopic, 1)),
       tf_(make_writer(domain, &tf2_msgs_msg_dds__TFMessage__desc, kTfTopic, 100)),
-      frames_(model.ids),
+      frames_(model.ids.to_vector()),
       transforms_(model.ids.size()) {
   static char world_frame[] = "world";
   for (std::size_t i = 0; i < frames_.size(); ++i) {

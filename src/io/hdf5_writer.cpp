@@ -273,7 +273,8 @@ Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& path, const Model& model, 
       const DynamicsSpec* d = model.agents[ui].dynamics;
       f.unicycle.push_back(d != nullptr && d->type == DynamicsType::kUnicycle ? 1 : 0);
     }
-    f.strings(agents.get(), "id", model.ids, "the agent of each column (trajectory.csv's id)");
+    f.strings(agents.get(), "id", model.ids.to_vector(),
+              "the agent of each column (trajectory.csv's id)");
     f.strings(agents.get(), "role", roles, "target, leader or follower");
     f.strings(agents.get(), "kind", kinds, "the agent's kind (scenario `kinds:`)");
   }

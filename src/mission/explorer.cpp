@@ -37,13 +37,14 @@ void go_on(const MissionPlan& plan, const Vec3& p, std::uint64_t rescued, AgentM
   }
   next.chasing = nearest_known(plan, p, rescued);
   next.phase = next.chasing >= 0 ? MissionPhase::kRescue : MissionPhase::kReturn;
-  if (next.chasing >= 0) next.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
+  if (next.chasing >= 0)
+    next.rescue.target = plan.lost_known[static_cast<std::size_t>(next.chasing)];
 }
 
 // Whether the lost robot k (index into plan.lost) is one this explorer carries: brought in, or
 // the one it goes for once that is inside the hull.
 bool carries(const AgentMemory& memory, int k) {
-  return (memory.rescued >> k & 1u) != 0 || (k == memory.chasing && memory.hold > 0.0);
+  return (memory.rescued >> k & 1u) != 0 || (k == memory.chasing && memory.rescue.hold > 0.0);
 }
 
 // The mean offset from p, in the ground plane, of the carried robots it sees (brought in: the
@@ -150,8 +151,8 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
         if ((memory.rescued >> k & 1u) != 0) continue;
         next.phase = MissionPhase::kRescue;
         next.chasing = k;
-        next.target = a.position;
-        next.hold = 0.0;
+        next.rescue.target = a.position;
+        next.rescue.hold = 0.0;
         return intake_point(plan, memory.rescued, k, obs, a.position);
       }
       if (memory.lane >= static_cast<int>(plan.lanes.size())) {
@@ -171,25 +172,26 @@ Vec3 explorer_goal(const AgentParams& self, const AgentMemory& memory, const Obs
       bool seen = false;
       for (const SensedAgent& a : obs.agents) {
         if (a.index == lost_index) {
-          next.target = a.position;
+          next.rescue.target = a.position;
           seen = true;
         } else if (corners < hull.size() && listed(plan.rescuers, a.index)) {
           hull[corners++] = a.position;
         }
       }
-      const bool inside = seen && corners >= 2 &&
-                          distance_to_hull(next.target, std::span(hull.data(), corners)) <= 1e-6;
-      next.hold = inside ? memory.hold + dt : 0.0;
-      if (next.hold >= plan.rescued_hold) {
+      const bool inside =
+          seen && corners >= 2 &&
+          distance_to_hull(next.rescue.target, std::span(hull.data(), corners)) <= 1e-6;
+      next.rescue.hold = inside ? memory.rescue.hold + dt : 0.0;
+      if (next.rescue.hold >= plan.rescued_hold) {
         next.rescued = memory.rescued | (std::uint64_t{1} << memory.chasing);
         next.chasing = -1;
-        next.hold = 0.0;
+        next.rescue.hold = 0.0;
         go_on(plan, p, next.rescued, next);
         return next.phase == MissionPhase::kRescue
-                   ? intake_point(plan, next.rescued, next.chasing, obs, next.target)
-                   : next.target;
+                   ? intake_point(plan, next.rescued, next.chasing, obs, next.rescue.target)
+                   : next.rescue.target;
       }
-      return intake_point(plan, next.rescued, next.chasing, obs, next.target);
+      return intake_point(plan, next.rescued, next.chasing, obs, next.rescue.target);
     }
     case MissionPhase::kReturn:
       if (norm(Vec3{plan.safe_zone.x - p.x, plan.safe_zone.y - p.y, 0.0}) <

@@ -256,7 +256,7 @@ TEST(Mission, CarriedRobotIsKeptClearOfTheObstaclesTheExplorerSees) {
   EXPECT_EQ(carried_clearance(c.self, mem, obs), Vec3{});
   // The robot it goes for counts once it is inside the hull (hold > 0).
   mem.chasing = 1;
-  mem.hold = 0.05;
+  mem.rescue.hold = 0.05;
   EXPECT_GT(carried_clearance(c.self, mem, obs).x, 0.0);
   mem.rescued = 1;
   c.profile.apf.enabled = false;

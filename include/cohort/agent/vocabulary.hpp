@@ -83,9 +83,12 @@ struct Observation {
 enum class MissionPhase : std::uint8_t { kFormation, kSearch, kRescue, kReturn, kDone };
 COHORT_API const char* to_string(MissionPhase phase);
 
-// What an agent carries from one step to the next (its controller's own state). 208 bytes
+// What an agent carries from one step to the next (its controller's own state). 176 bytes
 // (asserted below): the step keeps one per agent, decided in place.
 struct AgentMemory {
+  // Every field as initialised below; the law's state (and so the mission's) zero.
+  constexpr AgentMemory() : law{} {}
+
   // What its messages carry first (one cache line for the publisher to read).
   Vec3 offset;  // h_i in use (after reconfiguration and scaling), m
   // Scaling (10)-(11): the factor across the heading and where it came from.
@@ -113,14 +116,21 @@ struct AgentMemory {
   float stall_pull = 0.0F;               // m/s
   float stall_x = 0.0F, stall_y = 0.0F;  // m
   std::uint64_t rescued = 0;
-  double hold = 0.0;  // s
-  Vec3 target;        // m
-  // A registered law's own state (control/law.hpp), kept from step to step; zero at t = 0 unless
-  // the law's `initial` sets it.
-  std::array<double, 4> law{};
+  // The last 32 bytes are either a registered law's state or the mission's (an agent runs one
+  // law or the other: a mission agent has no registered law), zero at t = 0 in both readings.
+  struct Rescue {
+    double hold;  // s: how long the lost robot has been inside the hull
+    Vec3 target;  // m: where the explorer last saw it
+  };
+  union {
+    // A registered law's own state (control/law.hpp), kept from step to step; zero at t = 0
+    // unless the law's `initial` sets it.
+    std::array<double, 4> law;
+    Rescue rescue;  // control mission
+  };
 };
 
-static_assert(sizeof(void*) != 8 || sizeof(AgentMemory) == 208,
+static_assert(sizeof(void*) != 8 || sizeof(AgentMemory) == 176,
               "AgentMemory changed size: update docs/ARCHITECTURE.md (Memory) and this check");
 
 // What the safety filter did to a command.
