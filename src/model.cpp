@@ -859,6 +859,7 @@ Model compile(ScenarioSpec spec) {
   if (s.safety.delay_margin) m.profiles.back().delay = s.asynchrony.max_delay;
   m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
   m.dynamics.reserve(listed + 1);
+  m.goals.reserve(listed);
   for (const AgentSpec& a : s.agents) m.dynamics.push_back(a.dynamics);
   {
     DynamicsSpec generated_dynamics;
@@ -885,17 +886,19 @@ Model compile(ScenarioSpec spec) {
     p.senses_obstacles = a.senses_obstacles;
     p.senses_agents = a.senses_agents;
     p.planar = a.planar;
-    p.has_goal = a.goal.has_value();
     p.radius = a.radius;
     p.u_max = a.u_max;
     p.sensor_range = a.sensor_range;
     p.offset = a.offset;
     p.origin = listed_starts[i];
-    p.goal = a.goal.value_or(Vec3{});
+    if (a.goal) {
+      m.goals.push_back(*a.goal);  // reserved: the records point into it
+      p.goal = &m.goals.back();
+    }
     p.profile = &m.profiles.front();
     p.dynamics = &m.dynamics[i];
     if (a.control == ControlLaw::kCustom) {
-      // Its own copy of the profile carries the binding (AgentParams keeps its 160 bytes).
+      // Its own copy of the profile carries the binding (AgentParams keeps its 136 bytes).
       m.law_profiles.push_back(m.profiles.front());
       m.law_profiles.back().law = &bind_registered_law(a, m.laws);
       p.profile = &m.law_profiles.back();
@@ -940,6 +943,16 @@ Model compile(ScenarioSpec spec) {
       // A radio that pairs only with the listed agents: those links are gated by range.
       (a.hears_only_listed ? gated : edges).emplace_back(static_cast<int>(i), it->second);
     }
+  }
+  {
+    // Exact sizes: the listed obstacles and one per generated swarm.
+    const std::size_t obstacles =
+        s.obstacles.size() + (s.generate.obstacle_radius > 0.0
+                                  ? static_cast<std::size_t>(std::max(0, s.generate.swarms))
+                                  : 0);
+    m.obstacle_geometry.reserve(obstacles);
+    m.obstacle_ids.reserve(obstacles);
+    m.obstacle_start.reserve(obstacles);
   }
   for (const ObstacleSpec& o : s.obstacles) {
     m.obstacle_geometry.push_back(make_geometry(o));

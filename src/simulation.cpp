@@ -729,10 +729,10 @@ void Simulation::fail(int i) {
 bool Simulation::goals_reached() const {
   bool any = false;
   for (const AgentParams& a : model_.agents) {
-    if (!a.has_goal || a.control != ControlLaw::kGoal) continue;
+    if (a.goal == nullptr || a.control != ControlLaw::kGoal) continue;
     any = true;
     const auto ui = static_cast<std::size_t>(a.index);
-    if (norm(state_.position[ui] - a.goal) > model_.goal_tolerance[ui]) return false;
+    if (norm(state_.position[ui] - *a.goal) > model_.goal_tolerance[ui]) return false;
   }
   return any;
 }

@@ -148,6 +148,7 @@ struct COHORT_API Model {
   std::deque<LawBinding> laws;              // control kCustom: each such agent's law and parameters
   std::deque<ControlProfile> law_profiles;  // [laws] profiles[0] with `law` set, one per binding
   std::vector<DynamicsSpec> dynamics;       // one per listed agent + one for generated agents
+  std::vector<Vec3> goals;                  // the listed agents' control goals that are given
 
   // Hot: everything agent i's decision needs about itself.
   std::vector<AgentParams> agents;  // [agent_count]

@@ -122,7 +122,7 @@ py::tuple apf_repulsion(const DoubleArray& position, double radius,
   self.index = index;
   self.role = Role::kFollower;
   self.control = ControlLaw::kGoal;
-  self.has_goal = false;
+  self.goal = nullptr;
   self.planar = false;
   self.u_max = std::numeric_limits<double>::infinity();
   self.radius = radius;

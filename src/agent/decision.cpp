@@ -165,8 +165,8 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
   Vec3 offset = self.offset;
   const PathSpec* motion = self.motion;
   Vec3 origin = self.origin;
-  Vec3 goal = self.goal;
-  bool has_goal = self.has_goal;
+  Vec3 goal = self.goal != nullptr ? *self.goal : Vec3{};
+  bool has_goal = self.goal != nullptr;
   Vec3 shift;  // an elected leader's track: its old leader's, moved by its own slot
   if (self.group != nullptr) {
     offset = group_step(self, memory, obs, heartbeats_out, next);
@@ -177,8 +177,8 @@ Command decide_into(const AgentParams& self, const AgentMemory& memory, const Ob
       shift = self.group->original[static_cast<std::size_t>(self.member)];
       motion = ref.motion;
       origin = ref.origin;
-      goal = ref.goal + shift;
-      has_goal = ref.has_goal;
+      goal = (ref.goal != nullptr ? *ref.goal : Vec3{}) + shift;
+      has_goal = ref.goal != nullptr;
     }
     if (next.leader == self.member && self.group->scaling != nullptr &&
         self.group->scaling->enabled && self.senses_obstacles) {

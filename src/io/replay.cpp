@@ -356,9 +356,9 @@ Json ReplayRecorder::data(const Json& summary, bool bulk) const {
     radius.push_back(a.role == Role::kTarget ? 0.0 : a.radius);
     unicycle.push_back((a.dynamics != nullptr && a.dynamics->type == DynamicsType::kUnicycle) ? 1
                                                                                               : 0);
-    if (a.has_goal) {
+    if (a.goal != nullptr) {
       goals.push_back(
-          {{"agent", i}, {"position", vec(a.goal)}, {"tolerance", m.goal_tolerance[ui]}});
+          {{"agent", i}, {"position", vec(*a.goal)}, {"tolerance", m.goal_tolerance[ui]}});
     }
   }
   d["agents"] = {{"count", m.agent_count},         {"id", std::move(ids)},

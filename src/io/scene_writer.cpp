@@ -197,8 +197,8 @@ void SceneWriter::commit(const fs::path& folder) {
          {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius)},
          {"planar", a.planar},
          {"group", group},
-         {"goal", a.has_goal ? vec3(a.goal) : Json(nullptr)},
-         {"goal_tolerance", a.has_goal ? Json(m.goal_tolerance[ui]) : Json(nullptr)},
+         {"goal", a.goal != nullptr ? vec3(*a.goal) : Json(nullptr)},
+         {"goal_tolerance", a.goal != nullptr ? Json(m.goal_tolerance[ui]) : Json(nullptr)},
          {"unicycle", (a.dynamics != nullptr && a.dynamics->type == DynamicsType::kUnicycle)}});
   }
   Json obstacles = Json::array();

@@ -150,9 +150,9 @@ Json summarize(const Simulation& sim, double wall_time_s, const std::string& int
   int reached = 0;
   std::optional<double> worst;
   for (const AgentParams& a : m.agents) {
-    if (!a.has_goal) continue;
+    if (a.goal == nullptr) continue;
     ++with_goal;
-    const double d = norm(s.position[static_cast<std::size_t>(a.index)] - a.goal);
+    const double d = norm(s.position[static_cast<std::size_t>(a.index)] - *a.goal);
     if (d <= m.goal_tolerance[static_cast<std::size_t>(a.index)]) ++reached;
     if (!worst || d > *worst) worst = d;
   }

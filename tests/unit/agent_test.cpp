@@ -60,8 +60,8 @@ TEST(Decide, ZeroErrorGivesZeroCommandForEveryLaw) {
   EXPECT_EQ(run(c, {1, 0, 0}, leaders).u, (Vec3{0, 0, 0}));
 
   AgentParams g = params(ControlLaw::kGoal);
-  g.has_goal = true;
-  g.goal = {3, 3, 3};
+  const Vec3 goal{3, 3, 3};
+  g.goal = &goal;
   EXPECT_EQ(run(g, {3, 3, 3}, {}).u, (Vec3{0, 0, 0}));
 
   EXPECT_EQ(run(params(ControlLaw::kNone), {1, 2, 3}, leaders).u, (Vec3{0, 0, 0}));
@@ -72,8 +72,8 @@ TEST(Decide, CommandNeverExceedsUmax) {
   std::uniform_real_distribution<double> x(-20, 20);
   for (ControlLaw law : {ControlLaw::kFormation, ControlLaw::kContainment, ControlLaw::kGoal}) {
     AgentParams p = params(law);
-    p.has_goal = true;
-    p.goal = {x(rng), x(rng), x(rng)};
+    const Vec3 goal{x(rng), x(rng), x(rng)};
+    p.goal = &goal;
     for (int k = 0; k < 200; ++k) {
       const Message inbox[] = {
           msg(1, Role::kLeader, ControlLaw::kPath, {x(rng), x(rng), x(rng)}),
@@ -112,8 +112,8 @@ TEST(Decide, InboxOrderDoesNotChangeTheCommand) {
 
 TEST(Decide, RepelledByWhatItSensesOnly) {
   AgentParams p = params(ControlLaw::kGoal);
-  p.has_goal = true;
-  p.goal = {10, 0, 0};
+  const Vec3 goal{10, 0, 0};
+  p.goal = &goal;
   p.radius = 0.2;
   profile().apf.d_safe = 0.1;
   profile().apf.d_max = 1.0;

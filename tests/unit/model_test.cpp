@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -282,6 +283,85 @@ TEST(AgentColumn, GeneratedAgentsShareTheirColdValues) {
   }
   EXPECT_EQ(m.obstacle_motion.size(), m.obstacle_geometry.size());
   for (const PathSpec& p : m.obstacle_motion) EXPECT_EQ(p.type, PathType::kStatic);
+}
+
+}  // namespace
+}  // namespace cohort
+
+namespace cohort {
+namespace {
+
+// A generated agent's id is made from its place: swarm, role, index in the role, as the
+// generator named them when it stored them (the target, then the leaders, then the followers).
+TEST(IdColumn, GeneratedIdsFollowTheLattice) {
+  ScenarioSpec spec = load_scenario_text(find_builtin("scale_swarms")->text, "scale_swarms.yaml");
+  spec.generate.swarms = 3;
+  spec.generate.leaders = 4;
+  spec.generate.followers = 5;
+  const Model m = compile(spec);
+  ASSERT_EQ(m.ids.size(), static_cast<std::size_t>(m.agent_count));
+  std::vector<std::string> expected;
+  for (int s = 0; s < 3; ++s) {
+    const std::string prefix = "s" + std::to_string(s) + ".";
+    expected.push_back(prefix + "T");
+    for (int k = 0; k < 4; ++k) expected.push_back(prefix + "L" + std::to_string(k));
+    for (int k = 0; k < 5; ++k) expected.push_back(prefix + "F" + std::to_string(k));
+  }
+  const auto listed = static_cast<std::size_t>(m.listed_count);
+  ASSERT_EQ(m.ids.size(), listed + expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(m.ids[listed + k], expected[k]);
+    // The id names the role the record has.
+    const Role role = m.agents[listed + k].role;
+    const char tag = expected[k][expected[k].find('.') + 1];
+    EXPECT_EQ(tag, role == Role::kTarget ? 'T' : role == Role::kLeader ? 'L' : 'F');
+  }
+  const std::vector<std::string> all = m.ids.to_vector();
+  ASSERT_EQ(all.size(), m.ids.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], m.ids[i]);
+  EXPECT_EQ(m.ids.find("s2.F4"), m.agent_count - 1);
+  EXPECT_EQ(m.ids.find("s1.L0"), m.listed_count + 10 + 1);
+  EXPECT_EQ(m.ids.find("s3.T"), -1);
+}
+
+// Listed ids come back as written, before any generated one.
+TEST(IdColumn, ListedIdsAsWritten) {
+  const Model m = compile_text(kChain);
+  const std::vector<std::string> expected{"T", "L1", "L2", "L3", "F1", "F2"};
+  EXPECT_EQ(m.ids.to_vector(), expected);
+  EXPECT_EQ(m.ids.find("F1"), 4);
+  EXPECT_EQ(m.ids.find("F3"), -1);
+}
+
+// A given goal is the record's pointer into the Model's table; no goal is null.
+TEST(Compile, GoalsPointIntoTheModel) {
+  const Model m = compile_text(R"(name: goals
+agents:
+  - {id: A, role: leader, control: goal, start: [0, 0], goal: [3, 4]}
+  - {id: B, role: leader, control: none, start: [5, 5]}
+  - {id: C, role: leader, control: goal, start: [-5, 0], goal: [-1, 2, 0]}
+)");
+  ASSERT_NE(m.agents[0].goal, nullptr);
+  EXPECT_EQ(*m.agents[0].goal, (Vec3{3, 4, 0}));
+  EXPECT_EQ(m.agents[1].goal, nullptr);
+  ASSERT_NE(m.agents[2].goal, nullptr);
+  EXPECT_EQ(*m.agents[2].goal, (Vec3{-1, 2, 0}));
+  EXPECT_EQ(m.goals.size(), 2U);
+}
+
+// The mission's hold and target share the law's 32 bytes: both read zero at t = 0 and a write
+// to one is seen through the other (they are one union).
+TEST(AgentMemory, RescueAndLawShareTheirBytes) {
+  const AgentMemory m;
+  EXPECT_EQ(m.rescue.hold, 0.0);
+  EXPECT_EQ(m.rescue.target, (Vec3{}));
+  for (double v : m.law) EXPECT_EQ(v, 0.0);
+  AgentMemory w;
+  w.rescue.hold = 1.5;
+  w.rescue.target = {2.0, -3.0, 4.0};
+  EXPECT_EQ(w.law[0], 1.5);
+  EXPECT_EQ(w.law[3], 4.0);
+  EXPECT_EQ(offsetof(AgentMemory, law) + sizeof(w.law), sizeof(AgentMemory));
 }
 
 }  // namespace

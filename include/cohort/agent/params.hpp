@@ -36,7 +36,7 @@ struct ControlProfile {
 COHORT_API const ControlProfile& default_profile();
 
 // What agent i knows about itself; fixed for a run (built by compile() from the scenario).
-// Hot data of the step: 160 bytes (asserted below); shared parts live behind the pointers.
+// Hot data of the step: 136 bytes (asserted below); shared parts live behind the pointers.
 struct AgentParams {
   // The fields the act and measure phases read come first, so they share a cache line.
   std::int32_t index = 0;  // position in the Model's agent arrays (also the message sender id)
@@ -45,24 +45,23 @@ struct AgentParams {
   bool senses_obstacles = true;
   bool senses_agents = true;
   bool planar = true;
-  bool has_goal = false;
-  bool barrier = false;  // runs the safety filter (safety.filter: cbf) on its command
-  double u_max = 1.0;    // (1), m/s
-  const DynamicsSpec* dynamics = nullptr;              // null = single integrator (1)
-  Vec3 offset;                                         // h_i (2), m
-  double radius = 0.2;                                 // r_i, m
-  double sensor_range = 2.0;                           // m
-  Vec3 origin;                                         // start position (origin of `motion`), m
-  Vec3 goal;                                           // control goal, m
+  bool barrier = false;      // runs the safety filter (safety.filter: cbf) on its command
+  std::int32_t member = -1;  // its index in group->members
+  double u_max = 1.0;        // (1), m/s
+  const DynamicsSpec* dynamics = nullptr;  // null = single integrator (1)
+  Vec3 offset;                             // h_i (2), m
+  double radius = 0.2;                     // r_i, m
+  double sensor_range = 2.0;               // m
+  Vec3 origin;                             // start position (origin of `motion`), m
+  const Vec3* goal = nullptr;              // control goal, m (in the Model's table); null = none
   const ControlProfile* profile = &default_profile();  // never null
   const PathSpec* motion = nullptr;                    // control path (18); null otherwise
   const FormationGroup* group = nullptr;               // the formation it belongs to, if any
   const MissionPlan* mission = nullptr;                // control mission: its plan
-  std::int32_t member = -1;                            // its index in group->members
 };
 
 // The size docs/ARCHITECTURE.md quotes ("Memory"), on the 64-bit targets the docs measure.
-static_assert(sizeof(void*) != 8 || sizeof(AgentParams) == 160,
+static_assert(sizeof(void*) != 8 || sizeof(AgentParams) == 136,
               "AgentParams changed size: update docs/ARCHITECTURE.md (Memory) and this check");
 
 }  // namespace cohort
