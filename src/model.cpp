@@ -751,7 +751,9 @@ void communication_graph(const Model& model, std::span<const Vec3> positions, co
     const std::span<const int> fixed = model.fixed_graph.in_neighbours(i);
     out.sources.insert(out.sources.end(), fixed.begin(), fixed.end());
     const double range = model.comm_range[ui];
-    const std::span<const int> gated = model.gated_graph.in_neighbours(i);
+    const std::span<const int> gated = model.gated_graph.offsets.empty()
+                                           ? std::span<const int>()
+                                           : model.gated_graph.in_neighbours(i);
     if (range > 0.0 && !gated.empty()) {
       // Only the listed agents, each while it is within range.
       for (int j : gated) {
@@ -979,7 +981,8 @@ Model compile(ScenarioSpec spec) {
   m.comm_range.resize(count, kGeneratedCommRange);
   m.nearest_leaders.resize(count, 0);
   m.fixed_graph = make_digraph(m.agent_count, edges);
-  m.gated_graph = make_digraph(m.agent_count, gated);
+  // No gated edge (the generated fields): no graph, rather than agent_count + 1 zero offsets.
+  if (!gated.empty()) m.gated_graph = make_digraph(m.agent_count, gated);
 
   for (const AgentParams& a : m.agents) {
     switch (a.role) {

@@ -162,9 +162,11 @@ struct COHORT_API Model {
   AgentColumn<double> comm_range;       // [agent_count] m; 0 = fixed links only
   bool has_range_links = false;         // some agent hears by range
   Digraph fixed_graph;                  // the `hears` edges: a_ij = 1
-  Digraph gated_graph;                  // hears_only_listed edges: a_ij = 1 only within comm range
-  AgentColumn<int> nearest_leaders;     // [agent_count] comm_nearest_leaders (0 = all in range)
-  std::vector<MissionPlan> missions;    // [explorers] the rescue mission's plans
+  // hears_only_listed edges: a_ij = 1 only within comm range; no nodes (empty offsets) when
+  // there is no such edge.
+  Digraph gated_graph;
+  AgentColumn<int> nearest_leaders;   // [agent_count] comm_nearest_leaders (0 = all in range)
+  std::vector<MissionPlan> missions;  // [explorers] the rescue mission's plans
   struct Outage {
     int from = 0, to = 0;
     double start = 0.0, end = 0.0;

@@ -366,3 +366,36 @@ TEST(AgentMemory, RescueAndLawShareTheirBytes) {
 
 }  // namespace
 }  // namespace cohort
+
+namespace cohort {
+namespace {
+
+// hears_only_listed: the listed agents are heard only while within comm range (the gated graph);
+// a scenario with no such agent keeps no gated graph, and its links are the fixed edges.
+TEST(Compile, GatedLinksOnlyWithinRangeAndNoGraphWithoutThem) {
+  const Model m = compile_text(R"(name: gated
+agents:
+  - {id: L1, role: leader, control: none, start: [0, 0]}
+  - {id: L2, role: leader, control: none, start: [10, 0]}
+  - {id: G, role: leader, control: none, start: [2, 0], comm_range: 3, hears: [L1, L2],
+     hears_only_listed: true}
+)");
+  EXPECT_EQ(m.gated_graph.edge_count(), 2);
+  std::vector<Vec3> at = m.start_positions();
+  EXPECT_EQ(communication_graph(m, at).in_neighbours(2).size(), 1U);  // L1 only (L2 is 8 m off)
+  EXPECT_EQ(communication_graph(m, at).in_neighbours(2)[0], 0);
+  at[1] = {4.5, 0, 0};  // 2.5 m from G: within range
+  const Digraph both = communication_graph(m, at);
+  ASSERT_EQ(both.in_neighbours(2).size(), 2U);
+  EXPECT_EQ(both.in_neighbours(2)[1], 1);
+  EXPECT_TRUE(both.in_neighbours(0).empty());
+
+  const Model fixed = compile_text(kChain);
+  EXPECT_TRUE(fixed.gated_graph.offsets.empty());
+  const Digraph links = communication_graph(fixed, fixed.start_positions());
+  EXPECT_EQ(links.offsets, fixed.fixed_graph.offsets);
+  EXPECT_EQ(links.sources, fixed.fixed_graph.sources);
+}
+
+}  // namespace
+}  // namespace cohort
