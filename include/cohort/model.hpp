@@ -95,6 +95,38 @@ class AgentColumn {
   std::size_t count_ = 0;
 };
 
+// The agents' ids: the listed agents' own, then the generated swarms' made from their place in
+// the lattice when asked for ("s12.T", "s12.L3", "s12.F0": swarm, role, index in the role), so a
+// million generated agents cost nothing per agent here. Reads like a vector of size() strings;
+// operator[] returns the id by value.
+class COHORT_API IdColumn {
+ public:
+  // Appends a listed agent's id (before any generated swarm).
+  void push_back(std::string id) {
+    own_.push_back(std::move(id));
+    ++count_;
+  }
+  // Appends `swarms` generated swarms of one target, `leaders` leaders and `followers` followers.
+  void generate(int swarms, int leaders, int followers) {
+    leaders_ = leaders;
+    per_swarm_ = 1 + leaders + followers;
+    count_ += static_cast<std::size_t>(swarms) * static_cast<std::size_t>(per_swarm_);
+  }
+  std::string operator[](std::size_t i) const;
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  // Every id, in agent order.
+  std::vector<std::string> to_vector() const;
+  // The index of `id`, or -1.
+  int find(const std::string& id) const;
+
+ private:
+  std::vector<std::string> own_;  // the listed agents'
+  int leaders_ = 0;               // per generated swarm
+  int per_swarm_ = 1;             // agents per generated swarm
+  std::size_t count_ = 0;
+};
+
 // Move-only: the per-agent records point into the Model's own tables (profiles, motions,
 // dynamics), whose buffers a move keeps in place.
 struct COHORT_API Model {
@@ -116,12 +148,13 @@ struct COHORT_API Model {
   std::deque<LawBinding> laws;              // control kCustom: each such agent's law and parameters
   std::deque<ControlProfile> law_profiles;  // [laws] profiles[0] with `law` set, one per binding
   std::vector<DynamicsSpec> dynamics;       // one per listed agent + one for generated agents
+  std::vector<Vec3> goals;                  // the listed agents' control goals that are given
 
   // Hot: everything agent i's decision needs about itself.
   std::vector<AgentParams> agents;  // [agent_count]
 
   // Cold, per agent: names and set-up values for output and state initialisation.
-  std::vector<std::string> ids;         // [agent_count]
+  IdColumn ids;                         // [agent_count]
   std::vector<std::uint16_t> kind;      // [agent_count] index into kind_names
   std::vector<std::string> kind_names;  // [kinds + 1]; entry 0 is "" (no kind)
   AgentColumn<double> start_heading;    // [agent_count] rad
@@ -129,9 +162,11 @@ struct COHORT_API Model {
   AgentColumn<double> comm_range;       // [agent_count] m; 0 = fixed links only
   bool has_range_links = false;         // some agent hears by range
   Digraph fixed_graph;                  // the `hears` edges: a_ij = 1
-  Digraph gated_graph;                  // hears_only_listed edges: a_ij = 1 only within comm range
-  AgentColumn<int> nearest_leaders;     // [agent_count] comm_nearest_leaders (0 = all in range)
-  std::vector<MissionPlan> missions;    // [explorers] the rescue mission's plans
+  // hears_only_listed edges: a_ij = 1 only within comm range; no nodes (empty offsets) when
+  // there is no such edge.
+  Digraph gated_graph;
+  AgentColumn<int> nearest_leaders;   // [agent_count] comm_nearest_leaders (0 = all in range)
+  std::vector<MissionPlan> missions;  // [explorers] the rescue mission's plans
   struct Outage {
     int from = 0, to = 0;
     double start = 0.0, end = 0.0;
@@ -197,7 +232,7 @@ inline constexpr std::int64_t kMaxSteps = 100'000'000;            // duration / 
 inline constexpr std::int64_t kMaxAgents = 10'000'000;            // listed + generated
 inline constexpr std::int64_t kMaxDelaySteps = 100'000;           // network.delay / dt
 inline constexpr double kMaxRunBytes = 8.0 * 1024 * 1024 * 1024;  // the memory estimate, 8 GiB
-// Per agent, for the estimate: bench measures about 730 bytes per agent at 1M (performance.md).
+// Per agent, for the estimate: bench measures about 630 bytes per agent at 1M (performance.md).
 inline constexpr double kBytesPerAgent = 1024.0;
 
 // The size of a run as the spec asks for it, computed in doubles so that no product overflows.
