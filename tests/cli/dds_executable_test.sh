@@ -11,11 +11,14 @@ if [[ ! -x "$DDS" ]]; then
   exit
 fi
 
-# The point of the split: cohort does not link the DDS library, cohort-dds does.
-if ldd "$COHORT" | grep -q libddsc; then
+# The point of the split: cohort does not link the DDS library, cohort-dds does. (ldd's output is
+# read whole first: under pipefail, grep -q closing the pipe early could fail ldd with SIGPIPE.)
+cohort_libs=$(ldd "$COHORT")
+dds_libs=$(ldd "$DDS")
+if grep -q libddsc <<<"$cohort_libs"; then
   echo "FAIL: cohort links libddsc"; failures=$((failures + 1))
 else passes=$((passes + 1)); fi
-if ldd "$DDS" | grep -q libddsc; then passes=$((passes + 1)); else
+if grep -q libddsc <<<"$dds_libs"; then passes=$((passes + 1)); else
   echo "FAIL: cohort-dds does not link libddsc"; failures=$((failures + 1)); fi
 
 # same CODE DESCRIPTION ARGS...: cohort ARGS and cohort-dds ARGS (started under cohort's name,

@@ -49,7 +49,8 @@ expect_none() {
 
 # The check itself works: the top header and the simulator do reach the decision.
 for top in include/cohort/agent.hpp include/cohort/simulation.hpp; do
-  if closure "$SRC/$top" | grep -qx include/cohort/agent/decision.hpp; then passes=$((passes + 1))
+  reached=$(closure "$SRC/$top")  # whole, so grep -q cannot cut the pipe (pipefail)
+  if grep -qx include/cohort/agent/decision.hpp <<<"$reached"; then passes=$((passes + 1))
   else failures=$((failures + 1)); echo "FAIL: $top does not reach agent/decision.hpp"; fi
 done
 

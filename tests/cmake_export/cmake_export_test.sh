@@ -24,6 +24,7 @@ test -f "$work/run/formation_square/replay.html"
 echo "installed cohort ran formation_square"
 # With DDS, the installed cohort becomes the installed cohort-dds for the DDS commands.
 if [[ -x "$prefix/bin/cohort-dds" ]]; then
-  "$prefix/bin/cohort" world --help | grep -q -- --lockstep
+  help=$("$prefix/bin/cohort" world --help)  # whole, so grep -q cannot cut the pipe (pipefail)
+  grep -q -- --lockstep <<<"$help"
   echo "installed cohort world --help answered through cohort-dds"
 fi

@@ -19,7 +19,7 @@ for t in sensors command heartbeat; do
 done
 expect_text '^rt/cohort/world/status cohort_msgs::msg::dds_::WorldStatus_' "$WORK/topics.txt" "the world's status"
 # Every topic of the run is a ROS 2 topic (rt/ prefix, pkg::msg::dds_::Type_).
-if grep -v '^pose ' "$WORK/topics.txt" | grep -v '  ros2: /' | grep -q .; then
+if [[ -n $(grep -v '^pose ' "$WORK/topics.txt" | grep -v '  ros2: /') ]]; then
   failures=$((failures + 1)); echo "FAIL: topics outside ROS 2's mapping:"; grep -v '^pose ' "$WORK/topics.txt" | grep -v '  ros2: /'
 else passes=$((passes + 1)); fi
 # The pose samples arrived, with a stamp, the frame and finite numbers.
