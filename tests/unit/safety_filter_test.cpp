@@ -294,8 +294,11 @@ TEST(SafetyBarrier, PairsSkippedEarlyAreThoseAnyUnitNormalDrops) {
     const BarrierConditions bc = barrier_conditions(self, obs, out);
     ASSERT_EQ(bc.count, expected.size()) << "trial " << trial;
     EXPECT_FALSE(bc.overflow);
-    EXPECT_EQ(std::memcmp(out.data(), expected.data(), expected.size() * sizeof(HalfSpace)), 0)
-        << "trial " << trial;
+    // (memcmp of no bytes from an empty vector's null data() is undefined: compare only a count.)
+    if (!expected.empty()) {
+      EXPECT_EQ(std::memcmp(out.data(), expected.data(), expected.size() * sizeof(HalfSpace)), 0)
+          << "trial " << trial;
+    }
     // The count-only pass (no room) says whether any condition is left.
     EXPECT_EQ(barrier_conditions(self, obs, {}).overflow, !expected.empty()) << "trial " << trial;
   }
