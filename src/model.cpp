@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <tuple>
 #include <sstream>
 #include <unordered_map>
 
@@ -55,6 +56,40 @@ int IdColumn::find(const std::string& id) const {
   return -1;
 }
 namespace {
+
+// The profile of a body: profiles[0]'s gains and field with this body's bounds. Agents whose
+// bodies are alike share one entry (an agent with a registered law gets one of its own, which
+// carries its binding), so a field of a million agents keeps two.
+class BodyProfiles {
+ public:
+  explicit BodyProfiles(std::deque<ControlProfile>& profiles) : profiles_(profiles) {}
+
+  const ControlProfile* get(double u_max, double radius, double sensor_range,
+                            const DynamicsSpec* dynamics, const LawBinding* law = nullptr) {
+    const DynamicsSpec d = dynamics != nullptr ? *dynamics : DynamicsSpec{};
+    const Key key{u_max,      radius,          sensor_range, dynamics != nullptr,
+                  static_cast<int>(d.type),    d.accel_max,  d.velocity_gain,
+                  d.lookahead, d.omega_max};
+    if (law == nullptr) {
+      if (const auto it = seen_.find(key); it != seen_.end()) return it->second;
+    }
+    ControlProfile p = profiles_.front();
+    p.u_max = u_max;
+    p.radius = radius;
+    p.sensor_range = sensor_range;
+    p.dynamics = dynamics;
+    p.law = law;
+    profiles_.push_back(p);  // a deque: the entries already handed out stay where they are
+    if (law == nullptr) seen_.emplace(key, &profiles_.back());
+    return &profiles_.back();
+  }
+
+ private:
+  using Key = std::tuple<double, double, double, bool, int, double, double, double, double>;
+  std::deque<ControlProfile>& profiles_;
+  std::map<Key, const ControlProfile*> seen_;
+};
+
 
 // A registered law and its parameters for agent `a` (control/law.hpp); the loader checked them
 // already, a spec built in code is checked here.
@@ -301,7 +336,7 @@ void add_cold(Model& m, std::string id, std::uint16_t kind) {
 }
 
 // The swarms of `generate:` (spec.hpp GenerateSpec): appended after the listed agents.
-void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
+void generate_swarms(Model& m, BodyProfiles& bodies, std::vector<std::pair<int, int>>& edges) {
   const GenerateSpec& gen = m.spec.generate;
   if (gen.swarms <= 0) return;
   KindSpec kind;
@@ -325,6 +360,10 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
   sinusoid.amplitude = gen.amplitude;
   sinusoid.frequency = gen.frequency;
   const double target_speed = path_max_speed(sinusoid);
+  const ControlProfile* body_profile =
+      bodies.get(kind.u_max, kind.radius, kind.sensor_range, dynamics);
+  const ControlProfile* target_profile =
+      bodies.get(target_speed * 1.01 + 1e-9, 0.1, kind.sensor_range, nullptr);
   // A leader or follower of the generated kind.
   const auto body = [&](int index, Role role, ControlLaw law) {
     AgentParams p;
@@ -334,11 +373,7 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     p.senses_obstacles = kind.senses_obstacles;
     p.senses_agents = kind.senses_agents;
     p.planar = kind.planar;
-    p.radius = kind.radius;
-    p.u_max = kind.u_max;
-    p.sensor_range = kind.sensor_range;
-    p.profile = &m.profiles.front();
-    p.dynamics = dynamics;
+    p.profile = body_profile;
     return p;
   };
 
@@ -359,12 +394,9 @@ void generate_swarms(Model& m, std::vector<std::pair<int, int>>& edges) {
     t.role = Role::kTarget;
     t.control = ControlLaw::kPath;
     t.senses_obstacles = t.senses_agents = false;
-    t.radius = 0.1;
-    t.u_max = target_speed * 1.01 + 1e-9;
-    t.sensor_range = kind.sensor_range;
     t.origin = center;
     t.motion = &m.motions.back();
-    t.profile = &m.profiles.front();
+    t.profile = target_profile;
     m.agents.push_back(t);
     m.kind.push_back(0);
 
@@ -505,7 +537,7 @@ void prepare_safety_filter(Model& m) {
     AgentParams& a = m.agents[i];
     const bool moves = a.control != ControlLaw::kNone;
     const double drift = m.fault_mode[i] == FaultMode::kDrift ? norm(m.fault_drift[i]) : 0.0;
-    m.max_speed[i] = std::max(moves ? a.u_max : 0.0, drift);
+    m.max_speed[i] = std::max(moves ? a.u_max() : 0.0, drift);
     a.barrier = on && a.role != Role::kTarget && moves;
     m.barrier_shares[i] = a.barrier && a.senses_agents ? 1 : 0;
     if (a.role != Role::kTarget) fastest = std::max(fastest, m.max_speed[i]);
@@ -519,14 +551,14 @@ void prepare_safety_filter(Model& m) {
                         2.0 * kBarrierMargin;
   for (std::size_t i = 0; i < n; ++i) {
     const AgentParams& a = m.agents[i];
-    if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range >= needed)
+    if (!a.barrier || !(a.senses_agents || a.senses_obstacles) || a.sensor_range() >= needed)
       continue;
     SourceLocation where = m.where(static_cast<int>(i));
     where.key += ".sensor_range";
     throw ScenarioError(where, "the safety filter needs a sensor range of at least " +
                                    std::to_string(needed) + " m (2 max radius + 2 d_safe + " +
                                    "2 fastest speed (dt / gamma + asynchrony.max_delay)), got " +
-                                   std::to_string(a.sensor_range));
+                                   std::to_string(a.sensor_range()));
   }
 }
 
@@ -859,6 +891,7 @@ Model compile(ScenarioSpec spec) {
   // Shared tables first, sized once: the agents point into them.
   m.profiles.push_back({s.controller, s.apf, s.dt, s.safety, 0.0, s.resilience, s.scaling});
   if (s.safety.delay_margin) m.profiles.back().delay = s.asynchrony.max_delay;
+  BodyProfiles bodies(m.profiles);  // after profiles[0] is whole: each body copies it
   m.motions.reserve(listed + static_cast<std::size_t>(std::max(0, s.generate.swarms)));
   m.dynamics.reserve(listed + 1);
   m.goals.reserve(listed);
@@ -888,23 +921,16 @@ Model compile(ScenarioSpec spec) {
     p.senses_obstacles = a.senses_obstacles;
     p.senses_agents = a.senses_agents;
     p.planar = a.planar;
-    p.radius = a.radius;
-    p.u_max = a.u_max;
-    p.sensor_range = a.sensor_range;
     p.offset = a.offset;
     p.origin = listed_starts[i];
     if (a.goal) {
       m.goals.push_back(*a.goal);  // reserved: the records point into it
       p.goal = &m.goals.back();
     }
-    p.profile = &m.profiles.front();
-    p.dynamics = &m.dynamics[i];
-    if (a.control == ControlLaw::kCustom) {
-      // Its own copy of the profile carries the binding (AgentParams keeps its 136 bytes).
-      m.law_profiles.push_back(m.profiles.front());
-      m.law_profiles.back().law = &bind_registered_law(a, m.laws);
-      p.profile = &m.law_profiles.back();
-    }
+    // A registered law's binding rides in a profile of the agent's own.
+    p.profile = bodies.get(
+        a.u_max, a.radius, a.sensor_range, &m.dynamics[i],
+        a.control == ControlLaw::kCustom ? &bind_registered_law(a, m.laws) : nullptr);
     if (a.control == ControlLaw::kPath) {
       // Paths must be within the agent's speed bound (1), or the agent cannot follow them.
       const double needed = path_max_speed(a.motion);
@@ -963,7 +989,7 @@ Model compile(ScenarioSpec spec) {
     m.obstacle_motion.push_back(o.motion);
     m.obstacles_move = m.obstacles_move || o.motion.type != PathType::kStatic;
   }
-  generate_swarms(m, edges);
+  generate_swarms(m, bodies, edges);
   m.obstacle_motion.resize(m.obstacle_geometry.size(), PathSpec{});  // generated: static
   if (s.mission) plan_mission(m, index, edges);
   for (const PathSpec& motion : m.obstacle_motion) {
@@ -996,12 +1022,12 @@ Model compile(ScenarioSpec spec) {
         ++m.followers;
         break;
     }
-    m.body_radius.push_back(a.role == Role::kTarget ? -1.0 : a.radius);
+    m.body_radius.push_back(a.role == Role::kTarget ? -1.0 : a.radius());
     if (a.role != Role::kTarget) {
       m.physical.push_back(a.index);
-      m.max_radius = std::max(m.max_radius, a.radius);
+      m.max_radius = std::max(m.max_radius, a.radius());
     }
-    m.max_sensor_range = std::max(m.max_sensor_range, a.sensor_range);
+    m.max_sensor_range = std::max(m.max_sensor_range, a.sensor_range());
   }
   m.physical.shrink_to_fit();
   for (double r : m.comm_range) m.has_range_links = m.has_range_links || r > 0.0;

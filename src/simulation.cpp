@@ -156,7 +156,7 @@ void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
   const auto ui = static_cast<std::size_t>(i);
   const AgentParams& a = m.agents[ui];
   const Vec3& p = state_.position[ui];
-  const double range = a.sensor_range;
+  const double range = a.sensor_range();
   const double d_safe = m.spec.apf.d_safe;
   obstacles.clear();
   if ((!a.senses_obstacles && safety == nullptr) || m.obstacle_geometry.empty()) return;
@@ -166,7 +166,7 @@ void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
   const double sensed = a.senses_obstacles ? range : -1.0;
   const auto reach = [&] {
     if (safety == nullptr) return sensed;
-    return std::max(sensed, std::max(safety->min_obstacle, 0.0) + a.radius + d_safe);
+    return std::max(sensed, std::max(safety->min_obstacle, 0.0) + a.radius() + d_safe);
   };
   // Obstacle q once it has passed the bound test: its surface distance, the sensor's reading and
   // the tally's margins.
@@ -176,10 +176,10 @@ void Simulation::sense_obstacles(int i, std::vector<SensedObstacle>& obstacles,
     if (a.senses_obstacles && s.distance <= range)
       obstacles.push_back({q, s.distance, s.normal, m.obstacle_speed[uq]});
     if (safety != nullptr) {
-      const double margin = obstacle_effective_distance(s.distance, a.radius, d_safe);  // (5)
+      const double margin = obstacle_effective_distance(s.distance, a.radius(), d_safe);  // (5)
       safety->min_obstacle = std::min(safety->min_obstacle, margin);
       if (margin < 0.0) safety->obstacle_violations.emplace_back(i, q);
-      if (s.distance < a.radius) safety->collisions.emplace_back(i, -1 - q);
+      if (s.distance < a.radius()) safety->collisions.emplace_back(i, -1 - q);
     }
   };
   if (brute_) {
@@ -225,7 +225,7 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
   const auto ui = static_cast<std::size_t>(i);
   const AgentParams& a = m.agents[ui];
   const Vec3& p = state_.position[ui];
-  const double range = a.sensor_range;
+  const double range = a.sensor_range();
   const double r2 = range * range;
   const double d_safe = m.spec.apf.d_safe;
   agents.clear();
@@ -238,13 +238,13 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
       agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
     if (safety != nullptr && j > i) {  // each pair once, (6)
       // The square root only for pairs that can lower the minimum or break (6).
-      const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
+      const double reach = std::max(safety->min_agent, 0.0) + a.radius() + r_j + 2.0 * d_safe;
       if (d2 < reach * reach) {
         const double dist = std::sqrt(d2);
-        const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
+        const double margin = agent_effective_distance(dist, a.radius(), r_j, d_safe);
         safety->min_agent = std::min(safety->min_agent, margin);
         if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
-        if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
+        if (dist < a.radius() + r_j) safety->collisions.emplace_back(i, j);
       }
     }
   };
@@ -258,7 +258,7 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
     const auto widest = [&] {
       if (safety == nullptr) return sensed2;
       const double reach =
-          std::max(safety->min_agent, 0.0) + a.radius + m.max_radius + 2.0 * d_safe;
+          std::max(safety->min_agent, 0.0) + a.radius() + m.max_radius + 2.0 * d_safe;
       return std::max(sensed2, reach * reach);
     };
     double later2 = widest();
@@ -296,13 +296,13 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
         if (a.senses_agents && dd <= r2)
           agents.push_back({j, positions[uj], r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
         if (safety != nullptr && j > i) {  // each pair once, (6)
-          const double reach = std::max(safety->min_agent, 0.0) + a.radius + r_j + 2.0 * d_safe;
+          const double reach = std::max(safety->min_agent, 0.0) + a.radius() + r_j + 2.0 * d_safe;
           if (dd < reach * reach) {
             const double dist = std::sqrt(dd);
-            const double margin = agent_effective_distance(dist, a.radius, r_j, d_safe);
+            const double margin = agent_effective_distance(dist, a.radius(), r_j, d_safe);
             safety->min_agent = std::min(safety->min_agent, margin);
             if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
-            if (dist < a.radius + r_j) safety->collisions.emplace_back(i, j);
+            if (dist < a.radius() + r_j) safety->collisions.emplace_back(i, j);
             later2 = widest();
           }
         }
@@ -402,7 +402,7 @@ CorridorReading Simulation::sense_corridor(int i, std::span<const SensedObstacle
   const Vec3 along{std::cos(heading), std::sin(heading), 0.0};
   const double behind = a.group->radius;
   return measure_corridor(state_.position[ui] - along * behind, along, sc.look_ahead + behind,
-                          a.sensor_range, sc.stations, std::span(views.data(), count));
+                          a.sensor_range(), sc.stations, std::span(views.data(), count));
 }
 
 Observation Simulation::observe_into(int i, std::vector<Message>& inbox,
@@ -677,7 +677,7 @@ double Simulation::exact_min_agent_margin(double at_most) const {
   for (int i : m.physical) {
     const auto ui = static_cast<std::size_t>(i);
     const Vec3& p = state_.position[ui];
-    const double r_i = m.agents[ui].radius;
+    const double r_i = m.agents[ui].radius();
     for (int ring = 0;; ++ring) {
       // Anything in ring k is at least (k - 1) cells away.
       const double nearest = std::max(0.0, (ring - 1) * agent_grid_.cell_size());
@@ -771,8 +771,8 @@ void Simulation::step() {
       bad_state_[ui] = 0;
       return false;
     }
-    const DynamicsSpec& dynamics = a.dynamics != nullptr ? *a.dynamics : single_integrator();
-    const BodyState next = integrate(dynamics, a.u_max, a.planar,
+    const DynamicsSpec& dynamics = a.dynamics() != nullptr ? *a.dynamics() : single_integrator();
+    const BodyState next = integrate(dynamics, a.u_max(), a.planar,
                                      {state_.position[ui], state_.velocity[ui], state_.heading[ui]},
                                      decisions_[ui].u, dt);
     const bool bad = !is_finite(next.position) || !is_finite(next.velocity);

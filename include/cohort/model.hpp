@@ -143,10 +143,11 @@ struct COHORT_API Model {
   int listed_count = 0;  // agents [0, listed_count) come from spec.agents, the rest from generate
 
   // Shared tables the per-agent records point into.
-  std::vector<ControlProfile> profiles;     // [1] gains, field, dt
-  std::vector<PathSpec> motions;            // prescribed motions of path agents
-  std::deque<LawBinding> laws;              // control kCustom: each such agent's law and parameters
-  std::deque<ControlProfile> law_profiles;  // [laws] profiles[0] with `law` set, one per binding
+  // [0] the scenario's gains, field and dt with the default body; then one per distinct body
+  // (u_max, radius, sensor range, dynamics) and one per registered law's binding.
+  std::deque<ControlProfile> profiles;
+  std::vector<PathSpec> motions;  // prescribed motions of path agents
+  std::deque<LawBinding> laws;    // control kCustom: each such agent's law and parameters
   std::vector<DynamicsSpec> dynamics;       // one per listed agent + one for generated agents
   std::vector<Vec3> goals;                  // the listed agents' control goals that are given
 

@@ -122,8 +122,8 @@ class ControlledSimulation {
       put3(position.mutable_data(r, 0), o.position);
       put3(velocity.mutable_data(r, 0), o.velocity);
       put3(offset.mutable_data(r, 0), sim_->next_memory()[i].offset);
-      u_max.mutable_at(r) = a.u_max;
-      radius.mutable_at(r) = a.radius;
+      u_max.mutable_at(r) = a.u_max();
+      radius.mutable_at(r) = a.radius();
       role.mutable_at(r) = static_cast<std::int8_t>(a.role);
       for (std::size_t k = 0; k < o.inbox.size(); ++k) {
         const Message& msg = o.inbox[k];

@@ -124,8 +124,8 @@ py::tuple apf_repulsion(const DoubleArray& position, double radius,
   self.control = ControlLaw::kGoal;
   self.goal = nullptr;
   self.planar = false;
-  self.u_max = std::numeric_limits<double>::infinity();
-  self.radius = radius;
+  profile.u_max = std::numeric_limits<double>::infinity();
+  profile.radius = radius;
   self.profile = &profile;
   Observation obs;
   obs.position = to_vec3(position, "position");

@@ -191,8 +191,8 @@ class PySimulation {
       for (int i = 0; i < scenario_.model->agent_count; ++i) {
         const auto ui = static_cast<std::size_t>(i);
         const bool unicycle =
-            (scenario_.model->agents[ui].dynamics != nullptr &&
-             scenario_.model->agents[ui].dynamics->type == DynamicsType::kUnicycle);
+            (scenario_.model->agents[ui].dynamics() != nullptr &&
+             scenario_.model->agents[ui].dynamics()->type == DynamicsType::kUnicycle);
         frame_yaw_.push_back(unicycle ? s.heading[ui] : std::numeric_limits<double>::quiet_NaN());
       }
     }

@@ -216,7 +216,7 @@ void World::take_commands(Link& l, int i, std::int64_t step) {
     if (common_.lockstep && c.step < step) return false;  // an old one
     const SentView& v =
         l.sent[static_cast<std::size_t>(std::max<std::int64_t>(c.step, 0)) % l.sent.size()];
-    if (!tally(check_command(c, i, step, model_.agents[ui].u_max, v), rejected_)) return false;
+    if (!tally(check_command(c, i, step, model_.agents[ui].u_max(), v), rejected_)) return false;
     if (!common_.lockstep && c.step < l.command_step) return true;  // older than what it has
     l.has_command = true;
     l.command_step = c.step;

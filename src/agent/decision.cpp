@@ -142,7 +142,7 @@ void lead_scaling(const AgentParams& self, const AgentMemory& memory, const Obse
   }
   double target = 1.0;
   if (obs.corridor.constrained && width > 0.0) {
-    const double free = std::min(obs.corridor.left, obs.corridor.right) - self.radius -
+    const double free = std::min(obs.corridor.left, obs.corridor.right) - self.radius() -
                         self.profile->apf.d_safe - sc.margin;
     target = std::clamp(free / width, sc.min_factor, 1.0);
   }
@@ -221,7 +221,7 @@ Command after_law(const AgentParams& self, const AgentMemory& memory, const Obse
     Vec3 total;
     for (const SensedObstacle& o : obs.obstacles) {
       // (19) effective distance; grad d is the surface normal.
-      const double d = obstacle_effective_distance(o.distance, self.radius, apf.d_safe);
+      const double d = obstacle_effective_distance(o.distance, self.radius(), apf.d_safe);
       const ApfForce f = apf_force(d, o.normal, apf);
       total += f.force;
       clamped += f.clamped ? 1 : 0;
@@ -234,7 +234,7 @@ Command after_law(const AgentParams& self, const AgentMemory& memory, const Obse
       // skip them before the division.
       const Vec3 diff = p - a.position;
       const double dist = norm(diff);
-      const double d = agent_effective_distance(dist, self.radius, a.radius, apf.d_safe);
+      const double d = agent_effective_distance(dist, self.radius(), a.radius, apf.d_safe);
       if (d > apf.d_max) continue;
       const Vec3 grad = dist > 0.0 ? diff / dist : coincident_direction(self.index, a.index);
       const ApfForce f = apf_force(d, grad, apf);
@@ -251,7 +251,7 @@ Command after_law(const AgentParams& self, const AgentMemory& memory, const Obse
 
   // (28) then the bound of (1).
   if (self.planar) nominal.z = 0.0;
-  Vec3 u = clamp_norm(nominal, self.u_max);
+  Vec3 u = clamp_norm(nominal, self.u_max());
 
   // The safety filter: the closest command that keeps (5)-(6) at t + dt (safety/barrier.hpp).
   FilterOutcome filter = FilterOutcome::kUnchanged;
@@ -262,11 +262,11 @@ Command after_law(const AgentParams& self, const AgentMemory& memory, const Obse
     const BarrierConditions bc = barrier_conditions(self, obs, conditions);
     const Projection safe =
         bc.overflow ? Projection{u, false, true}
-                    : project_command(u, std::span(conditions.data(), bc.count), self.u_max);
+                    : project_command(u, std::span(conditions.data(), bc.count), self.u_max());
     if (!safe.feasible && !bc.overflow &&
         self.profile->safety.infeasible == SafetyInfeasible::kRelax) {
       // A robot cannot stop the world: it takes the command that breaks its conditions least.
-      u = relax_command(u, std::span(conditions.data(), bc.count), self.u_max).u;
+      u = relax_command(u, std::span(conditions.data(), bc.count), self.u_max()).u;
       filter = FilterOutcome::kRelaxed;
     } else if (!safe.feasible) {
       filter = FilterOutcome::kInfeasible;

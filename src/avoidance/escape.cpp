@@ -24,13 +24,13 @@ bool nearest_normal(const AgentParams& self, const Observation& obs, Vec3& norma
   };
   if (self.senses_obstacles) {
     for (const SensedObstacle& o : obs.obstacles) {
-      consider(obstacle_effective_distance(o.distance, self.radius, apf.d_safe), o.normal);
+      consider(obstacle_effective_distance(o.distance, self.radius(), apf.d_safe), o.normal);
     }
   }
   if (self.senses_agents && self.role != Role::kTarget) {
     for (const SensedAgent& a : obs.agents) {
       const Vec3 diff = obs.position - a.position;
-      consider(agent_effective_distance(norm(diff), self.radius, a.radius, apf.d_safe), diff);
+      consider(agent_effective_distance(norm(diff), self.radius(), a.radius, apf.d_safe), diff);
     }
   }
   return found;

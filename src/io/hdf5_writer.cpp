@@ -270,7 +270,7 @@ Hdf5RunFile::Hdf5RunFile(const std::filesystem::path& path, const Model& model, 
       const auto ui = static_cast<std::size_t>(i);
       roles.emplace_back(to_string(model.agents[ui].role));
       kinds.push_back(model.kind_names[model.kind[ui]]);
-      const DynamicsSpec* d = model.agents[ui].dynamics;
+      const DynamicsSpec* d = model.agents[ui].dynamics();
       f.unicycle.push_back(d != nullptr && d->type == DynamicsType::kUnicycle ? 1 : 0);
     }
     f.strings(agents.get(), "id", model.ids.to_vector(),

@@ -107,7 +107,7 @@ ReplayRecorder::ReplayRecorder(const Model& model, ReplayLimits limits)
   metric_stride_ = stride_for(steps + 1, limits_.metric_rows);
   const std::int64_t frames = planned_frames_ / frame_stride_ + 1;
   for (const AgentParams& a : model.agents)
-    has_yaw_ = has_yaw_ || (a.dynamics != nullptr && a.dynamics->type == DynamicsType::kUnicycle);
+    has_yaw_ = has_yaw_ || (a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle);
   t_.reserve(static_cast<std::size_t>(frames));
   position_.reserve(static_cast<std::size_t>(frames * agents * 3));
 }
@@ -129,8 +129,8 @@ void ReplayRecorder::record_frame(const Simulation& sim) {
     // along their motion instead.
     for (int i = 0; i < model_.agent_count; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      const bool unicycle = (model_.agents[ui].dynamics != nullptr &&
-                             model_.agents[ui].dynamics->type == DynamicsType::kUnicycle);
+      const bool unicycle = (model_.agents[ui].dynamics() != nullptr &&
+                             model_.agents[ui].dynamics()->type == DynamicsType::kUnicycle);
       yaw_.push_back(unicycle ? static_cast<float>(s.heading[ui]) : 0.0F);
     }
   }
@@ -353,8 +353,8 @@ Json ReplayRecorder::data(const Json& summary, bool bulk) const {
     role.push_back(static_cast<int>(a.role));
     kind.push_back(m.kind[ui]);
     control.push_back(static_cast<int>(a.control));
-    radius.push_back(a.role == Role::kTarget ? 0.0 : a.radius);
-    unicycle.push_back((a.dynamics != nullptr && a.dynamics->type == DynamicsType::kUnicycle) ? 1
+    radius.push_back(a.role == Role::kTarget ? 0.0 : a.radius());
+    unicycle.push_back((a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle) ? 1
                                                                                               : 0);
     if (a.goal != nullptr) {
       goals.push_back(

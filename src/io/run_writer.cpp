@@ -83,7 +83,7 @@ RunWriter::RunWriter(fs::path out_dir, const Model& model, std::string command, 
     const auto ui = static_cast<std::size_t>(i);
     agent_prefix_.push_back(',' + model_.ids[ui] + ',' + to_string(model_.agents[ui].role) + ',' +
                             model_.kind_names[model_.kind[ui]] + ',');
-    const DynamicsSpec* dynamics = model_.agents[ui].dynamics;  // null: single integrator
+    const DynamicsSpec* dynamics = model_.agents[ui].dynamics();  // null: single integrator
     unicycle_.push_back(dynamics != nullptr && dynamics->type == DynamicsType::kUnicycle ? 1 : 0);
   }
   if (model_.spec.output.replay) {

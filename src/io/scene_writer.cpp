@@ -194,12 +194,12 @@ void SceneWriter::commit(const fs::path& folder) {
          {"role", to_string(a.role)},
          {"kind", m.kind_names[m.kind[ui]]},
          {"control", to_string(a.control)},
-         {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius)},
+         {"radius", m.body_radius[ui] < 0.0 ? Json(nullptr) : Json(a.radius())},
          {"planar", a.planar},
          {"group", group},
          {"goal", a.goal != nullptr ? vec3(*a.goal) : Json(nullptr)},
          {"goal_tolerance", a.goal != nullptr ? Json(m.goal_tolerance[ui]) : Json(nullptr)},
-         {"unicycle", (a.dynamics != nullptr && a.dynamics->type == DynamicsType::kUnicycle)}});
+         {"unicycle", (a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle)}});
   }
   Json obstacles = Json::array();
   for (std::size_t k = 0; k < m.obstacle_geometry.size(); ++k) {

@@ -21,7 +21,7 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
   const auto held = [tau](double h) { return tau > 0.0 ? std::max(h, 0.0) : h; };
   const auto add = [&](Vec3 n, double b) {
     if (self.planar) n.z = 0.0;              // the step cannot move a ground robot vertically
-    if (b <= -self.u_max * norm(n)) return;  // holds for every |u| <= u_max
+    if (b <= -self.u_max() * norm(n)) return;  // holds for every |u| <= u_max
     if (result.count == out.size()) {
       result.overflow = true;
       return;
@@ -31,8 +31,8 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
   if (self.senses_obstacles) {
     for (const SensedObstacle& o : obs.obstacles) {
       // (5): h = signed surface distance - (r_i + d_safe).
-      const double h = obstacle_effective_distance(o.distance, self.radius, d_safe) -
-                       kBarrierMargin - delay_margin(self.u_max, o.speed, tau);
+      const double h = obstacle_effective_distance(o.distance, self.radius(), d_safe) -
+                       kBarrierMargin - delay_margin(self.u_max(), o.speed, tau);
       add(o.normal, -rate * held(h) + o.speed);
     }
   }
@@ -41,13 +41,13 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
     // (|n| within a few ulps of 1, less when planar), so a b at or below -u_max (1 + 1e-9) is
     // dropped whatever n is: such a pair skips the divisions and the norm that n takes. (A pair
     // so close that rounding bends |n|, below ~1e-150 m apart, has b > -u_max: never skipped.)
-    const double drop = -self.u_max * (1.0 + 1e-9);
+    const double drop = -self.u_max() * (1.0 + 1e-9);
     for (const SensedAgent& a : obs.agents) {
       // (6): h = |p_i - p_j| - (r_i + r_j + 2 d_safe).
       const Vec3 diff = obs.position - a.position;
       const double dist = norm(diff);
-      const double h = agent_effective_distance(dist, self.radius, a.radius, d_safe) -
-                       kBarrierMargin - delay_margin(self.u_max, a.speed, tau);
+      const double h = agent_effective_distance(dist, self.radius(), a.radius, d_safe) -
+                       kBarrierMargin - delay_margin(self.u_max(), a.speed, tau);
       const double b = a.shares_barrier ? -0.5 * rate * held(h) : -rate * held(h) + a.speed;
       if (b <= drop) continue;
       const Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};

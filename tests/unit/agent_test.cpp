@@ -26,7 +26,7 @@ AgentParams params(ControlLaw law) {
   p.index = 0;
   p.role = law == ControlLaw::kContainment ? Role::kFollower : Role::kLeader;
   p.control = law;
-  p.u_max = 1.5;
+  profile().u_max = 1.5;
   p.planar = false;
   profile().gains.k_f = 2;
   profile().gains.k_c = 2;
@@ -81,7 +81,7 @@ TEST(Decide, CommandNeverExceedsUmax) {
       const SensedObstacle obstacle[] = {{0, 0.01 * k - 0.5, {0, 0, 1}}};
       const Vec3 at{x(rng), x(rng), x(rng)};
       const SensedAgent near[] = {{3, at + Vec3{0.3, 0, 0}, 0.2}};
-      EXPECT_LE(norm(run(p, at, inbox, obstacle, near).u), p.u_max * (1 + 1e-12));
+      EXPECT_LE(norm(run(p, at, inbox, obstacle, near).u), p.u_max() * (1 + 1e-12));
     }
   }
 }
@@ -91,7 +91,7 @@ TEST(Decide, InboxOrderDoesNotChangeTheCommand) {
   std::uniform_real_distribution<double> x(-5, 5);
   for (ControlLaw law : {ControlLaw::kFormation, ControlLaw::kContainment}) {
     AgentParams p = params(law);
-    p.u_max = 1e9;  // look at the law itself, not the saturation
+    profile().u_max = 1e9;  // look at the law itself, not the saturation
     std::vector<Message> inbox;
     for (int j = 1; j <= 6; ++j) {
       inbox.push_back(msg(j, j % 2 ? Role::kLeader : Role::kFollower,
@@ -114,7 +114,7 @@ TEST(Decide, RepelledByWhatItSensesOnly) {
   AgentParams p = params(ControlLaw::kGoal);
   const Vec3 goal{10, 0, 0};
   p.goal = &goal;
-  p.radius = 0.2;
+  profile().radius = 0.2;
   profile().apf.d_safe = 0.1;
   profile().apf.d_max = 1.0;
   profile().apf.k_rep = 0.5;

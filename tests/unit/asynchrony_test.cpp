@@ -188,8 +188,8 @@ TEST(SafetyBarrier, DelayMarginByHand) {
   profile.delay = 0.1;         // tau
   AgentParams self;
   self.index = 1;
-  self.radius = 0.2;
-  self.u_max = 1.0;
+  profile.radius = 0.2;
+  profile.u_max = 1.0;
   self.profile = &profile;
   Observation obs;
   // Each margin (u_max + s) tau short. The static obstacle at 0.45 m: h = 0.45 - 0.3 - 1e-6 -
@@ -237,8 +237,8 @@ TEST(SafetyBarrier, ObservedDelayTakesOverWhenLonger) {
   profile.delay = 0.1;         // declared tau
   AgentParams self;
   self.index = 1;
-  self.radius = 0.2;
-  self.u_max = 1.0;
+  profile.radius = 0.2;
+  profile.u_max = 1.0;
   self.profile = &profile;
   // A static obstacle at 0.6 m: h = 0.6 - 0.3 - 1e-6 = 0.299999 before any delay.
   const std::vector<SensedObstacle> obstacles{{0, 0.6, {1, 0, 0}, 0.0}};

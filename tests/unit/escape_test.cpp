@@ -23,7 +23,7 @@ struct Fixture {
     profile.apf.stall_time = 1.0;
     profile.apf.stall_pull = 0.5;
     profile.apf.escape_gain = 1.0;
-    self.radius = 0.2;
+    profile.radius = 0.2;
     self.profile = &profile;
   }
   Observation at(Vec3 p, Vec3 v = {}) const {

@@ -192,8 +192,8 @@ TEST(SafetyBarrier, ConditionsMatchTheMarginsByHand) {
   profile.safety.gamma = 0.5;
   AgentParams self;
   self.index = 1;
-  self.radius = 0.2;
-  self.u_max = 1.0;
+  profile.radius = 0.2;
+  profile.u_max = 1.0;
   self.planar = true;
   self.profile = &profile;
   Observation obs;
@@ -237,11 +237,11 @@ std::vector<HalfSpace> agent_conditions_by_hand(const AgentParams& self, const O
     const Vec3 diff = obs.position - a.position;
     const double dist = norm(diff);
     Vec3 n = dist > 0.0 ? diff / dist : Vec3{a.index < self.index ? 1.0 : -1.0, 0, 0};
-    const double h = agent_effective_distance(dist, self.radius, a.radius, profile.apf.d_safe) -
-                     kBarrierMargin - delay_margin(self.u_max, a.speed, tau);
+    const double h = agent_effective_distance(dist, self.radius(), a.radius, profile.apf.d_safe) -
+                     kBarrierMargin - delay_margin(self.u_max(), a.speed, tau);
     const double b = a.shares_barrier ? -0.5 * rate * held(h) : -rate * held(h) + a.speed;
     if (self.planar) n.z = 0.0;
-    if (b <= -self.u_max * norm(n)) continue;
+    if (b <= -self.u_max() * norm(n)) continue;
     out.push_back({n, b});
   }
   return out;
@@ -256,13 +256,13 @@ TEST(SafetyBarrier, PairsSkippedEarlyAreThoseAnyUnitNormalDrops) {
   profile.safety.gamma = 0.3;
   AgentParams self;
   self.index = 5;
-  self.radius = 0.25;
+  profile.radius = 0.25;
   self.profile = &profile;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int kept = 0, dropped = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    self.u_max = 0.5 + 2.0 * (unit(rng) + 1.0);
+    profile.u_max = 0.5 + 2.0 * (unit(rng) + 1.0);
     self.planar = trial % 2 == 0;
     profile.delay = trial % 3 == 0 ? 0.1 : 0.0;
     const double tau = profile.delay;
@@ -277,10 +277,10 @@ TEST(SafetyBarrier, PairsSkippedEarlyAreThoseAnyUnitNormalDrops) {
       a.speed = 0.8 * (unit(rng) + 1.0);
       a.shares_barrier = k % 2 == 0;
       // The h at which b = -u_max, then a distance a few ulps to a millimetre either side.
-      const double h = a.shares_barrier ? 2.0 * self.u_max / rate : (self.u_max + a.speed) / rate;
+      const double h = a.shares_barrier ? 2.0 * self.u_max() / rate : (self.u_max() + a.speed) / rate;
       const double spread = k < 3 ? 1e-13 : 1e-3;
-      const double dist = h + spread * unit(rng) + self.radius + a.radius + 2.0 * 0.1 +
-                          kBarrierMargin + delay_margin(self.u_max, a.speed, tau);
+      const double dist = h + spread * unit(rng) + self.radius() + a.radius + 2.0 * 0.1 +
+                          kBarrierMargin + delay_margin(self.u_max(), a.speed, tau);
       Vec3 dir{unit(rng), unit(rng), self.planar ? 0.0 : unit(rng)};
       dir = dir / norm(dir);
       a.position = obs.position + dir * dist;
