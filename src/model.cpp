@@ -657,9 +657,11 @@ RunSize estimate_run_size(const ScenarioSpec& s) {
   const double replay = s.output.replay ? 2.0 * sizeof(Vec3) * s.output.replay_samples : 0.0;
   const double obstacles = 256.0 * (static_cast<double>(s.obstacles.size()) +
                                     (g.obstacle_radius > 0.0 ? std::max(0, g.swarms) : 0));
+  // A listed agent may have a body of its own, and so a profile (and its entry in the lookup).
+  const double bodies = static_cast<double>(s.agents.size()) * (sizeof(ControlProfile) + 128.0);
   size.ring_bytes = ring;
-  size.bytes =
-      size.agents * kBytesPerAgent + ring + held_bytes(s, size.agents) + replay + obstacles;
+  size.bytes = size.agents * kBytesPerAgent + bodies + ring + held_bytes(s, size.agents) +
+               replay + obstacles;
   return size;
 }
 

@@ -349,6 +349,57 @@ agents:
   EXPECT_EQ(m.goals.size(), 2U);
 }
 
+// A body's bounds live in its profile: agents alike share one entry, the others get their own,
+// and every agent reads back the values it was given.
+TEST(Compile, AgentsOfOneBodyShareAProfile) {
+  const Model m = compile_text(R"(name: bodies
+kinds:
+  ugv: {radius: 0.3, u_max: 1.5, sensor_range: 2.5, dynamics: {type: double_integrator}}
+agents:
+  - {id: A, role: leader, control: none, start: [-40, 0], radius: 0.25, u_max: 2.0}
+  - {id: B, role: leader, control: none, start: [-40, 5], radius: 0.25, u_max: 2.0}
+  - {id: C, role: leader, control: none, start: [-40, 10], radius: 0.25, u_max: 2.5}
+  - {id: D, role: leader, control: none, start: [-40, 15], kind: ugv}
+generate: {swarms: 3, leaders: 4, followers: 5, kind: ugv, obstacle_radius: 0}
+)");
+  const auto& a = m.agents;
+  EXPECT_EQ(a[0].profile, a[1].profile);  // the same body
+  EXPECT_NE(a[0].profile, a[2].profile);  // another speed bound
+  EXPECT_EQ(a[0].u_max(), 2.0);
+  EXPECT_EQ(a[2].u_max(), 2.5);
+  EXPECT_EQ(a[2].radius(), 0.25);
+  EXPECT_EQ(a[3].radius(), 0.3);
+  EXPECT_EQ(a[3].sensor_range(), 2.5);
+  ASSERT_NE(a[3].dynamics(), nullptr);
+  EXPECT_EQ(a[3].dynamics()->type, DynamicsType::kDoubleIntegrator);
+  // Generated: every leader and follower shares one profile, every target another.
+  const ControlProfile* body = nullptr;
+  const ControlProfile* target = nullptr;
+  for (int i = m.listed_count; i < m.agent_count; ++i) {
+    const AgentParams& g = a[static_cast<std::size_t>(i)];
+    const ControlProfile*& shared = g.role == Role::kTarget ? target : body;
+    if (shared == nullptr) shared = g.profile;
+    EXPECT_EQ(g.profile, shared) << i;
+  }
+  ASSERT_NE(body, nullptr);
+  ASSERT_NE(target, nullptr);
+  EXPECT_NE(body, target);
+  EXPECT_EQ(body->u_max, 1.5);
+  EXPECT_EQ(body->radius, 0.3);
+  ASSERT_NE(body->dynamics, nullptr);
+  EXPECT_EQ(body->dynamics->type, DynamicsType::kDoubleIntegrator);
+  EXPECT_EQ(target->radius, 0.1);
+  EXPECT_EQ(target->dynamics, nullptr);
+  EXPECT_EQ(a[3].profile, body);  // listed of the kind: the generated bodies' very body
+  // Each profile is the scenario's gains and field with a body: after profiles[0], one for A and
+  // B, one for C, one for D and the generated bodies, one for the targets.
+  EXPECT_EQ(m.profiles.size(), 5U);
+  for (const ControlProfile& p : m.profiles) {
+    EXPECT_EQ(p.dt, m.spec.dt);
+    EXPECT_EQ(p.apf.d_safe, m.spec.apf.d_safe);
+  }
+}
+
 // The mission's hold and target share the law's 32 bytes: both read zero at t = 0 and a write
 // to one is seen through the other (they are one union).
 TEST(AgentMemory, RescueAndLawShareTheirBytes) {

@@ -118,6 +118,8 @@ struct AgentMemory {
   std::uint64_t rescued = 0;
   // The last 32 bytes are either a registered law's state or the mission's (an agent runs one
   // law or the other: a mission agent has no registered law), zero at t = 0 in both readings.
+  // Only a formation agent changes the law it acts by (an elected leader takes its reference's,
+  // agent/decision.cpp), and a formation agent has no registered law of its own to take back.
   struct Rescue {
     double hold;  // s: how long the lost robot has been inside the hull
     Vec3 target;  // m: where the explorer last saw it
