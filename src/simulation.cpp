@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "cohort/avoidance/apf.hpp"
 #include "cohort/control/path.hpp"
@@ -23,6 +25,25 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::int64_t ticks_now() { return Clock::now().time_since_epoch().count(); }
+
+using Pairs = std::vector<std::pair<int, int>>;
+
+// (6) for the pair (i, j > i) whose squared distance is d2, if it is near enough to lower the
+// minimum margin or break (6): only then the square root. Says whether it was near enough. Inline
+// at both sites on purpose: as a call it went out of line in the grid's loop and the large end
+// lost 2.6% (docs/performance.md, "Third round").
+[[gnu::always_inline]] inline bool tally_agent_pair(double& min_agent, Pairs& violations,
+                                                    Pairs& collisions, int i, int j, double d2,
+                                                    double r_i, double r_j, double d_safe) {
+  const double reach = std::max(min_agent, 0.0) + r_i + r_j + 2.0 * d_safe;
+  if (!(d2 < reach * reach)) return false;
+  const double dist = std::sqrt(d2);
+  const double margin = agent_effective_distance(dist, r_i, r_j, d_safe);
+  min_agent = std::min(min_agent, margin);
+  if (margin < 0.0) violations.emplace_back(i, j);
+  if (dist < r_i + r_j) collisions.emplace_back(i, j);
+  return true;
+}
 
 // Agents per block of measure(): partial sums are per block and added in block order, so the
 // totals do not depend on how many threads there are.
@@ -237,15 +258,8 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
     if (a.senses_agents && d2 <= r2)
       agents.push_back({j, q, r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
     if (safety != nullptr && j > i) {  // each pair once, (6)
-      // The square root only for pairs that can lower the minimum or break (6).
-      const double reach = std::max(safety->min_agent, 0.0) + a.radius() + r_j + 2.0 * d_safe;
-      if (d2 < reach * reach) {
-        const double dist = std::sqrt(d2);
-        const double margin = agent_effective_distance(dist, a.radius(), r_j, d_safe);
-        safety->min_agent = std::min(safety->min_agent, margin);
-        if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
-        if (dist < a.radius() + r_j) safety->collisions.emplace_back(i, j);
-      }
+      tally_agent_pair(safety->min_agent, safety->agent_violations, safety->collisions, i, j, d2,
+                       a.radius(), r_j, d_safe);
     }
   };
   if (brute_) {
@@ -278,8 +292,9 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
       }
     }
     // What visit does, written out: as a call it cost more than the test itself (and a second
-    // call of visit would take it out of line for the grid's loop too). One loop for each source
-    // of the distances, so the small scene's has no branch on it.
+    // call of visit would take it out of line for the grid's loop too); the (6) tally is the one
+    // inline helper both share. One loop for each source of the distances, so the small scene's
+    // has no branch on it.
     const auto scan = [&](auto from_streams) {
       for (std::size_t k = 0; k < count; ++k) {
         const int j = bodies[k];
@@ -295,16 +310,10 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
         if (r_j < 0.0) continue;
         if (a.senses_agents && dd <= r2)
           agents.push_back({j, positions[uj], r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
-        if (safety != nullptr && j > i) {  // each pair once, (6)
-          const double reach = std::max(safety->min_agent, 0.0) + a.radius() + r_j + 2.0 * d_safe;
-          if (dd < reach * reach) {
-            const double dist = std::sqrt(dd);
-            const double margin = agent_effective_distance(dist, a.radius(), r_j, d_safe);
-            safety->min_agent = std::min(safety->min_agent, margin);
-            if (margin < 0.0) safety->agent_violations.emplace_back(i, j);
-            if (dist < a.radius() + r_j) safety->collisions.emplace_back(i, j);
-            later2 = widest();
-          }
+        if (safety != nullptr && j > i &&  // each pair once, (6)
+            tally_agent_pair(safety->min_agent, safety->agent_violations, safety->collisions, i,
+                             j, dd, a.radius(), r_j, d_safe)) {
+          later2 = widest();
         }
       }
     };
