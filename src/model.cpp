@@ -7,8 +7,8 @@
 #include <limits>
 #include <map>
 #include <numbers>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 #include "cohort/avoidance/apf.hpp"
@@ -67,9 +67,9 @@ class BodyProfiles {
   const ControlProfile* get(double u_max, double radius, double sensor_range,
                             const DynamicsSpec* dynamics, const LawBinding* law = nullptr) {
     const DynamicsSpec d = dynamics != nullptr ? *dynamics : DynamicsSpec{};
-    const Key key{u_max,      radius,          sensor_range, dynamics != nullptr,
-                  static_cast<int>(d.type),    d.accel_max,  d.velocity_gain,
-                  d.lookahead, d.omega_max};
+    const Key key{
+        u_max,       radius,          sensor_range, dynamics != nullptr, static_cast<int>(d.type),
+        d.accel_max, d.velocity_gain, d.lookahead,  d.omega_max};
     if (law == nullptr) {
       if (const auto it = seen_.find(key); it != seen_.end()) return it->second;
     }
@@ -89,7 +89,6 @@ class BodyProfiles {
   std::deque<ControlProfile>& profiles_;
   std::map<Key, const ControlProfile*> seen_;
 };
-
 
 // A registered law and its parameters for agent `a` (control/law.hpp); the loader checked them
 // already, a spec built in code is checked here.
@@ -660,8 +659,8 @@ RunSize estimate_run_size(const ScenarioSpec& s) {
   // A listed agent may have a body of its own, and so a profile (and its entry in the lookup).
   const double bodies = static_cast<double>(s.agents.size()) * (sizeof(ControlProfile) + 128.0);
   size.ring_bytes = ring;
-  size.bytes = size.agents * kBytesPerAgent + bodies + ring + held_bytes(s, size.agents) +
-               replay + obstacles;
+  size.bytes = size.agents * kBytesPerAgent + bodies + ring + held_bytes(s, size.agents) + replay +
+               obstacles;
   return size;
 }
 
@@ -930,9 +929,9 @@ Model compile(ScenarioSpec spec) {
       p.goal = &m.goals.back();
     }
     // A registered law's binding rides in a profile of the agent's own.
-    p.profile = bodies.get(
-        a.u_max, a.radius, a.sensor_range, &m.dynamics[i],
-        a.control == ControlLaw::kCustom ? &bind_registered_law(a, m.laws) : nullptr);
+    p.profile =
+        bodies.get(a.u_max, a.radius, a.sensor_range, &m.dynamics[i],
+                   a.control == ControlLaw::kCustom ? &bind_registered_law(a, m.laws) : nullptr);
     if (a.control == ControlLaw::kPath) {
       // Paths must be within the agent's speed bound (1), or the agent cannot follow them.
       const double needed = path_max_speed(a.motion);

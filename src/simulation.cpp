@@ -311,8 +311,8 @@ void Simulation::sense_agents(int i, std::vector<SensedAgent>& agents,
         if (a.senses_agents && dd <= r2)
           agents.push_back({j, positions[uj], r_j, m.max_speed[uj], m.barrier_shares[uj] != 0});
         if (safety != nullptr && j > i &&  // each pair once, (6)
-            tally_agent_pair(safety->min_agent, safety->agent_violations, safety->collisions, i,
-                             j, dd, a.radius(), r_j, d_safe)) {
+            tally_agent_pair(safety->min_agent, safety->agent_violations, safety->collisions, i, j,
+                             dd, a.radius(), r_j, d_safe)) {
           later2 = widest();
         }
       }

@@ -79,8 +79,8 @@ int validate_scenario(const std::string& scenario, const std::vector<std::string
       }
       const std::string& kind = m.kind_names[m.kind[ui]];
       table.push_back({m.ids[ui], to_string(a.role), kind.empty() ? "-" : kind,
-                       to_string(a.control), vec_text(m.start(static_cast<int>(ui))), sig(a.radius()),
-                       sig(a.u_max()), hears.empty() ? "-" : hears});
+                       to_string(a.control), vec_text(m.start(static_cast<int>(ui))),
+                       sig(a.radius()), sig(a.u_max()), hears.empty() ? "-" : hears});
     }
     print_table(table);
     if (shown < m.agent_count) std::cout << "... and " << m.agent_count - shown << " more\n";

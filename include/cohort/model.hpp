@@ -146,10 +146,10 @@ struct COHORT_API Model {
   // [0] the scenario's gains, field and dt with the default body; then one per distinct body
   // (u_max, radius, sensor range, dynamics) and one per registered law's binding.
   std::deque<ControlProfile> profiles;
-  std::vector<PathSpec> motions;  // prescribed motions of path agents
-  std::deque<LawBinding> laws;    // control kCustom: each such agent's law and parameters
-  std::vector<DynamicsSpec> dynamics;       // one per listed agent + one for generated agents
-  std::vector<Vec3> goals;                  // the listed agents' control goals that are given
+  std::vector<PathSpec> motions;       // prescribed motions of path agents
+  std::deque<LawBinding> laws;         // control kCustom: each such agent's law and parameters
+  std::vector<DynamicsSpec> dynamics;  // one per listed agent + one for generated agents
+  std::vector<Vec3> goals;             // the listed agents' control goals that are given
 
   // Hot: everything agent i's decision needs about itself.
   std::vector<AgentParams> agents;  // [agent_count]

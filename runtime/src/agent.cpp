@@ -137,9 +137,9 @@ int agent_loop(const AgentOptions& options) {
       }
     }
     for (const double v : model.obstacle_speed) fastest = std::max(fastest, v);
-    age_limit =
-        sensed_delay_limit(self.sensor_range(), self.radius(), model.max_radius, model.spec.apf.d_safe,
-                           self.u_max(), fastest, dt, model.spec.safety.gamma);
+    age_limit = sensed_delay_limit(self.sensor_range(), self.radius(), model.max_radius,
+                                   model.spec.apf.d_safe, self.u_max(), fastest, dt,
+                                   model.spec.safety.gamma);
   }
   std::int64_t too_old = 0;  // views it stopped on, being older than age_limit allows
   std::int64_t relaxed = 0;  // commands that fall short of their conditions by the least

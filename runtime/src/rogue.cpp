@@ -132,7 +132,8 @@ int run_rogue(const RogueOptions& options) {
     }
 
     const double dt = model.spec.dt;
-    const double u_max = world_target ? 1.0 : model.agents[static_cast<std::size_t>(target)].u_max();
+    const double u_max =
+        world_target ? 1.0 : model.agents[static_cast<std::size_t>(target)].u_max();
     std::uint64_t written = 0;
     std::uint32_t seq = 1000000;
     const double until = mono_s() + options.seconds;

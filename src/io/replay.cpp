@@ -107,7 +107,8 @@ ReplayRecorder::ReplayRecorder(const Model& model, ReplayLimits limits)
   metric_stride_ = stride_for(steps + 1, limits_.metric_rows);
   const std::int64_t frames = planned_frames_ / frame_stride_ + 1;
   for (const AgentParams& a : model.agents)
-    has_yaw_ = has_yaw_ || (a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle);
+    has_yaw_ =
+        has_yaw_ || (a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle);
   t_.reserve(static_cast<std::size_t>(frames));
   position_.reserve(static_cast<std::size_t>(frames * agents * 3));
 }
@@ -354,8 +355,8 @@ Json ReplayRecorder::data(const Json& summary, bool bulk) const {
     kind.push_back(m.kind[ui]);
     control.push_back(static_cast<int>(a.control));
     radius.push_back(a.role == Role::kTarget ? 0.0 : a.radius());
-    unicycle.push_back((a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle) ? 1
-                                                                                              : 0);
+    unicycle.push_back(
+        (a.dynamics() != nullptr && a.dynamics()->type == DynamicsType::kUnicycle) ? 1 : 0);
     if (a.goal != nullptr) {
       goals.push_back(
           {{"agent", i}, {"position", vec(*a.goal)}, {"tolerance", m.goal_tolerance[ui]}});

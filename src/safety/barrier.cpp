@@ -20,7 +20,7 @@ BarrierConditions barrier_conditions(const AgentParams& self, const Observation&
   // gamma |h| / dt would ask for more than u_max.
   const auto held = [tau](double h) { return tau > 0.0 ? std::max(h, 0.0) : h; };
   const auto add = [&](Vec3 n, double b) {
-    if (self.planar) n.z = 0.0;              // the step cannot move a ground robot vertically
+    if (self.planar) n.z = 0.0;                // the step cannot move a ground robot vertically
     if (b <= -self.u_max() * norm(n)) return;  // holds for every |u| <= u_max
     if (result.count == out.size()) {
       result.overflow = true;

@@ -185,15 +185,21 @@ TEST(SafetyQp, NoSampledFeasibleCommandIsCloser) {
   }
 }
 
-TEST(SafetyBarrier, ConditionsMatchTheMarginsByHand) {
+// A barrier test's profile: its control period, d_safe, gamma and body radius.
+ControlProfile barrier_profile(double dt, double d_safe, double gamma, double radius) {
   ControlProfile profile;
-  profile.dt = 0.1;
-  profile.apf.d_safe = 0.1;
-  profile.safety.gamma = 0.5;
+  profile.dt = dt;
+  profile.apf.d_safe = d_safe;
+  profile.safety.gamma = gamma;
+  profile.radius = radius;
+  return profile;
+}
+
+TEST(SafetyBarrier, ConditionsMatchTheMarginsByHand) {
+  ControlProfile profile = barrier_profile(0.1, 0.1, 0.5, 0.2);
+  profile.u_max = 1.0;
   AgentParams self;
   self.index = 1;
-  profile.radius = 0.2;
-  profile.u_max = 1.0;
   self.planar = true;
   self.profile = &profile;
   Observation obs;
@@ -250,13 +256,9 @@ std::vector<HalfSpace> agent_conditions_by_hand(const AgentParams& self, const O
 TEST(SafetyBarrier, PairsSkippedEarlyAreThoseAnyUnitNormalDrops) {
   // Pairs placed where b crosses -u_max (the edge of the early skip), in 3D and planar, sharing
   // or not, with and without a delay: the same conditions, bit for bit, as working out every n.
-  ControlProfile profile;
-  profile.dt = 0.05;
-  profile.apf.d_safe = 0.1;
-  profile.safety.gamma = 0.3;
+  ControlProfile profile = barrier_profile(0.05, 0.1, 0.3, 0.25);
   AgentParams self;
   self.index = 5;
-  profile.radius = 0.25;
   self.profile = &profile;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -277,7 +279,8 @@ TEST(SafetyBarrier, PairsSkippedEarlyAreThoseAnyUnitNormalDrops) {
       a.speed = 0.8 * (unit(rng) + 1.0);
       a.shares_barrier = k % 2 == 0;
       // The h at which b = -u_max, then a distance a few ulps to a millimetre either side.
-      const double h = a.shares_barrier ? 2.0 * self.u_max() / rate : (self.u_max() + a.speed) / rate;
+      const double h =
+          a.shares_barrier ? 2.0 * self.u_max() / rate : (self.u_max() + a.speed) / rate;
       const double spread = k < 3 ? 1e-13 : 1e-3;
       const double dist = h + spread * unit(rng) + self.radius() + a.radius + 2.0 * 0.1 +
                           kBarrierMargin + delay_margin(self.u_max(), a.speed, tau);

@@ -52,11 +52,11 @@ struct AgentParams {
   bool senses_obstacles = true;
   bool senses_agents = true;
   bool planar = true;
-  bool barrier = false;      // runs the safety filter (safety.filter: cbf) on its command
-  std::int32_t member = -1;  // its index in group->members
- Vec3 offset;                             // h_i (2), m
-  Vec3 origin;                             // start position (origin of `motion`), m
-  const Vec3* goal = nullptr;              // control goal, m (in the Model's table); null = none
+  bool barrier = false;        // runs the safety filter (safety.filter: cbf) on its command
+  std::int32_t member = -1;    // its index in group->members
+  Vec3 offset;                 // h_i (2), m
+  Vec3 origin;                 // start position (origin of `motion`), m
+  const Vec3* goal = nullptr;  // control goal, m (in the Model's table); null = none
   const ControlProfile* profile = &default_profile();  // never null
   const PathSpec* motion = nullptr;                    // control path (18); null otherwise
   const FormationGroup* group = nullptr;               // the formation it belongs to, if any
