@@ -70,7 +70,14 @@ class BodyProfiles {
     const Key key{
         u_max,       radius,          sensor_range, dynamics != nullptr, static_cast<int>(d.type),
         d.accel_max, d.velocity_gain, d.lookahead,  d.omega_max};
-    if (law == nullptr) {
+    // A NaN (a spec built in code, past the loader's ranges) compares equal to every key: such a
+    // body gets a profile of its own rather than another's.
+    bool comparable = true;
+    for (const double x :
+         {u_max, radius, sensor_range, d.accel_max, d.velocity_gain, d.lookahead, d.omega_max}) {
+      comparable = comparable && !std::isnan(x);
+    }
+    if (law == nullptr && comparable) {
       if (const auto it = seen_.find(key); it != seen_.end()) return it->second;
     }
     ControlProfile p = profiles_.front();
@@ -80,7 +87,7 @@ class BodyProfiles {
     p.dynamics = dynamics;
     p.law = law;
     profiles_.push_back(p);  // a deque: the entries already handed out stay where they are
-    if (law == nullptr) seen_.emplace(key, &profiles_.back());
+    if (law == nullptr && comparable) seen_.emplace(key, &profiles_.back());
     return &profiles_.back();
   }
 

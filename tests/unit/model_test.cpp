@@ -400,6 +400,24 @@ generate: {swarms: 3, leaders: 4, followers: 5, kind: ugv, obstacle_radius: 0}
   }
 }
 
+// A spec built in code may carry a NaN past the loader's ranges: that body is nobody else's.
+TEST(Compile, ABodyWithANaNSharesNoProfile) {
+  ScenarioSpec spec = load_scenario_text(R"(name: nan
+agents:
+  - {id: A, role: leader, control: none, start: [0, 0], u_max: 2.0}
+  - {id: B, role: leader, control: none, start: [0, 5], u_max: 2.0}
+  - {id: C, role: leader, control: none, start: [0, 10], u_max: 2.0}
+)",
+                                         "t.yaml");
+  spec.agents[0].radius = std::nan("");
+  spec.agents[1].radius = std::nan("");
+  const Model m = compile(std::move(spec));
+  EXPECT_NE(m.agents[0].profile, m.agents[1].profile);
+  EXPECT_NE(m.agents[1].profile, m.agents[2].profile);
+  EXPECT_TRUE(std::isnan(m.agents[1].radius()));
+  EXPECT_EQ(m.agents[2].radius(), 0.2);
+}
+
 // The mission's hold and target share the law's 32 bytes: both read zero at t = 0 and a write
 // to one is seen through the other (they are one union).
 TEST(AgentMemory, RescueAndLawShareTheirBytes) {
