@@ -30,9 +30,23 @@ struct ApfForce {
   bool clamped = false;  // d <= d_min: the singular case, counted as a safety event
 };
 
+// Magnitude of -dU/dd for (20): k_rep (1/d - 1/d_max) / d^2, for d in (0, d_max].
+inline double apf_force_magnitude(double d, const ApfSpec& apf) {
+  return apf.k_rep * (1.0 / d - 1.0 / apf.d_max) / (d * d);
+}
+
 // (21)-(22) corrected: force for effective distance d with unit gradient grad_d (pointing from the
 // obstacle or other agent towards agent i). Zero beyond d_max; for d <= d_min (including d <= 0,
-// inside the buffer) the magnitude is capped at its value at d_min and the direction kept.
-COHORT_API ApfForce apf_force(double d, const Vec3& grad_d, const ApfSpec& apf);
+// inside the buffer) the magnitude is capped at its value at d_min and the direction kept. Inline:
+// the decision calls it for every body it senses, and as a call it returned its 32 bytes through
+// memory.
+inline ApfForce apf_force(double d, const Vec3& grad_d, const ApfSpec& apf) {
+  if (d > apf.d_max) return {};
+  // (22)/(25) with the gradient of (20): -grad U = k_rep (1/d - 1/d_max) (1/d^2) grad d.
+  // At d <= d_min (and d <= 0, inside the buffer, where (20) is undefined) keep the direction and
+  // cap the magnitude: never divide by a distance <= 0.
+  const bool clamped = d <= apf.d_min;
+  return {grad_d * apf_force_magnitude(clamped ? apf.d_min : d, apf), clamped};
+}
 
 }  // namespace cohort
