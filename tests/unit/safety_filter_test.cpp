@@ -367,19 +367,24 @@ agents:
   EXPECT_LT(closest, 0.01);
 }
 
-TEST(SafetyFilter, StopsWhenNoCommandIsSafe) {
-  // An obstacle faster than the agent runs it down: the filter must say so and the run stop
-  // before the margin breaks.
-  const Model m = compile_text(R"(name: run_down
+// A ram faster than the agent runs it down, with the filter's `safety` section given.
+Model run_down(const std::string& safety) {
+  return compile_text(R"(name: run_down
 dt: 0.05
 duration: 10
 apf: {enabled: false}
-safety: {filter: cbf}
+safety: )" + safety + R"(
 agents:
   - {id: A, role: follower, control: goal, u_max: 0.5, sensor_range: 3, start: [0, 0], goal: [0, 0]}
 obstacles:
   - {id: ram, shape: sphere, center: [6, 0, 0], radius: 0.5, motion: {type: velocity, velocity: [-2, 0, 0]}}
 )");
+}
+
+TEST(SafetyFilter, StopsWhenNoCommandIsSafe) {
+  // An obstacle faster than the agent runs it down: the filter must say so and the run stop
+  // before the margin breaks.
+  const Model m = run_down("{filter: cbf}");
   Simulation sim(m);
   sim.run();
   ASSERT_TRUE(sim.failed());
@@ -394,16 +399,7 @@ TEST(SafetyFilter, RelaxedTakesTheCommandThatFallsShortLeastAndSaysSo) {
   // The same ram with safety.infeasible: relax: the agent cannot keep (5), so it flees at its
   // full speed straight away from the ram (the command whose condition falls short the least)
   // and the run goes on; the ram still catches it, and the record says so.
-  const Model m = compile_text(R"(name: run_down
-dt: 0.05
-duration: 10
-apf: {enabled: false}
-safety: {filter: cbf, infeasible: relax}
-agents:
-  - {id: A, role: follower, control: goal, u_max: 0.5, sensor_range: 3, start: [0, 0], goal: [0, 0]}
-obstacles:
-  - {id: ram, shape: sphere, center: [6, 0, 0], radius: 0.5, motion: {type: velocity, velocity: [-2, 0, 0]}}
-)");
+  const Model m = run_down("{filter: cbf, infeasible: relax}");
   Simulation sim(m);
   bool checked = false;
   bool relaxed = false;  // the last step decided a relaxed command, which the next step applies
