@@ -1,6 +1,7 @@
 #include "cohort/model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -8,7 +9,6 @@
 #include <map>
 #include <numbers>
 #include <sstream>
-#include <tuple>
 #include <unordered_map>
 
 #include "cohort/avoidance/apf.hpp"
@@ -67,16 +67,19 @@ class BodyProfiles {
   const ControlProfile* get(double u_max, double radius, double sensor_range,
                             const DynamicsSpec* dynamics, const LawBinding* law = nullptr) {
     const DynamicsSpec d = dynamics != nullptr ? *dynamics : DynamicsSpec{};
-    const Key key{
-        u_max,       radius,          sensor_range, dynamics != nullptr, static_cast<int>(d.type),
-        d.accel_max, d.velocity_gain, d.lookahead,  d.omega_max};
+    const Key key{u_max,
+                  radius,
+                  sensor_range,
+                  dynamics != nullptr ? 1.0 : 0.0,
+                  static_cast<double>(d.type),
+                  d.accel_max,
+                  d.velocity_gain,
+                  d.lookahead,
+                  d.omega_max};
     // A NaN (a spec built in code, past the loader's ranges) compares equal to every key: such a
     // body gets a profile of its own rather than another's.
-    bool comparable = true;
-    for (const double x :
-         {u_max, radius, sensor_range, d.accel_max, d.velocity_gain, d.lookahead, d.omega_max}) {
-      comparable = comparable && !std::isnan(x);
-    }
+    const bool comparable =
+        std::none_of(key.begin(), key.end(), [](double x) { return std::isnan(x); });
     if (law == nullptr && comparable) {
       if (const auto it = seen_.find(key); it != seen_.end()) return it->second;
     }
@@ -92,7 +95,7 @@ class BodyProfiles {
   }
 
  private:
-  using Key = std::tuple<double, double, double, bool, int, double, double, double, double>;
+  using Key = std::array<double, 9>;  // the body's values, compared in order
   std::deque<ControlProfile>& profiles_;
   std::map<Key, const ControlProfile*> seen_;
 };

@@ -233,7 +233,7 @@ inline constexpr std::int64_t kMaxSteps = 100'000'000;            // duration / 
 inline constexpr std::int64_t kMaxAgents = 10'000'000;            // listed + generated
 inline constexpr std::int64_t kMaxDelaySteps = 100'000;           // network.delay / dt
 inline constexpr double kMaxRunBytes = 8.0 * 1024 * 1024 * 1024;  // the memory estimate, 8 GiB
-// Per agent, for the estimate: bench measures about 630 bytes per agent at 1M (performance.md).
+// Per agent, for the estimate: bench measures about 600 bytes per agent at 1M (performance.md).
 inline constexpr double kBytesPerAgent = 1024.0;
 
 // The size of a run as the spec asks for it, computed in doubles so that no product overflows.
